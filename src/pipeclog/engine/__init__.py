@@ -1,0 +1,19 @@
+"""Physics only: numba kernels over plain arrays (no files, no xarray, no seeds policy)."""
+
+from .core import BASE, WALL_LEFT, WALL_RIGHT
+from .trial import (
+    CLOGGED,
+    FLOWED,
+    NSTATS,
+    OUTCOME_NAMES,
+    STAT_NAMES,
+    UNDECIDED,
+    contact_capacity,
+    run_batch,
+    run_trial,
+)
+
+__all__ = [
+    "BASE", "WALL_LEFT", "WALL_RIGHT", "CLOGGED", "FLOWED", "UNDECIDED", "NSTATS",
+    "OUTCOME_NAMES", "STAT_NAMES", "contact_capacity", "run_batch", "run_trial",
+]

@@ -1,0 +1,247 @@
+"""The paper's protocol for one trial, and a batch of independent trials run in parallel.
+
+Protocol (Zhou et al., Methods): disks settle under gravity on the base plate of the closed
+pipe until at rest; the bed height h_p is recorded; the plate is removed, keeping every other
+contact's impulse (the force memory that lets an arch survive: the force-free free fall of the
+whole column is also a rigid solution); the discharge runs until every disk has left
+("flowed"), or the largest speed among the disks still in the pipe falls below stop_speed
+("clogged"), or the step cap is reached while still moving ("undecided").
+
+Inputs per trial: initial centres ``x0[n], y0[n]`` (m), radii ``rad[n]`` (m), densities
+``rho[n]`` (kg/m^3). As in LMGC90's 2D models a disk is a cylinder of unit thickness (1 m), so
+its mass is rho pi R^2 times 1 m and contact forces are per metre of thickness (N/m). Outputs:
+``stats[NSTATS]`` (indices below), ``disk[n, NDISK]`` (final x, y, alive, t_f, y at release),
+``cont[cap, 6]`` (final contacts: candidate, antagonist, n_x, n_y, r_n, r_t) and optional
+snapshots during the discharge.
+"""
+
+import numpy as np
+
+from .._numba import jit, pjit, prange
+from .core import WARM_SLOTS, step
+
+# stats[] layout
+OUTCOME, SETTLE_STEPS, SETTLED, H_P_I, DISCHARGE_STEPS, T_END, H_P_F, REMAINING = range(8)
+MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONTACTS = range(8, 16)
+TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE = range(16, 21)
+NSTATS = 21
+STAT_NAMES = (
+    "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
+    "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
+    "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
+    "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
+)
+
+FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
+OUTCOME_NAMES = ("flowed", "clogged", "undecided")
+
+# disk[] layout
+DX, DY, DALIVE, DTF, DYREL = range(5)
+NDISK = 5
+
+
+@jit
+def contact_capacity(n):
+    """Room for contacts: at most ~3 disk neighbours and 2 obstacles per disk in a pipe."""
+    return 8 * n + 16
+
+
+@jit
+def _max_speed(order, nalive, vx, vy, w, rad):
+    vmax = 0.0
+    for a in range(nalive):
+        i = order[a]
+        v = max(np.sqrt(vx[i] * vx[i] + vy[i] * vy[i]), abs(w[i]) * rad[i])
+        vmax = max(vmax, v)
+    return vmax
+
+
+@jit
+def _top(order, nalive, y, rad):
+    top = 0.0
+    for a in range(nalive):
+        i = order[a]
+        top = max(top, y[i] + rad[i])
+    return top
+
+
+@jit
+def _export_contacts(m, ci, cj, C, R, h, out):
+    """Contacts with their impulse converted to a mean force over the step (N)."""
+    k_out = 0
+    for k in range(m):
+        if k_out >= out.shape[0]:
+            break
+        out[k_out, 0] = ci[k]
+        out[k_out, 1] = cj[k]
+        out[k_out, 2] = C[k, 0]
+        out[k_out, 3] = C[k, 1]
+        out[k_out, 4] = R[k, 0] / h
+        out[k_out, 5] = R[k, 1] / h
+        k_out += 1
+    return k_out
+
+
+@jit
+def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps, snap_disk,
+              snap_cont, snap_nc):
+    """One trial of the protocol. ``has_base``: settle on the plate first (pipe protocol);
+    without it the discharge starts at once (a scene with no plate)."""
+    n = x0.shape[0]
+    x = x0.copy()
+    y = y0.copy()
+    vx = np.zeros(n)
+    vy = np.zeros(n)
+    w = np.zeros(n)
+    mass = rho * np.pi * rad * rad
+    im = 1.0 / mass
+    iI = 2.0 / (mass * rad * rad)
+    S = (x, y, vx, vy, w, rad, im, iI, np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+    cap = contact_capacity(n)
+    ci = np.empty(cap, np.int64)
+    cj = np.empty(cap, np.int64)
+    C = np.empty((cap, 6))
+    R = np.zeros((cap, 2))
+    perm = np.empty(cap, np.int64)
+    ws_cnt = np.zeros(n, np.int64)
+    ws_j = np.empty((n, WARM_SLOTS), np.int64)
+    ws_r = np.empty((n, WARM_SLOTS, 2))
+    W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r)
+    alive = np.ones(n, np.bool_)
+    order = np.argsort(y)
+    nalive = n
+    last_fast = np.zeros(n)
+
+    stats[:] = 0.0
+    total_steps = 0
+    total_iter = 0
+    updates = 0.0
+    m = 0
+    # ---- deposition on the plate
+    settle = 0
+    settled = not has_base
+    while has_base and settle < p.max_settle_steps:
+        m, it, err, pen, of, rng = step(S, W, order, nalive, True, p, rng)
+        settle += 1
+        total_steps += 1
+        total_iter += it
+        updates += it * m
+        stats[MAX_PEN] = max(stats[MAX_PEN], pen)
+        stats[MAX_RES] = max(stats[MAX_RES], err)
+        stats[ITER_MAX] = max(stats[ITER_MAX], it)
+        if it >= p.max_iter:
+            stats[CAP_HITS] += 1
+        if of:
+            stats[OVERFLOW] = 1.0
+        if _max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
+            settled = True
+            break
+    stats[SETTLE_STEPS] = settle
+    stats[SETTLED] = 1.0 if settled else 0.0
+    stats[H_P_I] = _top(order, nalive, y, rad)
+    for i in range(n):
+        disk[i, DYREL] = y[i]
+    if p.cold_start:
+        ws_cnt[:] = 0
+
+    # ---- discharge: the plate is gone
+    outcome = UNDECIDED
+    ds = 0
+    isnap = 0
+    t_clog = np.nan
+    while True:
+        while isnap < snap_steps.shape[0] and snap_steps[isnap] == ds:
+            for i in range(n):
+                snap_disk[isnap, i, 0] = x[i]
+                snap_disk[isnap, i, 1] = y[i]
+                snap_disk[isnap, i, 2] = 1.0 if alive[i] else 0.0
+            snap_nc[isnap] = _export_contacts(m, ci, cj, C, R, p.dt, snap_cont[isnap])
+            isnap += 1
+        if nalive == 0:
+            outcome = FLOWED
+            break
+        if ds >= p.max_discharge_steps:
+            break
+        m, it, err, pen, of, rng = step(S, W, order, nalive, False, p, rng)
+        ds += 1
+        total_steps += 1
+        total_iter += it
+        updates += it * m
+        stats[MAX_PEN] = max(stats[MAX_PEN], pen)
+        stats[MAX_RES] = max(stats[MAX_RES], err)
+        stats[MAX_RES_DISCHARGE] = max(stats[MAX_RES_DISCHARGE], err)
+        stats[ITER_MAX] = max(stats[ITER_MAX], it)
+        if it >= p.max_iter:
+            stats[CAP_HITS] += 1
+        if of:
+            stats[OVERFLOW] = 1.0
+        # disks whose top is below the open end have left the pipe
+        k = 0
+        for a in range(nalive):
+            i = order[a]
+            if y[i] + rad[i] < 0.0:
+                alive[i] = False
+            else:
+                order[k] = i
+                k += 1
+        if k < nalive:
+            nalive = k
+            m = 0  # contacts of departed disks are stale; no snapshot may show them
+        vmax = 0.0
+        for a in range(nalive):
+            i = order[a]
+            v = max(np.sqrt(vx[i] * vx[i] + vy[i] * vy[i]), abs(w[i]) * rad[i])
+            if v > p.flow_speed:
+                last_fast[i] = ds * p.dt
+            vmax = max(vmax, v)
+        if nalive > 0 and vmax < p.stop_speed:
+            outcome = CLOGGED
+            t_clog = ds * p.dt
+            break
+    # snapshots asked for after the end show the final state
+    while isnap < snap_steps.shape[0]:
+        for i in range(n):
+            snap_disk[isnap, i, 0] = x[i]
+            snap_disk[isnap, i, 1] = y[i]
+            snap_disk[isnap, i, 2] = 1.0 if alive[i] else 0.0
+        snap_nc[isnap] = _export_contacts(m, ci, cj, C, R, p.dt, snap_cont[isnap])
+        isnap += 1
+
+    stats[OUTCOME] = outcome
+    stats[DISCHARGE_STEPS] = ds
+    stats[T_END] = ds * p.dt
+    stats[T_CLOG] = t_clog
+    stats[REMAINING] = nalive
+    stats[H_P_F] = _top(order, nalive, y, rad)
+    stats[MAX_SPEED_END] = _max_speed(order, nalive, vx, vy, w, rad)
+    stats[TOTAL_STEPS] = total_steps
+    stats[TOTAL_ITER] = total_iter
+    stats[ITER_MEAN] = total_iter / max(total_steps, 1)
+    stats[CONTACT_UPDATES] = updates
+    stats[N_CONTACTS] = _export_contacts(m, ci, cj, C, R, p.dt, cont)
+    for i in range(n):
+        disk[i, DX] = x[i]
+        disk[i, DY] = y[i]
+        disk[i, DALIVE] = 1.0 if alive[i] else 0.0
+        disk[i, DTF] = last_fast[i]
+    return rng
+
+
+@pjit
+def run_batch(X0, Y0, RAD, RHO, p, seeds, stats, disks, conts, keep):
+    """Independent trials in parallel (one trial per prange iteration; every array a trial
+    writes is its own). ``keep``: write the final disks and contacts of trial t into
+    disks[t], conts[t]; otherwise they are dropped and those arrays may have length 1."""
+    T, n = X0.shape
+    cap = contact_capacity(n)
+    no_snap = np.zeros(0, np.int64)
+    for t in prange(T):
+        if keep:
+            d_out = disks[t]
+            c_out = conts[t]
+        else:
+            d_out = np.empty((n, NDISK))
+            c_out = np.empty((cap, 6))
+        run_trial(X0[t], Y0[t], RAD[t], RHO[t], True, p, np.uint64(seeds[t]), stats[t], d_out,
+                  c_out, no_snap, np.empty((0, n, 3)), np.empty((0, cap, 6)),
+                  np.empty(0, np.int64))

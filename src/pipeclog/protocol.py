@@ -1,0 +1,211 @@
+"""The pipe scene of the paper: initial placement, seeds, and batches of trials.
+
+Preparation (paper, Methods and supplement): the N disks are placed at once with a prescribed
+gap inside the closed pipe, with random lateral positions, then fall and settle on the base
+plate. Here they are laid out in rows of two (one for D/d <= 2, where two do not fit side by
+side with room to spare), row pitch d + gap, each row's disks at random non-overlapping lateral
+positions. The wall height H is the top of that initial column plus one diameter.
+
+A trial's random numbers come only from its coordinates and index (numpy SeedSequence with
+spawn key (d in um, D/d in 1e-6, mu in 1e-6, N, trial)), never from the job that ran it, so a
+trial's result does not depend on how trials are split into chunks.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numba
+import numpy as np
+
+from . import engine
+from .engine.trial import DALIVE, DTF, DX, DY, DYREL, NDISK
+from .settings import STEEL_DENSITY, EngineSettings
+
+SEED_RULE = (
+    "numpy.random.SeedSequence(entropy=seed, spawn_key=(round(d*1e6), round(D_over_d*1e6), "
+    "round(mu*1e6), N, trial)); placement from default_rng(seq), solver RNG from "
+    "seq.generate_state(1, uint64)"
+)
+DEFAULT_SEED = 20250101
+DEFAULT_GAP = 0.1  # prescribed vertical gap between rows, in units of d
+
+
+@dataclasses.dataclass(frozen=True)
+class PipePoint:
+    """One point of the parameter space (SI units)."""
+
+    d: float  # m, disk diameter
+    D_over_d: float  # 1, pipe width over disk diameter
+    mu: float  # 1, friction coefficient (mu_p = mu_w = mu unless mu_w is given)
+    N: int  # number of disks
+    mu_w: float | None = None  # 1, disk-wall friction if different from mu
+    density: float = STEEL_DENSITY  # kg/m^3
+    gap: float = DEFAULT_GAP  # 1, vertical row gap over d
+
+    def __post_init__(self):
+        check_number("d", self.d, 1e-5, 1.0, "m", open_low=False)
+        check_number("D_over_d", self.D_over_d, 1.0, 100.0, "1", open_low=True)
+        check_number("mu", self.mu, 0.0, 100.0, "1")
+        if self.mu_w is not None:
+            check_number("mu_w", self.mu_w, 0.0, 100.0, "1")
+        check_number("density", self.density, 0.0, 1e6, "kg/m^3", open_low=True)
+        check_number("gap", self.gap, 0.0, 10.0, "1")
+        if isinstance(self.N, bool) or not isinstance(self.N, int | np.integer) or self.N < 1:
+            raise ValueError(f"N={self.N!r}: must be an integer >= 1")
+
+    @property
+    def D(self) -> float:
+        return self.D_over_d * self.d
+
+
+def check_number(name, value, lo, hi, unit, open_low=False):
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating) or (
+        value != value
+    ):
+        raise ValueError(f"{name}={value!r}: must be a number")
+    if (value <= lo if open_low else value < lo) or value > hi:
+        lb = "(" if open_low else "["
+        raise ValueError(f"{name}={value!r} is out of range: allowed {lb}{lo}, {hi}] {unit}")
+
+
+def seed_sequence(point: PipePoint, trial: int, seed: int = DEFAULT_SEED):
+    key = (
+        int(round(point.d * 1e6)), int(round(point.D_over_d * 1e6)), int(round(point.mu * 1e6)),
+        int(point.N), int(trial),
+    )
+    return np.random.SeedSequence(entropy=int(seed), spawn_key=key)
+
+
+def initial_column(point: PipePoint, rng: np.random.Generator):
+    """Centres (x[N], y[N]) in m of the initial column, bottom row just above the plate."""
+    d = point.d
+    D = point.D
+    per_row = 2 if point.D_over_d > 2.0 + 1e-12 else 1
+    per_row = min(per_row, point.N)
+    slack = D - per_row * d
+    pitch = d * (1.0 + point.gap)
+    x = np.empty(point.N)
+    y = np.empty(point.N)
+    for k in range(point.N):
+        row, col = divmod(k, per_row)
+        if col == 0:
+            u = np.sort(rng.random(per_row))
+        x[k] = 0.5 * d + col * d + slack * u[col]
+        y[k] = 0.5 * d + point.gap * d + row * pitch
+    return x, y
+
+
+def pipe_height(point: PipePoint) -> float:
+    per_row = 2 if point.D_over_d > 2.0 + 1e-12 else 1
+    rows = -(-point.N // per_row)
+    return point.d * (1.0 + point.gap) * rows + 2.0 * point.d
+
+
+@dataclasses.dataclass
+class TrialResults:
+    """Per-trial results of a batch. ``stats[T, NSTATS]`` (columns: engine.STAT_NAMES),
+    and when kept: ``disks[T, N, 5]`` (final x, y, alive, t_f, y at release) and
+    ``contacts[T, cap, 6]`` with ``n_contacts[T]``."""
+
+    point: PipePoint
+    settings: EngineSettings
+    trials: np.ndarray
+    seed: int
+    stats: np.ndarray
+    disks: np.ndarray | None
+    contacts: np.ndarray | None
+    D: float
+    H: float
+    wall_seconds: float
+    threads: int
+
+    def stat(self, name):
+        return self.stats[:, engine.STAT_NAMES.index(name)]
+
+    @property
+    def outcome(self):
+        return self.stat("outcome").astype(np.int8)
+
+    @property
+    def n_contacts(self):
+        return self.stat("contacts_final").astype(np.int64)
+
+
+def prepare(point: PipePoint, trials, seed=DEFAULT_SEED):
+    trials = np.asarray(trials, dtype=np.int64)
+    T, n = len(trials), point.N
+    X0 = np.empty((T, n))
+    Y0 = np.empty((T, n))
+    seeds = np.empty(T, np.uint64)
+    for k, t in enumerate(trials):
+        seq = seed_sequence(point, int(t), seed)
+        X0[k], Y0[k] = initial_column(point, np.random.default_rng(seq))
+        seeds[k] = seq.generate_state(1, np.uint64)[0]
+    return X0, Y0, seeds
+
+
+def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
+               seed: int = DEFAULT_SEED, keep_state: bool = False, threads: int | None = None):
+    """Run the trials with these indices (an int or a sequence) at one point, in parallel."""
+    settings = settings or EngineSettings()
+    if isinstance(trials, int | np.integer):
+        trials = np.arange(int(trials))
+    trials = np.asarray(trials, dtype=np.int64)
+    X0, Y0, seeds = prepare(point, trials, seed)
+    T, n = X0.shape
+    RAD = np.full((T, n), 0.5 * point.d)
+    RHO = np.full((T, n), point.density)
+    H = pipe_height(point)
+    mu_w = point.mu if point.mu_w is None else point.mu_w
+    p = settings.kernel(point.D, H, point.mu, mu_w)
+    cap = engine.contact_capacity(n)
+    stats = np.zeros((T, engine.NSTATS))
+    disks = np.zeros((T if keep_state else 1, n, NDISK))
+    conts = np.zeros((T if keep_state else 1, cap, 6))
+    threads = threads or numba.config.NUMBA_NUM_THREADS
+    old = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    t0 = time.perf_counter()
+    try:
+        with numba.parallel_chunksize(1):
+            engine.run_batch(X0, Y0, RAD, RHO, p, seeds, stats, disks, conts, keep_state)
+    finally:
+        numba.set_num_threads(old)
+    wall = time.perf_counter() - t0
+    return TrialResults(point, settings, trials, int(seed), stats,
+                        disks if keep_state else None, conts if keep_state else None,
+                        point.D, H, wall, threads)
+
+
+def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = None,
+               seed: int = DEFAULT_SEED, snapshot_times=()):
+    """One trial, serially, with snapshots of the discharge at the given times (s after the
+    plate's removal; a time past the end shows the final state)."""
+    settings = settings or EngineSettings()
+    X0, Y0, seeds = prepare(point, [trial], seed)
+    n = point.N
+    rad = np.full(n, 0.5 * point.d)
+    rho = np.full(n, point.density)
+    H = pipe_height(point)
+    mu_w = point.mu if point.mu_w is None else point.mu_w
+    p = settings.kernel(point.D, H, point.mu, mu_w)
+    cap = engine.contact_capacity(n)
+    steps = np.array(sorted(int(round(t / settings.dt)) for t in snapshot_times), np.int64)
+    S = len(steps)
+    stats = np.zeros(engine.NSTATS)
+    disk = np.zeros((n, NDISK))
+    cont = np.zeros((cap, 6))
+    snap_disk = np.zeros((S, n, 3))
+    snap_cont = np.zeros((S, cap, 6))
+    snap_nc = np.zeros(S, np.int64)
+    engine.run_trial(X0[0], Y0[0], rad, rho, True, p, seeds[0], stats, disk, cont, steps,
+                     snap_disk, snap_cont, snap_nc)
+    return dict(stats=stats, disk=disk, contacts=cont[: int(stats[15])], snap_steps=steps,
+                snap_disk=snap_disk, snap_contacts=snap_cont, snap_nc=snap_nc, D=point.D, H=H,
+                dt=settings.dt)
+
+
+__all__ = ["PipePoint", "run_trials", "run_single", "SEED_RULE", "DALIVE", "DTF", "DX", "DY",
+           "DYREL"]

@@ -1,0 +1,101 @@
+"""Engine settings: the numerical knobs of the contact dynamics, with their units and bounds.
+
+Defaults follow the paper (Methods: dt = 5e-4 s, at most 2000 discharge steps, clog when the
+largest speed is below 1e-6 m/s) and LMGC90's usual choices (theta = 0.5, Gauss-Seidel 'Quad'
+tolerance; see shared/reference/contact-dynamics.md). Presets trade accuracy for speed; their
+measured cost and error are in paper_checks/speed_accuracy.md.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections import namedtuple
+
+G_STANDARD = 9.81  # m/s^2, gravity used by the paper's LMGC90 runs (LMGC90 default)
+STEEL_DENSITY = 7800.0  # kg/m^3, stainless steel disks (paper, Methods)
+
+ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2}
+
+# the kernels' view of the settings (a numba-friendly named tuple; floats and ints only)
+KernelParams = namedtuple(
+    "KernelParams",
+    "D H g dt theta tol max_iter alert mu_p mu_w mu_b base_y settle_speed max_settle_steps "
+    "stop_speed max_discharge_steps flow_speed cold_start order",
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class EngineSettings:
+    """Numerical settings shared by every trial of a run (SI units)."""
+
+    dt: float = 5e-4  # s, time step (paper: 5e-4 s)
+    theta: float = 0.5  # 1, Moreau-Jean theta
+    tol: float = 1e-5  # 1, Gauss-Seidel 'Quad' tolerance
+    max_iter: int = 2000  # sweeps per step at most
+    alert: float = 1e-3  # m, alert distance of contact detection
+    settle_speed: float = 1e-5  # m/s, the bed counts as at rest below this largest speed
+    max_settle_steps: int = 20000  # deposition steps at most
+    stop_speed: float = 1e-6  # m/s, clog criterion (paper, Methods)
+    max_discharge_steps: int = 2000  # discharge steps at most (paper, Methods: N_s = 2000)
+    flow_speed: float = 1e-3  # m/s, a disk faster than this is flowing (for t_f)
+    cold_start: bool = False  # forget the contact forces when the plate is removed
+    order: str = "detection"  # Gauss-Seidel contact order: detection, reversed, shuffled
+    g: float = G_STANDARD  # m/s^2
+
+    BOUNDS = {
+        "dt": (1e-6, 1e-2, "s"),
+        "theta": (0.5, 1.0, "1"),
+        "tol": (1e-12, 1.0, "1"),
+        "max_iter": (1, 10**7, "1"),
+        "alert": (0.0, 1.0, "m"),
+        "settle_speed": (0.0, 1.0, "m/s"),
+        "max_settle_steps": (0, 10**8, "1"),
+        "stop_speed": (0.0, 1.0, "m/s"),
+        "max_discharge_steps": (1, 10**8, "1"),
+        "flow_speed": (0.0, 10.0, "m/s"),
+        "g": (0.0, 100.0, "m/s^2"),
+    }
+
+    def __post_init__(self):
+        for name, (lo, hi, unit) in self.BOUNDS.items():
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float) or value != value:
+                raise ValueError(f"engine setting {name}={value!r}: must be a number")
+            if not (lo <= value <= hi) or (name in ("dt", "tol") and value <= 0):
+                raise ValueError(
+                    f"engine setting {name}={value!r} is out of range: allowed "
+                    f"{'(' if name in ('dt', 'tol') else '['}{lo}, {hi}] {unit}"
+                )
+        if self.order not in ORDERS:
+            raise ValueError(f"engine setting order={self.order!r}: allowed {sorted(ORDERS)}")
+
+    def replace(self, **changes) -> EngineSettings:
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    def kernel(self, D, H, mu_p, mu_w, mu_b=None, base_y=0.0) -> KernelParams:
+        return KernelParams(
+            D=float(D), H=float(H), g=float(self.g), dt=float(self.dt), theta=float(self.theta),
+            tol=float(self.tol), max_iter=int(self.max_iter), alert=float(self.alert),
+            mu_p=float(mu_p), mu_w=float(mu_w),
+            mu_b=float(mu_w if mu_b is None else mu_b), base_y=float(base_y),
+            settle_speed=float(self.settle_speed), max_settle_steps=int(self.max_settle_steps),
+            stop_speed=float(self.stop_speed), max_discharge_steps=int(self.max_discharge_steps),
+            flow_speed=float(self.flow_speed), cold_start=int(bool(self.cold_start)),
+            order=int(ORDERS[self.order]),
+        )
+
+
+PRESETS = {
+    "paper": EngineSettings(),
+    "fast": EngineSettings(tol=1e-4),
+    "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000),
+}
+
+
+def preset(name: str, **overrides) -> EngineSettings:
+    if name not in PRESETS:
+        raise ValueError(f"accuracy={name!r}: allowed {sorted(PRESETS)}")
+    return PRESETS[name].replace(**{k: v for k, v in overrides.items() if v is not None})
