@@ -1,0 +1,56 @@
+# The dataset contract: every variable a pipeclog netCDF file may hold, with its CF attributes.
+# io.py builds every netCDF attribute from this table; a test fails if a written variable is
+# missing here or lacks units. Dimensionless quantities carry units "1".
+#
+# dims: the dimensions in a per-chunk (raw) file. Aggregated sweep files replace `trial` by
+# (D_over_d, mu, N, trial); ragged sample dimensions stay flat (see io.py).
+# group: which observable set records it (a sweep's `observables:` list selects groups;
+# "core" is always recorded).
+
+coordinates:
+  d:        {units: m, long_name: disk diameter, dtype: f8}
+  D_over_d: {units: "1", long_name: pipe width over disk diameter, dtype: f8}
+  mu:       {units: "1", long_name: friction coefficient (disk-disk and disk-wall), dtype: f8}
+  N:        {units: "1", long_name: number of disks, dtype: i4}
+  trial:    {units: "1", long_name: trial index (seeds derive from it), dtype: i4}
+
+variables:
+  # ---- core: every sweep
+  outcome:
+    {dims: [trial], units: "1", long_name: trial outcome, dtype: i1, group: core,
+     flag_values: [0, 1, 2], flag_meanings: flowed clogged undecided}
+  h_p_i:    {dims: [trial], units: m, long_name: bed height before discharge (top of highest disk), dtype: f8, group: core}
+  h_p_f:    {dims: [trial], units: m, long_name: bed height after discharge (0 if empty), dtype: f8, group: core}
+  phi_b:    {dims: [trial], units: "1", long_name: "bulk packing fraction N pi d^2 / (4 h_p_i D)", dtype: f8, group: core}
+  t_clog:   {dims: [trial], units: s, long_name: time of the clog after the plate's removal (NaN if none), dtype: f8, group: core}
+  t_end:    {dims: [trial], units: s, long_name: time after the plate's removal at which the run ended, dtype: f8, group: core}
+  remaining: {dims: [trial], units: "1", long_name: disks left in the pipe, dtype: i4, group: core}
+  settle_steps: {dims: [trial], units: "1", long_name: deposition time steps, dtype: i4, group: core}
+  discharge_steps: {dims: [trial], units: "1", long_name: discharge time steps, dtype: i4, group: core}
+  settled:  {dims: [trial], units: "1", long_name: 1 if the bed came to rest before the deposition cap, dtype: i1, group: core}
+  max_penetration: {dims: [trial], units: m, long_name: largest interpenetration of any contact, dtype: f8, group: core}
+  max_residual: {dims: [trial], units: "1", long_name: largest final Gauss-Seidel residual of any step, dtype: f8, group: core}
+  cap_hits: {dims: [trial], units: "1", long_name: steps whose Gauss-Seidel hit the iteration cap, dtype: i4, group: core}
+  iterations_mean: {dims: [trial], units: "1", long_name: mean Gauss-Seidel sweeps per step, dtype: f8, group: core}
+  iterations_max: {dims: [trial], units: "1", long_name: largest Gauss-Seidel sweeps in a step, dtype: i4, group: core}
+  max_speed_end: {dims: [trial], units: m s-1, long_name: largest disk speed at the end of the run, dtype: f8, group: core}
+  healthy:  {dims: [trial], units: "1", long_name: "1 if settled, no iteration-cap hit and no contact overflow", dtype: i1, group: core}
+
+  # ---- arch: clogged trials only (NaN / -1 otherwise)
+  arch_found: {dims: [trial], units: "1", long_name: 1 if a spanning arch was identified, dtype: i1, group: arch}
+  arch_size:  {dims: [trial], units: "1", long_name: disks in the lowest spanning arch, dtype: i4, group: arch}
+  arch_y:     {dims: [trial], units: m, long_name: height of the lowest arch's lowest disk centre, dtype: f8, group: arch}
+  theta_left:  {dims: [trial], units: rad, long_name: "arch angle theta (Fig. 1d) on the left wall side", dtype: f8, group: arch}
+  theta_right: {dims: [trial], units: rad, long_name: "arch angle theta (Fig. 1d) on the right wall side", dtype: f8, group: arch}
+  t_f:        {dims: [trial], units: s, long_name: free-flowing duration of the arch's leftmost disk, dtype: f8, group: arch}
+  N_f_pp:     {dims: [trial], units: "1", long_name: disk-disk contacts per disk in the bulk at the clog, dtype: f8, group: arch}
+  N_f_pw:     {dims: [trial], units: "1", long_name: disk-wall contacts per disk in the bulk at the clog, dtype: f8, group: arch}
+  arch_contact_count: {dims: [trial], units: "1", long_name: contacts of the lowest arch, dtype: i4, group: arch, sample_dimension: arch_contact}
+  arch_fn:    {dims: [arch_contact], units: N m-1, long_name: normal force of an arch contact per unit disk thickness, dtype: f8, group: arch}
+  arch_ft:    {dims: [arch_contact], units: N m-1, long_name: magnitude of the tangential force of an arch contact per unit disk thickness, dtype: f8, group: arch}
+  arch_kind:  {dims: [arch_contact], units: "1", long_name: arch contact kind, dtype: i1, group: arch, flag_values: [0, 1], flag_meanings: disk_disk disk_wall}
+  arch_angle: {dims: [arch_contact], units: rad, long_name: angle of a disk-disk arch contact line above the horizontal, dtype: f8, group: arch}
+
+  # ---- bulk forces: clogged trials only
+  bulk_contact_count: {dims: [trial], units: "1", long_name: disk-disk contacts in the bulk at the clog, dtype: i4, group: bulk, sample_dimension: bulk_contact}
+  bulk_fn:    {dims: [bulk_contact], units: N m-1, long_name: normal force of a disk-disk contact in the bulk per unit disk thickness, dtype: f8, group: bulk}
