@@ -54,3 +54,26 @@ variables:
   # ---- bulk forces: clogged trials only
   bulk_contact_count: {dims: [trial], units: "1", long_name: disk-disk contacts in the bulk at the clog, dtype: i4, group: bulk, sample_dimension: bulk_contact}
   bulk_fn:    {dims: [bulk_contact], units: N m-1, long_name: normal force of a disk-disk contact in the bulk per unit disk thickness, dtype: f8, group: bulk}
+
+  # ---- ragged-array back-references (written by io/pipeline next to each sample dimension):
+  # the flat C-order index, into the dims of the count variable, of the instance a sample
+  # belongs to (chunk files: the position along trial; sweep files: into D_over_d, mu, N, trial)
+  arch_contact_instance: {dims: [arch_contact], units: "1", long_name: flat index of the instance (dims of arch_contact_count) an arch contact belongs to, dtype: i8, group: arch}
+  bulk_contact_instance: {dims: [bulk_contact], units: "1", long_name: flat index of the instance (dims of bulk_contact_count) a bulk contact belongs to, dtype: i8, group: bulk}
+
+  # ---- cost: one value per chunk file (dims []); sweep files hold their sums over
+  # (D_over_d, mu, N). Not covered by the determinism guarantee (they are timings).
+  wall_seconds: {dims: [], units: s, long_name: wall-clock time of the chunk's batch of trials, dtype: f8, group: cost}
+  core_seconds: {dims: [], units: s, long_name: wall-clock time times threads of the chunk's batch of trials, dtype: f8, group: cost}
+  cpu_seconds:  {dims: [], units: s, long_name: process CPU time (all threads) of the chunk's batch of trials, dtype: f8, group: cost}
+
+  # ---- aggregate: sweep files only, dims (D_over_d, mu, N); J over decided trials
+  n_trials:    {dims: [D_over_d, mu, N], units: "1", long_name: trials recorded at the point, dtype: i4, group: aggregate}
+  n_clogged:   {dims: [D_over_d, mu, N], units: "1", long_name: trials that clogged, dtype: i4, group: aggregate}
+  n_flowed:    {dims: [D_over_d, mu, N], units: "1", long_name: trials that flowed out entirely, dtype: i4, group: aggregate}
+  n_undecided: {dims: [D_over_d, mu, N], units: "1", long_name: trials stopped at the discharge step cap without a verdict, dtype: i4, group: aggregate}
+  n_unhealthy: {dims: [D_over_d, mu, N], units: "1", long_name: "trials with healthy = 0 (not settled, iteration-cap hit or contact overflow)", dtype: i4, group: aggregate}
+  J:           {dims: [D_over_d, mu, N], units: "1", long_name: "clogging probability n_clogged / (n_clogged + n_flowed)", dtype: f8, group: aggregate}
+  J_low:       {dims: [D_over_d, mu, N], units: "1", long_name: lower end of the Wilson 95% interval of J, dtype: f8, group: aggregate}
+  J_high:      {dims: [D_over_d, mu, N], units: "1", long_name: upper end of the Wilson 95% interval of J, dtype: f8, group: aggregate}
+  core_seconds_per_trial: {dims: [D_over_d, mu, N], units: s, long_name: core seconds per trial at the point (sum of chunk core_seconds over n_trials), dtype: f8, group: aggregate}

@@ -1,0 +1,245 @@
+"""The validated grid: a config's sweeps -> grid points, trial chunks and file paths.
+
+The config format is documented by ``config/config.schema.yaml`` (JSON schema, validated by
+``snakemake.utils.validate`` in the Snakefile and by :func:`load_config` here).
+:func:`check_config` adds what a schema cannot say: a grid point listed twice (values that
+round to the same seed key, 1e-6, are the same point), a sweep with no points, a ``trials``
+mapping that misses an N, engine overrides out of range. Errors are :class:`ConfigError`
+naming the key (``sweeps.<name>.<key>``), the value and what is allowed.
+
+File layout (relative to the working directory)::
+
+    results/chunks/<sweep>/<settings hash>/d<d>_Dd<D/d>_mu<mu>_N<N>_t<start>-<stop>.nc
+    results/sweeps/<sweep>.nc           results/tables/<sweep>.tsv
+
+``d`` in m, numbers written positionally (``0.01``, ``2.73``). The settings hash covers
+what decides a trial's result besides its point and index (engine settings after the
+preset and overrides, seed, observable groups): changing them moves a sweep to a new
+directory, so only that sweep reruns. Chunk ``k`` of a point holds trials
+``[k*chunk, min((k+1)*chunk, trials))``: raising ``trials`` adds chunks, it keeps the old
+ones (a last, partial chunk is redone whole).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import yaml
+
+from .io import canonical_json, config_hash
+from .protocol import DEFAULT_SEED, PipePoint
+from .settings import EngineSettings, preset
+
+SCHEMA = Path(__file__).resolve().parents[2] / "config" / "config.schema.yaml"
+ENGINE_KEYS = tuple(f.name for f in EngineSettings.__dataclass_fields__.values())
+NUMBER = r"[0-9]+(\.[0-9]+)?"
+WILDCARDS = {
+    "sweep": r"[A-Za-z][A-Za-z0-9_]*",
+    "hash": r"[0-9a-f]{10}",
+    "d": NUMBER,
+    "D_over_d": NUMBER,
+    "mu": NUMBER,
+    "N": r"[0-9]+",
+    "start": r"[0-9]+",
+    "stop": r"[0-9]+",
+}
+CHUNK = "results/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}"
+SWEEP = "results/sweeps/{sweep}"
+
+
+class ConfigError(ValueError):
+    """A config value that is not allowed; the message names the key."""
+
+
+def fmt(x) -> str:
+    """A number as it appears in a file name: positional, shortest round-trip form."""
+    return np.format_float_positional(float(x), trim="-")
+
+
+def load_schema(path=SCHEMA) -> dict:
+    return yaml.safe_load(Path(path).read_text())
+
+
+def load_config(path, schema=SCHEMA) -> dict:
+    """Read, schema-validate (with defaults) and check a config file."""
+    config = yaml.safe_load(Path(path).read_text()) or {}
+    return check_config(validate_schema(config, load_schema(schema)))
+
+
+def prepare(config: dict, schema=SCHEMA) -> dict:
+    """For the Snakefile, after ``snakemake.utils.validate``: fill the defaults the
+    validator does not reach (inside each sweep) and run :func:`check_config`, in place."""
+    config.update(with_defaults(config, load_schema(schema)))
+    return check_config(config)
+
+
+def validate_schema(config: dict, schema: dict) -> dict:
+    """jsonschema validation naming the offending key; fills the schema's defaults."""
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema).iter_errors(config),
+        key=lambda e: list(map(str, e.absolute_path)),
+    )
+    if errors:
+        e = errors[0]
+        key = ".".join(map(str, e.absolute_path)) or "(top level)"
+        desc = e.schema.get("description", "") if isinstance(e.schema, dict) else ""
+        raise ConfigError(f"config key {key}: {e.message}" + (f" ({desc})" if desc else ""))
+    return with_defaults(config, schema)
+
+
+def with_defaults(config: dict, schema: dict) -> dict:
+    config = copy.deepcopy(config)
+    for key, prop in schema.get("properties", {}).items():
+        if key not in config and "default" in prop:
+            config[key] = copy.deepcopy(prop["default"])
+    sweep_props = schema["$defs"]["sweep"]["properties"]
+    for sweep in config.get("sweeps", {}).values():
+        for key, prop in sweep_props.items():
+            if key not in sweep and "default" in prop and key not in ENGINE_KEYS:
+                sweep[key] = copy.deepcopy(prop["default"])
+    return config
+
+
+def _seed_key(x) -> int:
+    return int(round(float(x) * 1e6))  # the resolution of the seed rule (protocol.py)
+
+
+def check_config(config: dict) -> dict:
+    """Checks beyond the schema; returns the config (defaults filled by the caller)."""
+    sweeps = config.get("sweeps") or {}
+    if not sweeps:
+        raise ConfigError("config key sweeps: no sweep defined (need at least one)")
+    for name, sweep in sweeps.items():
+        where = f"sweeps.{name}"
+        for key in ("D_over_d", "mu", "N"):
+            values = sweep.get(key)
+            if not values:
+                raise ConfigError(
+                    f"config key {where}.{key}: empty, the sweep has no grid "
+                    "points (need at least one value)"
+                )
+            seen = {}
+            for v in values:
+                k = _seed_key(v)
+                if k in seen:
+                    raise ConfigError(
+                        f"config key {where}.{key}: value {v!r} duplicates {seen[k]!r} "
+                        "(grid points must differ by more than 1e-6)"
+                    )
+                seen[k] = v
+        trials = sweep.get("trials")
+        if isinstance(trials, dict):
+            trials = sweep["trials"] = {str(k): v for k, v in trials.items()}  # JSON-like
+            extra = [k for k in trials if k != "default" and int(k) not in sweep["N"]]
+            if extra:
+                raise ConfigError(
+                    f"config key {where}.trials: N={extra} not in {where}.N {sweep['N']}"
+                )
+            missing = [n for n in sweep["N"] if str(n) not in trials]
+            if missing and "default" not in trials:
+                raise ConfigError(
+                    f"config key {where}.trials: no trial count for N={missing} "
+                    "(give each N or a 'default')"
+                )
+        try:
+            engine_settings(sweep)
+            for D_over_d in sweep["D_over_d"]:
+                for mu in sweep["mu"]:
+                    for N in sweep["N"]:
+                        PipePoint(float(sweep["d"]), float(D_over_d), float(mu), int(N))
+        except ValueError as err:
+            raise ConfigError(f"config key {where}: {err}") from None
+    return config
+
+
+def engine_settings(sweep: dict) -> EngineSettings:
+    overrides = {k: sweep[k] for k in ENGINE_KEYS if k in sweep}
+    return preset(sweep.get("accuracy", "paper"), **overrides)
+
+
+def trials_for(sweep: dict, N: int) -> int:
+    trials = sweep["trials"]
+    if isinstance(trials, dict):
+        return int(trials.get(str(N), trials.get(N, trials.get("default"))))
+    return int(trials)
+
+
+def chunk_ranges(sweep: dict, N: int) -> list[tuple[int, int]]:
+    total, size = trials_for(sweep, N), int(sweep["chunk"])
+    return [(a, min(a + size, total)) for a in range(0, total, size)]
+
+
+def observables(sweep: dict) -> list[str]:
+    groups = list(sweep.get("observables", ["core"]))
+    return groups if "core" in groups else ["core", *groups]
+
+
+def settings_spec(sweep: dict, seed: int) -> dict:
+    """Everything besides point and trial index that decides a chunk's content."""
+    return {
+        "engine": engine_settings(sweep).as_dict(),
+        "seed": int(seed),
+        "observables": observables(sweep),
+    }
+
+
+def settings_hash(sweep: dict, seed: int) -> str:
+    return config_hash(settings_spec(sweep, seed))[:10]
+
+
+def points(sweep: dict):
+    for D_over_d in sweep["D_over_d"]:
+        for mu in sweep["mu"]:
+            for N in sweep["N"]:
+                yield float(D_over_d), float(mu), int(N)
+
+
+def chunk_paths(config: dict, name: str) -> list[str]:
+    sweep = config["sweeps"][name]
+    h = settings_hash(sweep, config.get("seed", DEFAULT_SEED))
+    out = []
+    for D_over_d, mu, N in points(sweep):
+        for a, b in chunk_ranges(sweep, N):
+            out.append(
+                CHUNK.format(
+                    sweep=name,
+                    hash=h,
+                    d=fmt(sweep["d"]),
+                    D_over_d=fmt(D_over_d),
+                    mu=fmt(mu),
+                    N=N,
+                    start=a,
+                    stop=b,
+                )
+                + ".nc"
+            )
+    return out
+
+
+def sweep_paths(config: dict, suffix=".nc") -> list[str]:
+    return [SWEEP.format(sweep=name) + suffix for name in config["sweeps"]]
+
+
+def sweep_json(config: dict, name: str) -> str:
+    """The sweep's config block and the seed, as canonical JSON (sweep file provenance)."""
+    return canonical_json(
+        {"sweep": name, "seed": config.get("seed", DEFAULT_SEED), **config["sweeps"][name]}
+    )
+
+
+def engine_json(config: dict, name: str) -> str:
+    sweep = config["sweeps"][name]
+    return canonical_json({k: sweep[k] for k in ENGINE_KEYS if k in sweep})
+
+
+def runtime_minutes(config: dict, wildcards) -> int:
+    """A generous runtime estimate for one simulate job, from ``jobs.seconds_per_trial``
+    (core-seconds per N=50 trial) scaled linearly in N."""
+    jobs = config.get("jobs", {})
+    trials = int(wildcards.stop) - int(wildcards.start)
+    seconds = trials * float(jobs.get("seconds_per_trial", 1.0)) * int(wildcards.N) / 50.0
+    return max(5, math.ceil(3.0 * seconds / 60.0 / max(1, int(jobs.get("threads", 1)))))

@@ -1,0 +1,283 @@
+"""Command-line entries the Snakemake rules call (SI units throughout).
+
+    python -m pipeclog.workflow_cli simulate-chunk --d 0.01 --D-over-d 2.5 --mu 0.4 --N 40 \\
+        --trials 0:50 --output results/chunks/....nc
+    python -m pipeclog.workflow_cli aggregate --sweep n_scan --output results/sweeps/n_scan.nc \\
+        CHUNK.nc ...
+    python -m pipeclog.workflow_cli provenance FILE.nc
+
+``main_simulate_chunk(argv)`` and ``main_aggregate(argv)`` are what ``pipeclog
+simulate-chunk`` / ``pipeclog aggregate`` run. Every option is checked before any trial
+runs; a bad value exits with status 2 and a message naming the option, the value and what
+is allowed, and no output file is created.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+
+from . import grid, io
+from .protocol import DEFAULT_SEED, PipePoint
+
+GROUPS = ("core", "arch", "bulk")
+
+
+def _terminate(signum, frame):  # SIGTERM -> SystemExit, so temporary files are removed
+    raise SystemExit(128 + signum)
+
+
+def _number(name, lo=None, hi=None, open_low=False, integer=False):
+    def parse(text):
+        try:
+            value = int(text) if integer else float(text)
+        except ValueError:
+            kind = "an integer" if integer else "a number"
+            raise argparse.ArgumentTypeError(f"{name}={text!r}: must be {kind}") from None
+        if (
+            value != value
+            or (lo is not None and (value <= lo if open_low else value < lo))
+            or (hi is not None and value > hi)
+        ):
+            raise argparse.ArgumentTypeError(
+                f"{name}={text!r} is out of range: allowed {'(' if open_low else '['}{lo}, "
+                f"{hi if hi is not None else 'inf'}]"
+            )
+        return value
+
+    return parse
+
+
+def _trials(text):
+    try:
+        if ":" in text:
+            a, b = (int(x) for x in text.split(":"))
+        else:
+            a, b = 0, int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--trials={text!r}: give START:STOP (trial indices, STOP excluded) or a count"
+        ) from None
+    if a < 0 or b <= a:
+        raise argparse.ArgumentTypeError(f"--trials={text!r}: need 0 <= START < STOP")
+    return range(a, b)
+
+
+def _json_object(text):
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise argparse.ArgumentTypeError(f"{text!r} is not JSON: {err}") from None
+    if not isinstance(value, dict):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a JSON object")
+    return value
+
+
+def simulate_parser():
+    p = argparse.ArgumentParser(
+        prog="pipeclog simulate-chunk",
+        description="Run a chunk of trials at one grid point and write one netCDF file "
+        "(dimension trial; SI units).",
+    )
+    p.add_argument(
+        "--d",
+        required=True,
+        type=_number("--d", 0.0, 1.0, open_low=True),
+        help="disk diameter d in m (e.g. 0.01 for 10 mm)",
+    )
+    p.add_argument(
+        "--D-over-d",
+        dest="D_over_d",
+        required=True,
+        type=_number("--D-over-d", 1.0, 100.0, open_low=True),
+        help="pipe width over disk diameter D/d (dimensionless, > 1)",
+    )
+    p.add_argument(
+        "--mu",
+        required=True,
+        type=_number("--mu", 0.0, 100.0),
+        help="friction coefficient, disk-disk and disk-wall (dimensionless, >= 0)",
+    )
+    p.add_argument(
+        "--N",
+        required=True,
+        type=_number("--N", 1, 10**6, integer=True),
+        help="number of disks (integer >= 1)",
+    )
+    p.add_argument(
+        "--trials",
+        required=True,
+        type=_trials,
+        help="trial indices START:STOP (STOP excluded) or a count T (= 0:T); "
+        "seeds derive from the point and the index",
+    )
+    p.add_argument(
+        "--accuracy",
+        default="paper",
+        choices=["fast", "paper", "fine"],
+        help="engine preset (default: paper; dt 5e-4 s, tol 1e-5)",
+    )
+    p.add_argument(
+        "--engine",
+        type=_json_object,
+        default={},
+        help="engine overrides as a JSON object, SI units: dt (s), tol (1), "
+        "max_iter (1), stop_speed (m/s), ... (see pipeclog.settings)",
+    )
+    p.add_argument(
+        "--observables",
+        nargs="+",
+        default=["core"],
+        choices=GROUPS,
+        help="observable groups (core is always recorded)",
+    )
+    p.add_argument(
+        "--seed",
+        type=_number("--seed", 0, 2**63, integer=True),
+        default=DEFAULT_SEED,
+        help=f"base seed (default {DEFAULT_SEED})",
+    )
+    p.add_argument(
+        "--threads",
+        type=_number("--threads", 1, 4096, integer=True),
+        default=1,
+        help="numba threads for the batch (default 1)",
+    )
+    p.add_argument("--sweep", default="", help="sweep name (recorded in the file)")
+    p.add_argument(
+        "--settings-hash",
+        default="",
+        help="expected settings hash (the chunk directory): refuse on mismatch",
+    )
+    p.add_argument("--output", required=True, help="netCDF file to write (atomically)")
+    return p
+
+
+def main_simulate_chunk(argv=None) -> int:
+    signal.signal(signal.SIGTERM, _terminate)
+    p = simulate_parser()
+    a = p.parse_args(argv)
+    unknown = sorted(set(a.engine) - set(grid.ENGINE_KEYS))
+    if unknown:
+        p.error(f"--engine: unknown settings {unknown}; allowed {list(grid.ENGINE_KEYS)}")
+    sweep = {"accuracy": a.accuracy, "observables": a.observables, **a.engine}
+    try:
+        point = PipePoint(a.d, a.D_over_d, a.mu, a.N)
+        settings = grid.engine_settings(sweep)
+    except ValueError as err:
+        p.error(str(err))
+    h = grid.settings_hash(sweep, a.seed)
+    if a.settings_hash and a.settings_hash != h:
+        p.error(
+            f"--settings-hash={a.settings_hash}: these options hash to {h}; the chunk "
+            "would land in the wrong directory"
+        )
+    from .pipeline import simulate_chunk  # deferred: --help and bad options stay fast
+
+    argv = sys.argv[1:] if argv is None else list(argv)
+    ds = simulate_chunk(
+        point,
+        list(a.trials),
+        settings,
+        sweep=a.sweep,
+        seed=a.seed,
+        observables=a.observables,
+        threads=a.threads,
+        accuracy=a.accuracy,
+        settings_hash=h,
+        command=["python -m pipeclog.workflow_cli simulate-chunk", *argv],
+    )
+    io.write_dataset(ds, a.output)
+    print(
+        f"{a.output}: {len(a.trials)} trials in {float(ds.wall_seconds):.2f} s wall "
+        f"({float(ds.core_seconds) / len(a.trials):.3f} core-s per trial)"
+    )
+    return 0
+
+
+def aggregate_parser():
+    p = argparse.ArgumentParser(
+        prog="pipeclog aggregate",
+        description="Combine a sweep's chunk files into one netCDF dataset indexed by "
+        "(D_over_d, mu, N, trial), with J and its Wilson 95%% interval over "
+        "(D_over_d, mu, N). Coordinates: d in m; D_over_d, mu, N dimensionless.",
+    )
+    p.add_argument("chunks", nargs="+", help="chunk netCDF files (from simulate-chunk)")
+    p.add_argument("--sweep", default="", help="sweep name (recorded in the file)")
+    p.add_argument(
+        "--sweep-config",
+        type=_json_object,
+        default=None,
+        help="the sweep's config block as JSON (recorded, and hashed)",
+    )
+    p.add_argument("--output", required=True, help="sweep netCDF file to write (atomically)")
+    p.add_argument(
+        "--table", default=None, help="also write J per point as a tab-separated table here"
+    )
+    return p
+
+
+def main_aggregate(argv=None) -> int:
+    signal.signal(signal.SIGTERM, _terminate)
+    p = aggregate_parser()
+    a = p.parse_args(argv)
+    from .pipeline import aggregate, summary_table
+
+    argv = sys.argv[1:] if argv is None else list(argv)
+    short = [x for x in argv if not x.endswith(".nc") or x == a.output]
+    try:
+        ds = aggregate(
+            a.chunks,
+            sweep=a.sweep,
+            sweep_config=a.sweep_config,
+            command=[
+                "python -m pipeclog.workflow_cli aggregate",
+                *short,
+                f"<{len(a.chunks)} chunk files>",
+            ],
+        )
+    except io.DatasetError as err:
+        print(f"pipeclog aggregate: error: {err}", file=sys.stderr)
+        return 1
+    io.write_dataset(ds, a.output)
+    if a.table:
+        io.write_text(summary_table(ds), a.table)
+    print(f"{a.output}: {len(a.chunks)} chunks, {int(ds.n_trials.sum())} trials")
+    return 0
+
+
+def main_provenance(argv=None) -> int:
+    p = argparse.ArgumentParser(
+        prog="pipeclog provenance", description="Print how a pipeclog netCDF file was made."
+    )
+    p.add_argument("file")
+    a = p.parse_args(argv)
+    try:
+        print(io.describe_provenance(a.file))
+    except io.DatasetError as err:
+        print(f"pipeclog provenance: error: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+COMMANDS = {
+    "simulate-chunk": main_simulate_chunk,
+    "aggregate": main_aggregate,
+    "provenance": main_provenance,
+}
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv or argv[0] not in COMMANDS:
+        print(
+            f"usage: python -m pipeclog.workflow_cli {{{','.join(COMMANDS)}}} ...", file=sys.stderr
+        )
+        return 2
+    return COMMANDS[argv[0]](argv[1:])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
