@@ -1,0 +1,45 @@
+# CI grid: tiny, exercises every rule in a few minutes on 2 cores (tests/workflow runs it
+# end to end). The sweep names are the ones the figures and checks read; the "n40" sweeps
+# use N = 20 here to stay small. Uneven chunks (trials 3, chunk 2) on purpose.
+seed: 20250101
+jobs:
+  threads: 1
+  mem_mb: 500
+  seconds_per_trial: 0.5
+sweeps:
+  n_scan:
+    d: 0.01
+    D_over_d: [2.0, 2.5, 2.8]
+    mu: [0.4]
+    N: [10, 20]
+    trials: {10: 4, 20: 3}
+    chunk: 2
+    observables: [core]
+    accuracy: fast
+  mu_scan:
+    d: 0.01
+    D_over_d: [2.5, 2.8]
+    mu: [0.25, 0.75]
+    N: [20]
+    trials: 3
+    chunk: 3
+    observables: [core, arch, bulk]
+    accuracy: fast
+  n40_d10:
+    d: 0.01
+    D_over_d: [2.5, 2.8]
+    mu: [0.4]
+    N: [20]
+    trials: 3
+    chunk: 3
+    observables: [core, arch, bulk]
+    accuracy: fast
+  n40_d12:
+    d: 0.012
+    D_over_d: [2.5, 2.8]
+    mu: [0.4]
+    N: [20]
+    trials: 3
+    chunk: 3
+    observables: [core]
+    accuracy: fast

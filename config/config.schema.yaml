@@ -1,0 +1,135 @@
+# The config format of the pipeclog workflow: this schema is its documentation.
+# Every key has a type, a description (with its SI unit), bounds and, where optional, a
+# default. Validated by snakemake.utils.validate at the top of the Snakefile and by
+# pipeclog.grid.load_config; pipeclog.grid.check_config adds the checks a schema cannot
+# express (duplicated grid points, trials mappings that miss an N, engine bounds).
+# The engine bounds below mirror pipeclog.settings.EngineSettings.BOUNDS (a test keeps
+# them equal).
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: pipeclog workflow configuration
+type: object
+additionalProperties: false
+required: [sweeps]
+properties:
+  seed:
+    type: integer
+    minimum: 0
+    maximum: 9223372036854775807
+    default: 20250101
+    description: base seed of every trial (1); a trial's seed derives from it, its point and its index
+  jobs:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: how simulate jobs are sized for a scheduler
+    properties:
+      threads:
+        type: integer
+        minimum: 1
+        maximum: 256
+        default: 1
+        description: numba threads per simulate job (1)
+      mem_mb:
+        type: integer
+        minimum: 100
+        maximum: 1000000
+        default: 1000
+        description: memory per simulate job (MB)
+      seconds_per_trial:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100000
+        default: 1.0
+        description: "assumed core-seconds per N = 50 trial (s), scaled linearly in N; sets each job's runtime resource (3x margin, at least 5 min)"
+  sweeps:
+    type: object
+    minProperties: 1
+    description: "named sweeps, each a full factorial over its D_over_d x mu x N lists; the figures and checks use n_scan, mu_scan, n40_d10, n40_d12"
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+    additionalProperties:
+      $ref: "#/$defs/sweep"
+  probes:
+    type: object
+    additionalProperties: true
+    default: {}
+    description: single-trial snapshot runs for the figures (defined by the figures issue)
+  convergence:
+    type: object
+    additionalProperties: true
+    default: {}
+    description: speed/accuracy study (defined by a later issue)
+
+$defs:
+  sweep:
+    type: object
+    additionalProperties: false
+    required: [d, D_over_d, mu, N, trials]
+    properties:
+      description:
+        type: string
+        description: free text (what the sweep is for)
+      d:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        description: disk diameter d (m), e.g. 0.01 for 10 mm
+      D_over_d:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: pipe widths D over disk diameter d (1), each > 1
+        items: {type: number, exclusiveMinimum: 1.0, maximum: 100.0}
+      mu:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: friction coefficients, disk-disk = disk-wall (1), each >= 0
+        items: {type: number, minimum: 0.0, maximum: 100.0}
+      N:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: numbers of disks (1), integers >= 1
+        items: {type: integer, minimum: 1, maximum: 1000000}
+      trials:
+        description: "trials per grid point (1): an integer >= 1, or a mapping N -> trials (a 'default' key covers the other N)"
+        oneOf:
+          - {type: integer, minimum: 1, maximum: 100000000}
+          - type: object
+            minProperties: 1
+            propertyNames: {pattern: "^([0-9]+|default)$"}
+            additionalProperties: {type: integer, minimum: 1, maximum: 100000000}
+      chunk:
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 50
+        description: trials per simulate job (1); chunk k holds trials [k*chunk, (k+1)*chunk)
+      observables:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        default: [core]
+        description: "observable groups recorded (core always; arch and bulk keep the final state)"
+        items: {type: string, enum: [core, arch, bulk]}
+      accuracy:
+        type: string
+        enum: [fast, paper, fine]
+        default: paper
+        description: "engine preset (pipeclog.settings.PRESETS); the keys below override it"
+      # ---- engine overrides (pipeclog.settings.EngineSettings; absent = the preset's value)
+      dt: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2, description: time step (s)}
+      theta: {type: number, minimum: 0.5, maximum: 1.0, description: Moreau-Jean theta (1)}
+      tol: {type: number, exclusiveMinimum: 0, minimum: 1.0e-12, maximum: 1.0, description: Gauss-Seidel 'Quad' tolerance (1)}
+      max_iter: {type: integer, minimum: 1, maximum: 10000000, description: Gauss-Seidel sweeps per step at most (1)}
+      check_every: {type: integer, minimum: 1, maximum: 1000000, description: Gauss-Seidel sweeps between convergence tests (1)}
+      alert: {type: number, minimum: 0.0, maximum: 1.0, description: alert distance of contact detection (m)}
+      settle_speed: {type: number, minimum: 0.0, maximum: 1.0, description: the bed counts as at rest below this largest speed (m/s)}
+      max_settle_steps: {type: integer, minimum: 0, maximum: 100000000, description: deposition steps at most (1)}
+      stop_speed: {type: number, minimum: 0.0, maximum: 1.0, description: "clog criterion: largest speed below this (m/s)"}
+      max_discharge_steps: {type: integer, minimum: 1, maximum: 100000000, description: discharge steps at most (1)}
+      flow_speed: {type: number, minimum: 0.0, maximum: 10.0, description: a disk faster than this is flowing, for t_f (m/s)}
+      cold_start: {type: boolean, description: forget the contact forces when the plate is removed}
+      order: {type: string, enum: [detection, reversed, shuffled], description: Gauss-Seidel contact order}
+      g: {type: number, minimum: 0.0, maximum: 100.0, description: gravity (m/s^2)}

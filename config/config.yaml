@@ -1,0 +1,57 @@
+# Default config: every figure of the paper at reduced trial counts, on the Table II D/d
+# grid (config/paper.yaml has the full counts). Target: `snakemake -c2 figures` in at most
+# 20 minutes on a 2-core laptop.
+#
+# Sizing: about 0.1 core-s per N = 50 trial (the engine's target; at the time of writing it
+# costs ~0.5 s per N = 50 trial on one core, so expect ~5x longer until it gets there),
+# assumed to grow like N^2 above that (solver sweeps ~ column height): N = 200 ~ 1.6 s,
+# N = 500 ~ 10 s per trial. That gives ~760 core-s of trials plus ~2 s of start-up per job
+# (290 jobs, one per grid point: chunk >= trials), ~11 min on 2 cores.
+# To re-size: change the trials, then check `snakemake -n figures` and the measured cost in
+# results/tables/<sweep>.tsv (core_seconds_per_trial).
+seed: 20250101
+jobs:
+  threads: 1
+  mem_mb: 1000
+  seconds_per_trial: 0.5
+sweeps:
+  n_scan:
+    description: "Fig. 2(a): J(D/d) for various N at mu = 0.4, d = 10 mm (reduced trials)"
+    d: 0.01
+    D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
+    mu: [0.4]
+    N: [25, 40, 50, 75, 100, 200, 500]
+    trials: {default: 16, 100: 12, 200: 4, 500: 1}
+    chunk: 16
+    observables: [core]
+    accuracy: paper
+  mu_scan:
+    description: "Fig. 2(b,c), S1, S2, S4-S6: J(D/d) and arches for all mu at N = 50 (reduced trials)"
+    d: 0.01
+    D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
+    mu: [0.1, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9]
+    N: [50]
+    trials: 16
+    chunk: 16
+    observables: [core, arch, bulk]
+    accuracy: paper
+  n40_d10:
+    description: "Fig. 1(e,f), 4, 5: N = 40, mu = 0.4, d = 10 mm (reduced trials)"
+    d: 0.01
+    D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
+    mu: [0.4]
+    N: [40]
+    trials: 32
+    chunk: 32
+    observables: [core, arch, bulk]
+    accuracy: paper
+  n40_d12:
+    description: "Fig. 1(e,f): N = 40, mu = 0.4, d = 12 mm (reduced trials)"
+    d: 0.012
+    D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
+    mu: [0.4]
+    N: [40]
+    trials: 32
+    chunk: 32
+    observables: [core]
+    accuracy: paper

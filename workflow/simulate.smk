@@ -1,0 +1,62 @@
+# Simulations: one `simulate` job per (sweep, grid point, chunk of trials) -> a chunk file;
+# one `aggregate` job per sweep -> the sweep dataset and its J table. The path patterns are
+# pipeclog.grid.CHUNK / SWEEP written out (a unit test keeps them equal); the wildcard
+# patterns, the per-sweep settings hash and the chunk lists come from pipeclog.grid (docs
+# there). The rules only call the package.
+
+
+rule simulate:
+    output:
+        chunk="results/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.nc",
+    log:
+        "results/logs/simulate/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.log",
+    benchmark:
+        "results/benchmarks/simulate/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.tsv"
+    params:
+        accuracy=lambda w: config["sweeps"][w.sweep]["accuracy"],
+        engine=lambda w: grid.engine_json(config, w.sweep),
+        observables=lambda w: " ".join(grid.observables(config["sweeps"][w.sweep])),
+        seed=config["seed"],
+    threads: config["jobs"]["threads"]
+    resources:
+        mem_mb=config["jobs"]["mem_mb"],
+        runtime=lambda w: grid.runtime_minutes(config, w),
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.workflow_cli simulate-chunk"
+        " --sweep {wildcards.sweep} --settings-hash {wildcards.hash}"
+        " --d {wildcards.d} --D-over-d {wildcards.D_over_d} --mu {wildcards.mu}"
+        " --N {wildcards.N} --trials {wildcards.start}:{wildcards.stop}"
+        " --accuracy {params.accuracy} --engine {params.engine:q}"
+        " --observables {params.observables} --seed {params.seed} --threads {threads}"
+        " --output {output.chunk} > {log} 2>&1"
+
+
+rule aggregate:
+    input:
+        chunks=lambda w: grid.chunk_paths(config, w.sweep),
+    output:
+        sweep="results/sweeps/{sweep}.nc",
+        table=report(
+            "results/tables/{sweep}.tsv",
+            caption="report/sweep_table.rst",
+            category="Sweeps",
+            labels={"sweep": "{sweep}"},
+        ),
+    log:
+        "results/logs/aggregate/{sweep}.log",
+    benchmark:
+        "results/benchmarks/aggregate/{sweep}.tsv"
+    params:
+        sweep_config=lambda w: grid.sweep_json(config, w.sweep),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.workflow_cli aggregate --sweep {wildcards.sweep}"
+        " --sweep-config {params.sweep_config:q} --output {output.sweep}"
+        " --table {output.table} {input.chunks} > {log} 2>&1"
