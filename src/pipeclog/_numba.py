@@ -2,12 +2,35 @@
 
 Every kernel is compiled with ``jit`` (serial) or ``pjit`` (parallel over trials). fastmath
 stays off: the Gauss-Seidel sweep relies on exact IEEE comparisons (``target >= 0``) and on
-bitwise-reproducible reductions for the determinism guarantees. ``cache=True`` keeps the
+bitwise-reproducible arithmetic for the determinism guarantees. ``cache=True`` keeps the
 compiled kernels on disk so a Snakemake job does not pay the compile time again.
+
+numba invalidates a cached kernel only when its own file changes, not when a kernel it calls
+in another file does; a stale cache would silently run old physics. So the cache lives in a
+folder named by a hash of every engine source file (``PIPECLOG_CACHE_DIR`` or
+``~/.cache/pipeclog``): any edit of the engine starts a fresh cache.
 Setting ``NUMBA_DISABLE_JIT=1`` runs every kernel as plain Python (used by a few tests).
 """
 
+import hashlib
+import os
+from pathlib import Path
+
 import numba
+
+_ENGINE = Path(__file__).parent / "engine"
+
+
+def _source_hash() -> str:
+    h = hashlib.sha256(numba.__version__.encode())
+    for f in sorted(_ENGINE.glob("*.py")) + [Path(__file__)]:
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+if not os.environ.get("NUMBA_CACHE_DIR"):
+    _root = Path(os.environ.get("PIPECLOG_CACHE_DIR", Path.home() / ".cache" / "pipeclog"))
+    numba.config.CACHE_DIR = str(_root / f"numba-{_source_hash()}")
 
 FLAGS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")
 

@@ -82,25 +82,13 @@ def initial_column(point: PipePoint, rng: np.random.Generator):
     """Centres (x[N], y[N]) in m of the initial column, bottom row just above the plate."""
     d = point.d
     D = point.D
-    per_row = 2 if point.D_over_d > 2.0 + 1e-12 else 1
-    per_row = min(per_row, point.N)
-    slack = D - per_row * d
-    pitch = d * (1.0 + point.gap)
-    x = np.empty(point.N)
-    y = np.empty(point.N)
-    for k in range(point.N):
-        row, col = divmod(k, per_row)
-        if col == 0:
-            u = np.sort(rng.random(per_row))
-        x[k] = 0.5 * d + col * d + slack * u[col]
-        y[k] = 0.5 * d + point.gap * d + row * pitch
+    x = 0.5 * d + (D - d) * rng.random(point.N)
+    y = 0.5 * d + point.gap * d + d * (1.0 + point.gap) * np.arange(point.N)
     return x, y
 
 
 def pipe_height(point: PipePoint) -> float:
-    per_row = 2 if point.D_over_d > 2.0 + 1e-12 else 1
-    rows = -(-point.N // per_row)
-    return point.d * (1.0 + point.gap) * rows + 2.0 * point.d
+    return point.d * (1.0 + point.gap) * point.N + 2.0 * point.d
 
 
 @dataclasses.dataclass

@@ -14,12 +14,12 @@ from collections import namedtuple
 G_STANDARD = 9.81  # m/s^2, gravity used by the paper's LMGC90 runs (LMGC90 default)
 STEEL_DENSITY = 7800.0  # kg/m^3, stainless steel disks (paper, Methods)
 
-ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2}
+ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
 
 # the kernels' view of the settings (a numba-friendly named tuple; floats and ints only)
 KernelParams = namedtuple(
     "KernelParams",
-    "D H g dt theta tol max_iter alert mu_p mu_w mu_b base_y settle_speed max_settle_steps "
+    "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed max_settle_steps "
     "stop_speed max_discharge_steps flow_speed cold_start order",
 )
 
@@ -30,8 +30,9 @@ class EngineSettings:
 
     dt: float = 5e-4  # s, time step (paper: 5e-4 s)
     theta: float = 0.5  # 1, Moreau-Jean theta
-    tol: float = 1e-5  # 1, Gauss-Seidel 'Quad' tolerance
+    tol: float = 1e-4  # 1, Gauss-Seidel 'Quad' tolerance (LMGC90's module default)
     max_iter: int = 2000  # sweeps per step at most
+    check_every: int = 50  # sweeps between convergence tests (as LMGC90)
     alert: float = 1e-3  # m, alert distance of contact detection
     settle_speed: float = 1e-5  # m/s, the bed counts as at rest below this largest speed
     max_settle_steps: int = 20000  # deposition steps at most
@@ -39,7 +40,7 @@ class EngineSettings:
     max_discharge_steps: int = 2000  # discharge steps at most (paper, Methods: N_s = 2000)
     flow_speed: float = 1e-3  # m/s, a disk faster than this is flowing (for t_f)
     cold_start: bool = False  # forget the contact forces when the plate is removed
-    order: str = "detection"  # Gauss-Seidel contact order: detection, reversed, shuffled
+    order: str = "detection"  # Gauss-Seidel contact order: detection, reversed, shuffled, symmetric
     g: float = G_STANDARD  # m/s^2
 
     BOUNDS = {
@@ -47,6 +48,7 @@ class EngineSettings:
         "theta": (0.5, 1.0, "1"),
         "tol": (1e-12, 1.0, "1"),
         "max_iter": (1, 10**7, "1"),
+        "check_every": (1, 10**6, "1"),
         "alert": (0.0, 1.0, "m"),
         "settle_speed": (0.0, 1.0, "m/s"),
         "max_settle_steps": (0, 10**8, "1"),
@@ -78,7 +80,8 @@ class EngineSettings:
     def kernel(self, D, H, mu_p, mu_w, mu_b=None, base_y=0.0) -> KernelParams:
         return KernelParams(
             D=float(D), H=float(H), g=float(self.g), dt=float(self.dt), theta=float(self.theta),
-            tol=float(self.tol), max_iter=int(self.max_iter), alert=float(self.alert),
+            tol=float(self.tol), max_iter=int(self.max_iter),
+            check_every=int(self.check_every), alert=float(self.alert),
             mu_p=float(mu_p), mu_w=float(mu_w),
             mu_b=float(mu_w if mu_b is None else mu_b), base_y=float(base_y),
             settle_speed=float(self.settle_speed), max_settle_steps=int(self.max_settle_steps),
@@ -90,8 +93,8 @@ class EngineSettings:
 
 PRESETS = {
     "paper": EngineSettings(),
-    "fast": EngineSettings(tol=1e-4),
-    "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000),
+    "fast": EngineSettings(tol=1e-3, check_every=20),
+    "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000, max_settle_steps=40000),
 }
 
 

@@ -41,6 +41,7 @@ WARM_SLOTS = 12  # remembered contacts per candidate disk (a disk in 2D has at m
 ORDER_DETECTION = 0
 ORDER_REVERSED = 1
 ORDER_SHUFFLED = 2
+ORDER_SYMMETRIC = 3  # forward and backward sweeps in turn
 
 
 @jit
@@ -184,20 +185,27 @@ def _impulse(i, j, nx, ny, drn, drt, vx, vy, w, rad, im, iI):
 
 
 @jit
-def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, tol, max_iter, mode, rng):
+def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, tol, max_iter, check_every,
+                 mode, rng):
     """Nonlinear Gauss-Seidel on the contact impulses R[:m] (N s); body velocities are kept
     equal to V_free + M^-1 H R throughout, so each contact reads its local velocity directly.
 
     Convergence (LMGC90's 'Quad' norm): the quadratic mean of the local velocity change made
     by one sweep, relative to the quadratic mean of the local velocity the impulses produce,
-    is below tol. Returns (sweeps, residual, rng state).
+    is below tol, tested every ``check_every`` sweeps as LMGC90 does. The per-sweep change
+    under-estimates the error when Gauss-Seidel converges slowly (long force chains), so a
+    test after a single sweep can accept a creeping state: see the convergence study.
+    Returns (sweeps, residual, rng state).
     """
     for k in range(m):
         perm[k] = k if mode != ORDER_REVERSED else m - 1 - k
     it = 0
     err = 0.0
     while it < max_iter and m > 0:
-        if mode == ORDER_SHUFFLED:
+        if mode == ORDER_SYMMETRIC and it > 0:
+            for k in range(m // 2):
+                perm[k], perm[m - 1 - k] = perm[m - 1 - k], perm[k]
+        elif mode == ORDER_SHUFFLED:
             for k in range(m - 1, 0, -1):
                 rng, u = splitmix64(rng)
                 s = int(u * (k + 1))
@@ -247,7 +255,7 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, tol, max_iter
             sum_v += (wn * rn) ** 2 + (wt * rt) ** 2
         it += 1
         err = np.sqrt(sum_dv / sum_v) if sum_v > 0.0 else 0.0
-        if err < tol:
+        if err < tol and (it % check_every == 0 or sum_v == 0.0):
             break
     return it, err, rng
 
@@ -279,7 +287,7 @@ def step(S, W, order, nalive, has_base, p, rng):
         if R[k, 0] != 0.0 or R[k, 1] != 0.0:
             _impulse(ci[k], cj[k], C[k, 0], C[k, 1], R[k, 0], R[k, 1], vx, vy, w, rad, im, iI)
     it, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, p.tol,
-                                p.max_iter, p.order, rng)
+                                p.max_iter, p.check_every, p.order, rng)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
     for a in range(nalive):
         i = order[a]
