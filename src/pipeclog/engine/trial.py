@@ -20,16 +20,20 @@ import numpy as np
 from .._numba import jit, pjit, prange
 from .core import WARM_SLOTS, step
 
-# stats[] layout
+# stats[] layout (CAP_HITS: discharge steps that hit the sweep cap; the deposition's impacts
+# are counted apart in CAP_HITS_SETTLE: they do not touch the clog decision)
 OUTCOME, SETTLE_STEPS, SETTLED, H_P_I, DISCHARGE_STEPS, T_END, H_P_F, REMAINING = range(8)
 MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONTACTS = range(8, 16)
-TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE = range(16, 21)
-NSTATS = 21
+TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SETTLE = range(
+    16, 22
+)
+NSTATS = 22
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
     "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
     "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
+    "cap_hits_settle",
 )
 
 FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
@@ -130,7 +134,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
         stats[MAX_RES] = max(stats[MAX_RES], err)
         stats[ITER_MAX] = max(stats[ITER_MAX], it)
         if it >= p.max_iter:
-            stats[CAP_HITS] += 1
+            stats[CAP_HITS_SETTLE] += 1
         if of:
             stats[OVERFLOW] = 1.0
         if _max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
