@@ -1,0 +1,170 @@
+"""`pipeclog ...`: the command line. The same functions the Snakemake rules call.
+
+    pipeclog simulate   trials at one point: J with its Wilson 95% interval
+    pipeclog scene      one hand-built scene (JSON)
+    pipeclog bench      reference workloads: cost per trial, per step, per contact update
+    pipeclog simulate-chunk / aggregate / provenance / check   the workflow's steps
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+import time
+
+import numpy as np
+
+from .protocol import DEFAULT_SEED, PipePoint, run_trials
+from .settings import PRESETS, preset
+from .stats import wilson
+
+# subcommands implemented in other modules: name -> (module, function)
+DELEGATED = {
+    "simulate-chunk": ("pipeclog.workflow_cli", "main_simulate_chunk"),
+    "aggregate": ("pipeclog.workflow_cli", "main_aggregate"),
+    "provenance": ("pipeclog.workflow_cli", "main_provenance"),
+    "check": ("pipeclog.checks", "main"),
+    "bench": ("pipeclog.bench", "main"),
+    "probe": ("pipeclog.probes", "main"),
+}
+
+
+def _add_engine_options(ap):
+    ap.add_argument("--accuracy", choices=sorted(PRESETS), default="paper",
+                    help="preset of engine settings (default: paper)")
+    ap.add_argument("--dt", type=float, help="time step in s (preset: 5e-4)")
+    ap.add_argument("--tol", type=float, help="Gauss-Seidel relative tolerance, 1")
+    ap.add_argument("--max-iter", type=int, help="Gauss-Seidel sweeps per step at most")
+    ap.add_argument("--max-discharge-steps", type=int,
+                    help="discharge steps before a moving trial is 'undecided' (default 2000)")
+    ap.add_argument("--order", choices=["detection", "reversed", "shuffled", "symmetric"],
+                    help="contact order of the Gauss-Seidel sweeps")
+    ap.add_argument("--cold-start", action="store_true",
+                    help="forget the contact forces when the base plate is removed")
+
+
+def settings_from_args(a):
+    return preset(a.accuracy, dt=a.dt, tol=a.tol, max_iter=a.max_iter,
+                  max_discharge_steps=a.max_discharge_steps, order=a.order,
+                  cold_start=True if a.cold_start else None)
+
+
+def cmd_simulate(argv):
+    ap = argparse.ArgumentParser(
+        prog="pipeclog simulate",
+        description="Run trials of the paper's protocol at one point and print the clogging "
+        "probability J = clogs / decided trials with its Wilson 95%% interval.")
+    ap.add_argument("--d", type=float, default=0.01, help="disk diameter in m (default 0.01)")
+    ap.add_argument("--D-over-d", type=float, required=True, help="pipe width over d, > 1")
+    ap.add_argument("--mu", type=float, required=True, help="friction coefficient, >= 0")
+    ap.add_argument("--mu-w", type=float, help="disk-wall friction if not mu, >= 0")
+    ap.add_argument("--N", type=int, required=True, help="number of disks, >= 1")
+    ap.add_argument("--trials", type=int, default=100, help="number of trials, >= 1")
+    ap.add_argument("--first-trial", type=int, default=0, help="index of the first trial")
+    ap.add_argument("--seed", type=int, default=DEFAULT_SEED, help="base seed")
+    ap.add_argument("--threads", type=int, help="cores to use (default: all)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    _add_engine_options(ap)
+    a = ap.parse_args(argv)
+    try:
+        point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w)
+        if a.trials < 1:
+            raise ValueError(f"--trials={a.trials}: must be >= 1")
+        if a.first_trial < 0:
+            raise ValueError(f"--first-trial={a.first_trial}: must be >= 0")
+        if a.threads is not None and a.threads < 1:
+            raise ValueError(f"--threads={a.threads}: must be >= 1")
+        settings = settings_from_args(a)
+    except ValueError as e:
+        ap.error(str(e))
+    trials = np.arange(a.first_trial, a.first_trial + a.trials)
+    # chunks only pace the progress bar: a trial's seed depends on its index alone
+    import numba
+
+    threads = a.threads or numba.config.NUMBA_NUM_THREADS
+    step = max(8 * threads, 8)
+    outcomes = []
+    t0 = time.perf_counter()
+    core_seconds = 0.0
+    for k in range(0, len(trials), step):
+        res = run_trials(point, trials[k: k + step], settings, seed=a.seed, threads=threads)
+        outcomes.append(res.outcome)
+        core_seconds += res.wall_seconds * min(threads, len(trials[k: k + step]))
+        done = min(k + step, len(trials))
+        print(f"\r{done}/{len(trials)} trials  {time.perf_counter() - t0:.1f} s",
+              end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
+    wall = time.perf_counter() - t0
+    o = np.concatenate(outcomes)
+    clogged, flowed, undecided = int((o == 1).sum()), int((o == 0).sum()), int((o == 2).sum())
+    decided = clogged + flowed
+    lo, hi = wilson(clogged, decided)
+    J = clogged / decided if decided else float("nan")
+    out = dict(J=J, ci_low=lo, ci_high=hi, trials=len(o), clogged=clogged, flowed=flowed,
+               undecided=undecided, seconds_per_trial=wall / len(o),
+               core_seconds_per_trial=core_seconds / len(o), threads=threads,
+               point=dict(d=a.d, D_over_d=a.D_over_d, mu=a.mu, mu_w=a.mu_w, N=a.N),
+               seed=a.seed, settings=settings.as_dict())
+    if a.json:
+        print(json.dumps(out))
+    else:
+        print(f"D/d = {a.D_over_d}, mu = {a.mu}, N = {a.N}, d = {a.d} m: "
+              f"J = {J:.3f}  (95% Wilson [{lo:.3f}, {hi:.3f}])")
+        print(f"clogged {clogged}, flowed {flowed}, undecided {undecided} of {len(o)} trials; "
+              f"{wall / len(o):.3f} s per trial ({threads} cores)")
+    return 0
+
+
+def cmd_scene(argv):
+    from .scene import SceneError, run_scene
+
+    ap = argparse.ArgumentParser(prog="pipeclog scene",
+                                 description="Run one hand-built scene (JSON, SI units).")
+    ap.add_argument("scene", help="SCENE.json: D, H (m), mu, base, disks [[x, y, diameter]]")
+    ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    a = ap.parse_args(argv)
+    try:
+        res = run_scene(a.scene)
+    except SceneError as e:
+        print(f"pipeclog scene: error: {e}", file=sys.stderr)
+        return 2
+    out = {k: res[k] for k in ("outcome", "remaining", "steps", "time", "max_speed",
+                               "max_penetration", "positions")}
+    if a.json:
+        print(json.dumps(out))
+    else:
+        print(f"{out['outcome']}: {out['remaining']} disks left after {out['steps']} steps, "
+              f"t = {out['time']:.4f} s, max speed {out['max_speed']:.3g} m/s, "
+              f"max penetration {out['max_penetration']:.3g} m")
+    return 0
+
+
+COMMANDS = {"simulate": cmd_simulate, "scene": cmd_scene}
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    names = sorted(set(COMMANDS) | set(DELEGATED))
+    if not argv or argv[0] in ("-h", "--help"):
+        print(__doc__)
+        print("commands: " + ", ".join(names))
+        return 0
+    cmd, rest = argv[0], argv[1:]
+    if cmd in COMMANDS:
+        return COMMANDS[cmd](rest)
+    if cmd in DELEGATED:
+        mod, fn = DELEGATED[cmd]
+        try:
+            func = getattr(importlib.import_module(mod), fn)
+        except (ImportError, AttributeError):
+            print(f"pipeclog {cmd}: not available in this version", file=sys.stderr)
+            return 2
+        return func(rest) or 0
+    print(f"pipeclog: unknown command {cmd!r}; commands: {', '.join(names)}", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,132 @@
+"""Physics of the engine against analytic answers: free fall, rest, arch force balance,
+wall sliding, and invariants (determinism, chunk invariance, no NaN)."""
+
+import numpy as np
+import pytest
+from conftest import (
+    D_DISK,
+    G,
+    R_DISK,
+    RHO,
+    WEIGHT,
+    bare_arch_threshold,
+    loaded_arch_threshold,
+    run_disks,
+    symmetric_arch,
+)
+
+from pipeclog import engine
+from pipeclog.engine.core import BASE, WARM_SLOTS, step
+from pipeclog.protocol import PipePoint, run_trials
+from pipeclog.settings import EngineSettings
+
+DT = 5e-4
+
+
+@pytest.mark.parametrize("y0", [0.02, 0.1, 0.37])
+def test_free_fall_exit_time(y0):
+    st, _, _ = run_disks([0.013], [y0], D=0.026, mu=0.4, base=False)
+    assert st["outcome"] == engine.FLOWED
+    expected = np.sqrt(2 * (y0 + R_DISK) / G)
+    assert abs(st["t_end"] - expected) <= DT
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.4, 2.0])
+def test_disk_against_one_wall_slides_down(mu):
+    # touching the left wall: gravity is parallel to the wall, no normal force, no friction
+    y0 = 0.05
+    st, _, _ = run_disks([R_DISK], [y0], D=0.026, mu=mu, base=False)
+    assert st["outcome"] == engine.FLOWED
+    assert abs(st["t_end"] - np.sqrt(2 * (y0 + R_DISK) / G)) <= DT
+
+
+def test_disk_at_rest_on_plate_carries_its_weight():
+    n = 1
+    x = np.array([0.013])
+    y = np.array([R_DISK])
+    vx, vy, w = np.zeros(n), np.zeros(n), np.zeros(n)
+    rad = np.full(n, R_DISK)
+    m = RHO * np.pi * R_DISK**2
+    im, iI = np.full(n, 1 / m), np.full(n, 2 / (m * R_DISK**2))
+    S = (x, y, vx, vy, w, rad, im, iI, *(np.empty(n) for _ in range(4)))
+    cap = engine.contact_capacity(n)
+    W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
+         np.zeros((cap, 2)), np.empty(cap, np.int64), np.zeros(n, np.int64),
+         np.empty((n, WARM_SLOTS), np.int64), np.empty((n, WARM_SLOTS, 2)))
+    p = EngineSettings(tol=1e-10, check_every=1).kernel(0.026, 1.0, 0.4, 0.4)
+    order = np.arange(n)
+    rng = np.uint64(1)
+    for _ in range(200):
+        nc, it, err, pen, of, rng = step(S, W, order, n, True, p, rng)
+    assert nc == 1 and W[1][0] == BASE
+    assert W[3][0, 0] == pytest.approx(m * G * DT, rel=1e-12)
+    assert abs(W[3][0, 1]) < 1e-15
+    assert abs(y[0] - R_DISK) < 1e-12 and abs(vy[0]) < 1e-12 and abs(vx[0]) < 1e-15
+
+
+@pytest.mark.parametrize("D_over_d", [2.2, 2.5, 2.8])
+@pytest.mark.parametrize("side", [0.95, 1.05])
+def test_bare_arch_holds_exactly_above_its_friction_threshold(D_over_d, side):
+    x, y, D, theta = symmetric_arch(D_over_d)
+    mu = side * bare_arch_threshold(theta)
+    st, disk, cont = run_disks(x, y, D, mu, max_discharge_steps=4000, tol=1e-6)
+    if side > 1:
+        assert st["outcome"] == engine.CLOGGED and st["remaining"] == 3
+        # forces of the static balance: disk-disk F2 and wall F1 normals, f = 3G/2
+        F2 = WEIGHT * (1 + 3 * np.cos(theta)) / (2 * np.sin(theta))
+        F1 = WEIGHT * (3 + np.cos(theta)) / (2 * np.sin(theta))
+        pp = cont[cont[:, 1] >= 0]
+        pw = cont[cont[:, 1] < 0]
+        assert len(pp) == 2 and len(pw) == 2
+        np.testing.assert_allclose(pp[:, 4], F2, rtol=2e-3)
+        np.testing.assert_allclose(pw[:, 4], F1, rtol=2e-3)
+        np.testing.assert_allclose(np.abs(pw[:, 5]), 1.5 * WEIGHT, rtol=2e-3)
+    else:
+        assert st["outcome"] == engine.FLOWED
+
+
+@pytest.mark.parametrize("D_over_d", [2.5, 2.6])
+@pytest.mark.parametrize("k", [5.0, 50.0])
+def test_loaded_arch_threshold_tends_to_eq7(D_over_d, k):
+    x, y, D, theta = symmetric_arch(D_over_d)
+    mu_c = loaded_arch_threshold(theta, k)
+    assert mu_c > np.tan(theta / 2)  # Eq. 7 is the limit of a heavy load
+    rho = [RHO, k * RHO, RHO]
+    held = run_disks(x, y, D, 1.03 * mu_c, rho=rho, tol=1e-6, max_discharge_steps=4000)[0]
+    fell = run_disks(x, y, D, 0.97 * mu_c, rho=rho, tol=1e-6, max_discharge_steps=4000)[0]
+    assert held["outcome"] == engine.CLOGGED
+    assert fell["outcome"] == engine.FLOWED
+
+
+@pytest.mark.parametrize("D_over_d", [2.5, 2.8])
+def test_frictionless_column_never_clogs(D_over_d):
+    res = run_trials(PipePoint(D_DISK, D_over_d, 0.0, 25), 4)
+    assert (res.outcome == engine.FLOWED).all()
+
+
+def test_same_seed_same_numbers_and_chunk_invariance():
+    point = PipePoint(D_DISK, 2.7, 0.4, 20)
+    a = run_trials(point, np.arange(6))
+    b = run_trials(point, np.arange(6))
+    c1 = run_trials(point, np.arange(0, 2), threads=1)
+    c2 = run_trials(point, np.arange(2, 6))
+    np.testing.assert_array_equal(a.stats, b.stats)
+    np.testing.assert_array_equal(a.stats, np.vstack([c1.stats, c2.stats]))
+    d = run_trials(point, np.arange(6), seed=1)
+    assert not np.array_equal(a.stats, d.stats)
+
+
+def test_large_column_ends_sanely():
+    N = 500
+    res = run_trials(PipePoint(D_DISK, 2.3, 0.4, N), 1, keep_state=True)
+    st = res.stats[0]
+    finite = np.delete(res.stats, engine.STAT_NAMES.index("t_clog"), axis=1)  # NaN: no clog
+    assert np.isfinite(finite).all() and np.isfinite(res.disks).all()
+    assert res.outcome[0] in (engine.FLOWED, engine.CLOGGED)
+    assert res.stat("settled")[0] == 1
+    assert res.stat("max_penetration")[0] < 0.01 * D_DISK
+    # the bed of 500 disks is a few metres tall and below the initial column
+    h = res.stat("h_p_i")[0]
+    phi = N * np.pi * D_DISK**2 / (4 * h * 2.3 * D_DISK)
+    assert 0.5 < phi < 0.91, phi
+    assert st[engine.STAT_NAMES.index("remaining")] <= N
