@@ -88,8 +88,12 @@ def _add(C, ci, cj, m, i, j, nx, ny, gap, wn, wt, mu):
 
 
 @jit
-def detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, ci, cj, C):
+def detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, alert, ci, cj, C):
     """Contacts with gap <= alert at the predicted configuration (xm, ym).
+
+    ``alert`` is the larger of the setting and twice the distance the fastest disk covers in a
+    step: a pair closing faster than the alert distance per step would otherwise be found
+    only once it overlaps (disks land at ~8 m/s at the bottom of a 500-disk column).
 
     Broad phase: sort and sweep along the pipe axis. The channel holds fewer than three disks
     abreast, so a disk meets only the next few in height order. Fills ``ci, cj`` (candidate,
@@ -98,7 +102,6 @@ def detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, ci, cj, C):
     """
     m = 0
     overflow = False
-    alert = p.alert
     for a in range(nalive):
         i = order[a]
         xi = xm[i]
@@ -270,8 +273,10 @@ def step(S, W, order, nalive, has_base, p, rng):
     h = p.dt
     th = p.theta
     rmax = 0.0
+    vmax = 0.0
     for a in range(nalive):
         i = order[a]
+        vmax = max(vmax, abs(vx[i]) + abs(vy[i]))
         v0x[i] = vx[i]
         v0y[i] = vy[i]
         xm[i] = x[i] + th * h * vx[i]
@@ -279,7 +284,8 @@ def step(S, W, order, nalive, has_base, p, rng):
         vy[i] -= h * p.g
         rmax = max(rmax, rad[i])
     sort_by_height(order, nalive, ym)
-    m, overflow = detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, ci, cj, C)
+    alert = max(p.alert, 2.0 * (vmax + h * p.g) * h)
+    m, overflow = detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, alert, ci, cj, C)
     warm_start(m, ci, cj, R, ws_cnt, ws_j, ws_r)
     pen = 0.0
     for k in range(m):
