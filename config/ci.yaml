@@ -1,6 +1,6 @@
 # CI grid: tiny, exercises every rule in a few minutes on 2 cores (tests/workflow runs it
 # end to end). The sweep names are the ones the figures and checks read; the "n40" sweeps
-# use N = 20 here to stay small. Uneven chunks (trials 3, chunk 2) on purpose.
+# use N = 20 here to stay small. Uneven chunks (n_scan N = 10: trials 4, chunk 3) on purpose.
 seed: 20250101
 jobs:
   threads: 1
@@ -13,7 +13,7 @@ sweeps:
     mu: [0.4]
     N: [10, 20]
     trials: {10: 4, 20: 3}
-    chunk: 2
+    chunk: 3
     observables: [core]
     accuracy: fast
   mu_scan:

@@ -119,17 +119,17 @@ $defs:
         default: paper
         description: "engine preset (pipeclog.settings.PRESETS); the keys below override it"
       # ---- engine overrides (pipeclog.settings.EngineSettings; absent = the preset's value)
-      dt: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2, description: time step (s)}
-      theta: {type: number, minimum: 0.5, maximum: 1.0, description: Moreau-Jean theta (1)}
-      tol: {type: number, exclusiveMinimum: 0, minimum: 1.0e-12, maximum: 1.0, description: Gauss-Seidel 'Quad' tolerance (1)}
-      max_iter: {type: integer, minimum: 1, maximum: 10000000, description: Gauss-Seidel sweeps per step at most (1)}
-      check_every: {type: integer, minimum: 1, maximum: 1000000, description: Gauss-Seidel sweeps between convergence tests (1)}
-      alert: {type: number, minimum: 0.0, maximum: 1.0, description: alert distance of contact detection (m)}
-      settle_speed: {type: number, minimum: 0.0, maximum: 1.0, description: the bed counts as at rest below this largest speed (m/s)}
-      max_settle_steps: {type: integer, minimum: 0, maximum: 100000000, description: deposition steps at most (1)}
+      dt: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2, description: "time step (s)"}
+      theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}
+      tol: {type: number, exclusiveMinimum: 0, minimum: 1.0e-12, maximum: 1.0, description: "Gauss-Seidel 'Quad' tolerance (1)"}
+      max_iter: {type: integer, minimum: 1, maximum: 10000000, description: "Gauss-Seidel sweeps per step at most (1)"}
+      check_every: {type: integer, minimum: 1, maximum: 1000000, description: "Gauss-Seidel sweeps between convergence tests (1)"}
+      alert: {type: number, minimum: 0.0, maximum: 1.0, description: "alert distance of contact detection (m)"}
+      settle_speed: {type: number, minimum: 0.0, maximum: 1.0, description: "the bed counts as at rest below this largest speed (m/s)"}
+      max_settle_steps: {type: integer, minimum: 0, maximum: 100000000, description: "deposition steps at most (1)"}
       stop_speed: {type: number, minimum: 0.0, maximum: 1.0, description: "clog criterion: largest speed below this (m/s)"}
-      max_discharge_steps: {type: integer, minimum: 1, maximum: 100000000, description: discharge steps at most (1)}
-      flow_speed: {type: number, minimum: 0.0, maximum: 10.0, description: a disk faster than this is flowing, for t_f (m/s)}
-      cold_start: {type: boolean, description: forget the contact forces when the plate is removed}
-      order: {type: string, enum: [detection, reversed, shuffled], description: Gauss-Seidel contact order}
-      g: {type: number, minimum: 0.0, maximum: 100.0, description: gravity (m/s^2)}
+      max_discharge_steps: {type: integer, minimum: 1, maximum: 100000000, description: "discharge steps at most (1)"}
+      flow_speed: {type: number, minimum: 0.0, maximum: 10.0, description: "a disk faster than this is flowing, for t_f (m/s)"}
+      cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
+      order: {type: string, enum: [detection, reversed, shuffled], description: "Gauss-Seidel contact order"}
+      g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}

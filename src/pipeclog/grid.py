@@ -92,16 +92,22 @@ def validate_schema(config: dict, schema: dict) -> dict:
 
 
 def with_defaults(config: dict, schema: dict) -> dict:
+    """A copy of ``config`` with the schema's defaults filled in at every level (engine
+    overrides have none: absent means the preset's value)."""
     config = copy.deepcopy(config)
-    for key, prop in schema.get("properties", {}).items():
-        if key not in config and "default" in prop:
-            config[key] = copy.deepcopy(prop["default"])
-    sweep_props = schema["$defs"]["sweep"]["properties"]
+    _fill(config, schema)
     for sweep in config.get("sweeps", {}).values():
-        for key, prop in sweep_props.items():
-            if key not in sweep and "default" in prop and key not in ENGINE_KEYS:
-                sweep[key] = copy.deepcopy(prop["default"])
+        if isinstance(sweep, dict):
+            _fill(sweep, schema["$defs"]["sweep"])
     return config
+
+
+def _fill(obj: dict, schema: dict):
+    for key, prop in schema.get("properties", {}).items():
+        if key not in obj and "default" in prop:
+            obj[key] = copy.deepcopy(prop["default"])
+        if isinstance(obj.get(key), dict) and "properties" in prop:
+            _fill(obj[key], prop)
 
 
 def _seed_key(x) -> int:

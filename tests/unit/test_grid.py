@@ -1,0 +1,204 @@
+"""Configs: the shipped ones load, Table II is exact, bad values stop with the key named."""
+
+from __future__ import annotations
+
+import copy
+import re
+from pathlib import Path
+
+import pytest
+import yaml
+
+from pipeclog import grid
+from pipeclog.settings import EngineSettings
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "config"
+
+# Table II of the supplement (DEM parameters), pipe widths D in mm
+TABLE2_D10 = [20, 21, 22, 23, 24, 25, 25.5, 26, 26.5, 27, 27.3, 27.5, 28, 28.5, 29, 29.5, 30]
+TABLE2_D12 = [
+    24,
+    25.2,
+    26.4,
+    27.6,
+    28.8,
+    30,
+    30.6,
+    31.2,
+    31.8,
+    32.76,
+    33,
+    34.2,
+    33.6,
+    34.8,
+    35.4,
+    36,
+]
+TABLE2_MU = [0.1, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9]
+TABLE2_N = [25, 40, 50, 75, 100, 200, 500]
+SWEEPS = {"n_scan", "mu_scan", "n40_d10", "n40_d12"}
+
+
+def base():
+    return {
+        "sweeps": {"s": {"d": 0.01, "D_over_d": [2.0, 2.5], "mu": [0.4], "N": [20], "trials": 4}}
+    }
+
+
+def check(config):
+    return grid.check_config(grid.validate_schema(config, grid.load_schema()))
+
+
+@pytest.mark.parametrize("name", ["config", "paper", "ci"])
+def test_shipped_configs_load(name):
+    config = grid.load_config(CONFIGS / f"{name}.yaml")
+    assert set(config["sweeps"]) == SWEEPS
+    for sweep in config["sweeps"]:
+        assert grid.chunk_paths(config, sweep)
+
+
+def test_paper_config_is_table2():
+    cfg = grid.load_config(CONFIGS / "paper.yaml")["sweeps"]
+    d10 = sorted(round(D / 10, 6) for D in TABLE2_D10)
+    d12 = sorted(round(D / 12, 6) for D in TABLE2_D12)
+    for name in ("n_scan", "mu_scan", "n40_d10"):
+        assert cfg[name]["d"] == 0.01
+        assert sorted(cfg[name]["D_over_d"]) == d10
+    assert cfg["n40_d12"]["d"] == 0.012 and sorted(cfg["n40_d12"]["D_over_d"]) == d12
+    assert cfg["n_scan"]["mu"] == [0.4] and cfg["n_scan"]["N"] == TABLE2_N
+    assert cfg["mu_scan"]["mu"] == TABLE2_MU and cfg["mu_scan"]["N"] == [50]
+    for name in ("n40_d10", "n40_d12"):
+        assert cfg[name]["mu"] == [0.4] and cfg[name]["N"] == [40]
+    for sweep in cfg.values():  # N_t >= 500 for N <= 200, 300 for N = 500
+        for N in sweep["N"]:
+            assert grid.trials_for(sweep, N) == (300 if N == 500 else 500)
+        assert sweep["accuracy"] == "paper"
+
+
+def test_ci_config_is_tiny():
+    cfg = grid.load_config(CONFIGS / "ci.yaml")["sweeps"]
+    for sweep in cfg.values():
+        assert max(sweep["N"]) <= 25 and len(sweep["D_over_d"]) <= 3
+        assert all(grid.trials_for(sweep, N) <= 10 for N in sweep["N"])
+
+
+def test_schema_mirrors_engine_bounds():
+    props = grid.load_schema()["$defs"]["sweep"]["properties"]
+    for name in grid.ENGINE_KEYS:
+        assert name in props, f"engine setting {name} missing from config.schema.yaml"
+    for name, (lo, hi, unit) in EngineSettings.BOUNDS.items():
+        assert props[name]["minimum"] == lo and props[name]["maximum"] == hi, name
+        assert f"({unit})" in props[name]["description"], name
+
+
+def test_every_schema_key_is_documented():
+    def walk(schema, where):
+        for key, prop in schema.get("properties", {}).items():
+            assert "description" in prop, f"{where}.{key} lacks a description"
+            walk(prop, f"{where}.{key}")
+
+    schema = grid.load_schema()
+    walk(schema, "config")
+    walk(schema["$defs"]["sweep"], "sweep")
+    assert schema["additionalProperties"] is False
+    assert schema["$defs"]["sweep"]["additionalProperties"] is False
+
+
+BAD = [
+    ("unknown top key", lambda c: c.update(sweeps_typo=1), r"\(top level\).*sweeps_typo"),
+    ("unknown sweep key", lambda c: c["sweeps"]["s"].update(trails=3), r"sweeps\.s.*trails"),
+    ("wrong type", lambda c: c["sweeps"]["s"].update(mu=["0.4"]), r"sweeps\.s\.mu\.0"),
+    ("mu < 0", lambda c: c["sweeps"]["s"].update(mu=[-0.1]), r"sweeps\.s\.mu\.0.*minimum"),
+    ("D/d <= 1", lambda c: c["sweeps"]["s"].update(D_over_d=[1.0]), r"sweeps\.s\.D_over_d\.0"),
+    ("N < 1", lambda c: c["sweeps"]["s"].update(N=[0]), r"sweeps\.s\.N\.0"),
+    ("N not int", lambda c: c["sweeps"]["s"].update(N=[2.5]), r"sweeps\.s\.N\.0"),
+    ("trials < 1", lambda c: c["sweeps"]["s"].update(trials=0), r"sweeps\.s\.trials"),
+    ("dt <= 0", lambda c: c["sweeps"]["s"].update(dt=0.0), r"sweeps\.s\.dt"),
+    ("tol <= 0", lambda c: c["sweeps"]["s"].update(tol=0.0), r"sweeps\.s\.tol"),
+    ("accuracy", lambda c: c["sweeps"]["s"].update(accuracy="best"), r"sweeps\.s\.accuracy"),
+    ("empty sweep", lambda c: c["sweeps"]["s"].update(mu=[]), r"sweeps\.s\.mu"),
+    ("no sweeps", lambda c: c.update(sweeps={}), r"sweeps"),
+    (
+        "duplicate",
+        lambda c: c["sweeps"]["s"].update(D_over_d=[2.5, 2.0, 2.5000000001]),
+        r"sweeps\.s\.D_over_d: value 2\.5000000001 duplicates 2\.5",
+    ),
+    (
+        "duplicate int/float",
+        lambda c: c["sweeps"]["s"].update(D_over_d=[2, 2.0]),
+        r"sweeps\.s\.D_over_d",
+    ),
+    (
+        "trials map misses N",
+        lambda c: c["sweeps"]["s"].update(N=[20, 40], trials={20: 3}),
+        r"sweeps\.s\.trials: no trial count for N=\[40\]",
+    ),
+    (
+        "trials map extra N",
+        lambda c: c["sweeps"]["s"].update(trials={20: 3, 30: 1}),
+        r"sweeps\.s\.trials: N=\['30'\] not in",
+    ),
+    ("bad sweep name", lambda c: c["sweeps"].update({"2x": c["sweeps"]["s"]}), r"2x"),
+]
+
+
+@pytest.mark.parametrize("case,change,message", BAD, ids=[b[0] for b in BAD])
+def test_bad_config_names_the_key(case, change, message):
+    config = base()
+    change(config)
+    with pytest.raises(grid.ConfigError, match=message):
+        check(config)
+
+
+def test_defaults_filled():
+    config = check(base())
+    s = config["sweeps"]["s"]
+    assert s["chunk"] == 50 and s["observables"] == ["core"] and s["accuracy"] == "paper"
+    assert config["seed"] == 20250101 and "dt" not in s  # overrides stay absent
+
+
+def test_chunks_keep_their_ranges_when_trials_grow():
+    config = check(base())
+    config["sweeps"]["s"]["chunk"] = 3
+    before = set(grid.chunk_paths(config, "s"))
+    more = copy.deepcopy(config)
+    more["sweeps"]["s"]["trials"] = 9
+    after = set(grid.chunk_paths(more, "s"))
+    # trials 4 -> 9 with chunk 3: [0,3) stays, the partial [3,4) becomes [3,6), [6,9) is new
+    assert {p for p in before if p.endswith("t0-3.nc")} <= after
+    assert len(after) == 2 * 3 and len(before) == 2 * 2
+
+
+def test_settings_hash_is_per_sweep():
+    config = check({"sweeps": {"a": base()["sweeps"]["s"], "b": base()["sweeps"]["s"]}})
+    changed = copy.deepcopy(config)
+    changed["sweeps"]["b"]["dt"] = 2.5e-4
+    assert grid.chunk_paths(changed, "a") == grid.chunk_paths(config, "a")
+    assert set(grid.chunk_paths(changed, "b")).isdisjoint(grid.chunk_paths(config, "b"))
+    # the chunk layout ignores trials and free text: only physics moves a sweep
+    changed["sweeps"]["a"]["description"] = "x"
+    assert grid.chunk_paths(changed, "a") == grid.chunk_paths(config, "a")
+
+
+def test_paths_match_the_rules_and_wildcards():
+    smk = (ROOT / "workflow" / "simulate.smk").read_text()
+    assert grid.CHUNK in smk and grid.SWEEP in smk
+    config = grid.load_config(CONFIGS / "paper.yaml")
+    pattern = grid.CHUNK + ".nc"
+    for key, regex in grid.WILDCARDS.items():
+        pattern = pattern.replace("{" + key + "}", f"(?P<{key}>{regex})")
+    for name in config["sweeps"]:
+        for path in grid.chunk_paths(config, name)[:50]:
+            assert re.fullmatch(pattern, path), path
+
+
+def test_fmt_round_trips():
+    for x in (0.01, 0.012, 2.73, 2.55, 3.0, 0.1, 1e-5):
+        assert float(grid.fmt(x)) == x and "e" not in grid.fmt(x)
+
+
+def test_load_config_reads_yaml(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(base()))
+    assert grid.load_config(path)["sweeps"]["s"]["N"] == [20]

@@ -1,0 +1,217 @@
+"""The ci grid end to end with snakemake in a temporary directory, then its datasets opened
+with xarray; targeted reruns, bad configs, lint and an interrupted run.
+
+Runs the `simulations` target (simulate + aggregate); the figures and checks rules are run
+by their own tests and by CI's `all` target. Sized for ~2 minutes on 2 shared cores.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from pipeclog import grid, io
+
+ROOT = Path(__file__).resolve().parents[2]
+CI = ROOT / "config" / "ci.yaml"
+BIN = Path(sys.executable).parent
+COST_VARS = ("wall_seconds", "core_seconds", "cpu_seconds", "core_seconds_per_trial")
+
+pytestmark = pytest.mark.skipif(
+    shutil.which("snakemake", path=str(BIN)) is None and shutil.which("snakemake") is None,
+    reason="needs snakemake",
+)
+
+
+def snakemake(workdir, *args, configfile=CI, timeout=600, check=True, popen=False):
+    cmd = [
+        shutil.which("snakemake", path=str(BIN)) or "snakemake",
+        "-s",
+        str(ROOT / "Snakefile"),
+        "-d",
+        str(workdir),
+        *args,
+    ]
+    if configfile is not None:
+        cmd += ["--configfile", str(configfile)]
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "NUMBA_NUM_THREADS": "1"}
+    if popen:
+        return subprocess.Popen(
+            cmd,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            start_new_session=True,
+        )
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    workdir = tmp_path_factory.mktemp("ci")
+    t0 = time.perf_counter()
+    snakemake(workdir, "simulations", "-c2")
+    print(f"ci grid: {time.perf_counter() - t0:.1f} s")
+    return workdir
+
+
+@pytest.fixture(scope="module")
+def config():
+    return grid.load_config(CI)
+
+
+def test_every_sweep_dataset(run, config):
+    for name, sweep in config["sweeps"].items():
+        ds = io.open_dataset(run / "results" / "sweeps" / f"{name}.nc", kind="sweep")
+        assert ds.outcome.dims == ("D_over_d", "mu", "N", "trial")
+        assert ds.J.dims == ("D_over_d", "mu", "N")
+        np.testing.assert_allclose(ds.D_over_d.values, sorted(sweep["D_over_d"]))
+        np.testing.assert_allclose(ds.mu.values, sorted(sweep["mu"]))
+        assert ds.N.values.tolist() == sorted(sweep["N"])
+        assert float(ds.d) == sweep["d"]
+        for N in sweep["N"]:
+            assert (ds.n_trials.sel(N=N) == grid.trials_for(sweep, N)).all()
+        for var in ds.variables:
+            assert ds[var].attrs.get("units"), f"{name}: {var} lacks units"
+            assert ds[var].attrs["units"] == io.spec(var).units
+            assert ds[var].attrs.get("long_name"), f"{name}: {var} lacks long_name"
+        decided = ds.n_clogged + ds.n_flowed
+        J = ds.J.where(decided > 0)
+        assert ((ds.J_low <= J + 1e-12) & (J <= ds.J_high + 1e-12)).where(decided > 0, True).all()
+        assert ds.attrs["Conventions"] == "CF-1.10" and ds.attrs["config_hash"]
+        assert ds.attrs["sweep"] == name and "pipeclog" in ds.attrs["source"]
+        if "arch" in sweep["observables"]:
+            assert "arch_contact_count" in ds and "arch_contact_instance" in ds
+        table = (run / "results" / "tables" / f"{name}.tsv").read_text().splitlines()
+        assert len(table) == 1 + ds.J.size
+
+
+def test_chunks_logs_benchmarks(run, config):
+    chunks = sorted((run / "results" / "chunks").rglob("*.nc"))
+    expected = sum(len(grid.chunk_paths(config, s)) for s in config["sweeps"])
+    assert len(chunks) == expected
+    ds = io.open_dataset(chunks[0], kind="chunk")
+    assert ds.outcome.dims == ("trial",) and ds.D_over_d.ndim == 0
+    for var in ds.variables:
+        assert ds[var].attrs.get("units"), f"{chunks[0].name}: {var} lacks units"
+    for key in (
+        "engine_settings",
+        "seed_rule",
+        "seed",
+        "git_commit",
+        "numba_version",
+        "settings_hash",
+        "config_hash",
+        "command",
+    ):
+        assert str(ds.attrs[key]), key
+    assert float(ds.wall_seconds) > 0
+    assert len(list((run / "results" / "logs" / "simulate").rglob("*.log"))) == expected
+    assert len(list((run / "results" / "benchmarks" / "simulate").rglob("*.tsv"))) == expected
+    assert not list((run / "results").rglob("*.part"))  # no temporary left behind
+
+
+def test_nothing_to_do_on_rerun(run):
+    out = snakemake(run, "simulations", "-n").stdout
+    assert "Nothing to be done" in out
+
+
+def test_report(run):
+    snakemake(run, "simulations", "--report", str(run / "report.html"))
+    assert "n_scan.tsv" in (run / "report.html").read_text(errors="replace")
+
+
+def dry_run_jobs(workdir, configfile):
+    out = snakemake(workdir, "simulations", "-n", "--quiet", "rules", configfile=configfile)
+    counts = {}
+    for line in out.stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def test_targeted_reruns(run, tmp_path):
+    base = yaml.safe_load(CI.read_text())
+    more = yaml.safe_load(CI.read_text())
+    more["sweeps"]["n_scan"]["trials"] = {10: 6, 20: 3}  # 2 more trials at N = 10
+    (tmp_path / "more.yaml").write_text(yaml.safe_dump(more))
+    jobs = dry_run_jobs(run, tmp_path / "more.yaml")
+    n10 = len(base["sweeps"]["n_scan"]["D_over_d"])
+    assert jobs.get("simulate") == n10 and jobs.get("aggregate") == 1, jobs
+    other = yaml.safe_load(CI.read_text())
+    other["sweeps"]["n40_d12"]["dt"] = 2.5e-4  # a parameter of one sweep
+    (tmp_path / "dt.yaml").write_text(yaml.safe_dump(other))
+    jobs = dry_run_jobs(run, tmp_path / "dt.yaml")
+    n12 = len(grid.chunk_paths(grid.load_config(CI), "n40_d12"))
+    assert jobs.get("simulate") == n12 and jobs.get("aggregate") == 1, jobs
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "paper.yaml"])
+def test_dry_run_shipped_configs(tmp_path, name):
+    snakemake(tmp_path, "all", "-n", "--quiet", configfile=ROOT / "config" / name)
+
+
+def test_lint_clean(tmp_path):
+    out = snakemake(tmp_path, "--lint", check=False)
+    assert out.returncode == 0 and "Congratulations" in out.stdout + out.stderr, out.stdout
+
+
+BAD = [
+    ("unknown key", lambda c: c["sweeps"]["n_scan"].update(mu_w=[0.2]), "mu_w"),
+    ("wrong type", lambda c: c["sweeps"]["n_scan"].update(N=["ten"]), "'N'"),
+    ("out of range", lambda c: c["sweeps"]["n_scan"].update(mu=[-1.0]), "'mu'"),
+    ("duplicate point", lambda c: c["sweeps"]["n_scan"].update(N=[10, 10]), "'N'"),
+    (
+        "same seed key",
+        lambda c: c["sweeps"]["n_scan"].update(D_over_d=[2.5, 2.5000000001]),
+        "config key sweeps.n_scan.D_over_d: value 2.5000000001 duplicates 2.5",
+    ),
+    ("empty sweep", lambda c: c["sweeps"]["n_scan"].update(D_over_d=[]), "'D_over_d'"),
+]
+
+
+@pytest.mark.parametrize("case,change,key", BAD, ids=[b[0] for b in BAD])
+def test_bad_config_stops_before_any_job(tmp_path, case, change, key):
+    config = yaml.safe_load(CI.read_text())
+    change(config)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(config))
+    work = tmp_path / "work"
+    work.mkdir()
+    out = snakemake(work, "simulations", "-c1", configfile=path, check=False)
+    assert out.returncode != 0
+    assert key in out.stdout + out.stderr, out.stdout + out.stderr
+    assert not (work / "results").exists()
+
+
+def test_interrupted_run_loses_nothing(run, tmp_path):
+    """SIGTERM to snakemake mid-run, rerun: the dataset equals the uninterrupted run's."""
+    target = "results/sweeps/n_scan.nc"
+    proc = snakemake(tmp_path, target, "-c1", popen=True)
+    chunks = tmp_path / "results" / "chunks"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (chunks.exists() and any(chunks.rglob("*.nc"))):
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=60)
+    assert not (tmp_path / target).exists()
+    snakemake(tmp_path, target, "-c2")
+    a = io.open_dataset(tmp_path / target)
+    b = io.open_dataset(run / target)
+    keep = [n for n in a.data_vars if n not in COST_VARS]
+    xr.testing.assert_equal(a[keep], b[keep])
