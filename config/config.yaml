@@ -2,12 +2,13 @@
 # grid (config/paper.yaml has the full counts). Target: `snakemake -c2 figures` in at most
 # 20 minutes on a 2-core laptop.
 #
-# Sizing: about 0.1 core-s per N = 50 trial (the engine's target; at the time of writing it
-# costs ~0.5 s per N = 50 trial on one core, so expect ~5x longer until it gets there),
-# assumed to grow like N^2 above that (solver sweeps ~ column height): N = 200 ~ 1.6 s,
-# N = 500 ~ 10 s per trial. That gives ~760 core-s of trials plus ~2 s of start-up per job
-# (290 jobs, one per grid point: chunk >= trials), ~11 min on 2 cores.
-# To re-size: change the trials, then check `snakemake -n figures` and the measured cost in
+# Sizing: about 0.1 core-s per N = 50 trial (the engine's target; measured on this machine at
+# the time of writing: 0.4-1.1 s per N = 50 trial on one core, so expect ~5x longer until the
+# engine gets there), growing like N^2.5 as measured (N = 100 ~ 0.57 s, N = 200 ~ 3.2 s at the
+# target). That gives ~730 core-s of trials plus ~1.7 core-s of start-up per job (271 jobs,
+# one per grid point: chunk >= trials), ~10 min on 2 cores, figures included.
+# N = 500 (~30 core-s per trial at the target) is left to config/paper.yaml.
+# To re-size: change the trials, check `snakemake -n figures`, and read the measured cost in
 # results/tables/<sweep>.tsv (core_seconds_per_trial).
 seed: 20250101
 jobs:
@@ -20,8 +21,8 @@ sweeps:
     d: 0.01
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
-    N: [25, 40, 50, 75, 100, 200, 500]
-    trials: {default: 16, 100: 12, 200: 4, 500: 1}
+    N: [25, 40, 50, 75, 100, 200]
+    trials: {default: 16, 100: 12, 200: 4}
     chunk: 16
     observables: [core]
     accuracy: paper

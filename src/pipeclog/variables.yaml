@@ -77,3 +77,29 @@ variables:
   J_low:       {dims: [D_over_d, mu, N], units: "1", long_name: lower end of the Wilson 95% interval of J, dtype: f8, group: aggregate}
   J_high:      {dims: [D_over_d, mu, N], units: "1", long_name: upper end of the Wilson 95% interval of J, dtype: f8, group: aggregate}
   core_seconds_per_trial: {dims: [D_over_d, mu, N], units: s, long_name: core seconds per trial at the point (sum of chunk core_seconds over n_trials), dtype: f8, group: aggregate}
+
+  # ---- probe: single-trial snapshot runs for the force-network figures (probes.py);
+  # dims panel (a point of a probe), frame (a snapshot), disk, frame_contact (ragged)
+  probe_D_over_d: {dims: [panel], units: "1", long_name: pipe width over disk diameter of the panel, dtype: f8, group: probe}
+  probe_mu:      {dims: [panel], units: "1", long_name: friction coefficient of the panel, dtype: f8, group: probe}
+  probe_trial:   {dims: [panel], units: "1", long_name: trial index shown in the panel, dtype: i4, group: probe}
+  probe_outcome: {dims: [panel], units: "1", long_name: outcome of the trial shown, dtype: i1, group: probe, flag_values: [0, 1, 2], flag_meanings: flowed clogged undecided}
+  probe_match:   {dims: [panel], units: "1", long_name: "2 outcome and clog time as the paper shows, 1 outcome only, 0 neither (trial 0)", dtype: i1, group: probe}
+  probe_t_clog:  {dims: [panel], units: s, long_name: time of the clog after the plate's removal (NaN if none), dtype: f8, group: probe}
+  probe_t_end:   {dims: [panel], units: s, long_name: time after the plate's removal at which the run ended, dtype: f8, group: probe}
+  probe_D:       {dims: [panel], units: m, long_name: pipe width, dtype: f8, group: probe}
+  probe_H:       {dims: [panel], units: m, long_name: wall height, dtype: f8, group: probe}
+  frame_panel:   {dims: [frame], units: "1", long_name: panel a snapshot belongs to, dtype: i4, group: probe}
+  frame_time:    {dims: [frame], units: s, long_name: time of a snapshot after the plate's removal, dtype: f8, group: probe}
+  frame_final:   {dims: [frame], units: "1", long_name: 1 if the snapshot shows the final state, dtype: i1, group: probe}
+  frame_x:       {dims: [frame, disk], units: m, long_name: disk centre x, dtype: f8, group: probe}
+  frame_y:       {dims: [frame, disk], units: m, long_name: disk centre y, dtype: f8, group: probe}
+  frame_alive:   {dims: [frame, disk], units: "1", long_name: 1 if the disk is still in the pipe, dtype: i1, group: probe}
+  frame_contact_count: {dims: [frame], units: "1", long_name: contacts of a snapshot, dtype: i4, group: probe, sample_dimension: frame_contact}
+  frame_contact_i:  {dims: [frame_contact], units: "1", long_name: candidate disk of a contact, dtype: i4, group: probe}
+  frame_contact_j:  {dims: [frame_contact], units: "1", long_name: "antagonist of a contact: disk index, -1 left wall, -2 right wall, -3 base plate", dtype: i4, group: probe}
+  frame_contact_nx: {dims: [frame_contact], units: "1", long_name: contact normal x (from antagonist to candidate), dtype: f8, group: probe}
+  frame_contact_ny: {dims: [frame_contact], units: "1", long_name: contact normal y (from antagonist to candidate), dtype: f8, group: probe}
+  frame_contact_fn: {dims: [frame_contact], units: N m-1, long_name: normal force of a contact per unit disk thickness, dtype: f8, group: probe}
+  frame_contact_ft: {dims: [frame_contact], units: N m-1, long_name: "signed tangential force along t = (n_y, -n_x) per unit disk thickness", dtype: f8, group: probe}
+  frame_contact_lag: {dims: [frame], units: "1", long_name: "steps before the snapshot its contacts come from (0; > 0 only for a final state whose last step lost its contacts to a departing disk)", dtype: i4, group: probe}
