@@ -40,7 +40,7 @@ properties:
         exclusiveMinimum: 0
         maximum: 100000
         default: 1.0
-        description: "assumed core-seconds per N = 50 trial (s), scaled linearly in N; sets each job's runtime resource (3x margin, at least 5 min)"
+        description: "assumed core-seconds per N = 50 trial (s), scaled as (N/50)^2; sets each job's runtime resource (3x margin, at least 5 min)"
   sweeps:
     type: object
     minProperties: 1

@@ -243,9 +243,11 @@ def engine_json(config: dict, name: str) -> str:
 
 
 def runtime_minutes(config: dict, wildcards) -> int:
-    """A generous runtime estimate for one simulate job, from ``jobs.seconds_per_trial``
-    (core-seconds per N=50 trial) scaled linearly in N."""
+    """A generous runtime estimate (min) for one simulate job: ``jobs.seconds_per_trial``
+    core-seconds per N = 50 trial, scaled as (N/50)^2 (solver sweeps grow with the column),
+    3x margin, at least 5 min."""
     jobs = config.get("jobs", {})
     trials = int(wildcards.stop) - int(wildcards.start)
-    seconds = trials * float(jobs.get("seconds_per_trial", 1.0)) * int(wildcards.N) / 50.0
-    return max(5, math.ceil(3.0 * seconds / 60.0 / max(1, int(jobs.get("threads", 1)))))
+    per_trial = float(jobs.get("seconds_per_trial", 1.0)) * (int(wildcards.N) / 50.0) ** 2
+    threads = max(1, int(jobs.get("threads", 1)))
+    return max(5, math.ceil(3.0 * trials * per_trial / 60.0 / threads))

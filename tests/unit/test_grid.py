@@ -202,3 +202,12 @@ def test_load_config_reads_yaml(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump(base()))
     assert grid.load_config(path)["sweeps"]["s"]["N"] == [20]
+
+
+def test_runtime_estimate_grows_with_N():
+    from types import SimpleNamespace
+
+    config = grid.load_config(CONFIGS / "paper.yaml")
+    small = grid.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=25))
+    large = grid.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=500))
+    assert small == 5 and large > 60

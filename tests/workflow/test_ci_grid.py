@@ -201,7 +201,7 @@ def test_bad_config_stops_before_any_job(tmp_path, case, change, key):
 
 def test_interrupted_run_loses_nothing(run, tmp_path):
     """SIGTERM to snakemake mid-run, rerun: the dataset equals the uninterrupted run's."""
-    target = "results/sweeps/n_scan.nc"
+    target = "results/sweeps/n40_d12.nc"  # two simulate jobs: killed during the second
     proc = snakemake(tmp_path, target, "-c1", popen=True)
     chunks = tmp_path / "results" / "chunks"
     deadline = time.time() + 120
