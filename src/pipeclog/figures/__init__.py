@@ -1,0 +1,113 @@
+"""Every simulated figure of Zhou et al. (and a movie), one small plotting function each.
+
+``FIGURES`` maps a figure id (its file name) to the plotting function (``module:function``,
+imported only when the figure is drawn, so reading the registry needs no matplotlib), the
+datasets it reads, in the order of the function's arguments (``sweeps/<sweep>`` for
+``results/sweeps/<sweep>.nc``, ``probes/<probe>`` for ``results/probes/<probe>.nc``), and
+its file formats. Every function has the form ``plot_<id>(dataset, ..., out)`` with ``out``
+one path or several (one per format); it reads datasets only and never simulates.
+Captions (for the Snakemake report) are the files ``captions/<id>.rst`` next to this module.
+
+Draw one figure: ``python -m pipeclog.figures fig2a --inputs results/sweeps/n_scan.nc
+--out figures/fig2a.png figures/fig2a.pdf``, or from Python ``render("fig2a", [...], [...])``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from importlib import resources
+from pathlib import Path
+
+
+@dataclasses.dataclass(frozen=True)
+class Figure:
+    id: str
+    function: str  # "module:function" within pipeclog.figures
+    inputs: tuple[str, ...]
+    formats: tuple[str, ...] = ("png", "pdf")
+
+    @property
+    def plot(self):
+        module, name = self.function.split(":")
+        return getattr(importlib.import_module(f"{__name__}.{module}"), name)
+
+
+def _f(fid, module, *inputs, formats=("png", "pdf")):
+    return Figure(fid, f"{module}:plot_{fid}", tuple(inputs), formats)
+
+
+_D10, _D12 = "sweeps/n40_d10", "sweeps/n40_d12"
+_N, _MU = "sweeps/n_scan", "sweeps/mu_scan"
+FIGURES = {
+    f.id: f
+    for f in (
+        _f("fig1e", "probability", _D10, _D12),
+        _f("fig1f", "probability", _D10, _D12),
+        _f("fig2a", "probability", _N),
+        _f("fig2b", "probability", _MU),
+        _f("fig2c", "probability", _MU),
+        _f("fig3b", "networks", "probes/fig3b"),
+        _f("fig3c", "networks", "probes/fig3b"),
+        _f("fig4b", "arches", _D10),
+        _f("fig4c", "arches", _D10),
+        _f("fig5a", "arches", _MU),
+        _f("fig5b", "arches", _D10),
+        _f("figS1a", "probability", _MU),
+        _f("figS1b", "probability", _MU),
+        _f("figS1c", "probability", _MU),
+        _f("figS2", "probability", _MU),
+        _f("figS3", "networks", "probes/figS3"),
+        _f("figS4a", "arches", _MU),
+        _f("figS4b", "arches", _MU),
+        _f("figS5a", "arches", _D10),
+        _f("figS5b", "arches", _MU),
+        _f("figS6a", "arches", _D10),
+        _f("figS6b", "arches", _MU),
+        _f("clog_movie", "networks", "probes/movie", formats=("gif",)),
+    )
+}
+
+# observable groups each sweep must record for its figures (the rest of J sweeps stay light)
+NEEDS = {
+    "n_scan": ("core",),
+    "n40_d12": ("core",),
+    "n40_d10": ("core", "arch", "bulk"),
+    "mu_scan": ("core", "arch", "bulk"),
+}
+
+
+def input_paths(fid: str, results: str = "results") -> list[str]:
+    return [f"{results}/{name}.nc" for name in FIGURES[fid].inputs]
+
+
+def output_paths(fid: str, figures: str = "figures") -> list[str]:
+    return [f"{figures}/{fid}.{ext}" for ext in FIGURES[fid].formats]
+
+
+def all_outputs(figures: str = "figures") -> list[str]:
+    return [p for fid in FIGURES for p in output_paths(fid, figures)]
+
+
+def caption_path(fid: str) -> Path:
+    return Path(str(resources.files(__name__).joinpath("captions", f"{fid}.rst")))
+
+
+def caption(fid: str) -> str:
+    return caption_path(fid).read_text()
+
+
+def render(fid: str, inputs, out):
+    """Open the input datasets and draw figure ``fid`` to ``out`` (paths)."""
+    from .. import io
+
+    if fid not in FIGURES:
+        raise ValueError(f"figure {fid!r}: allowed {sorted(FIGURES)}")
+    fig = FIGURES[fid]
+    if len(inputs) != len(fig.inputs):
+        raise ValueError(
+            f"figure {fid}: {len(inputs)} inputs given, it reads "
+            f"{len(fig.inputs)} ({', '.join(fig.inputs)})"
+        )
+    datasets = [io.open_dataset(p) for p in inputs]
+    return fig.plot(*datasets, out)

@@ -1,0 +1,24 @@
+"""``python -m pipeclog.figures ID --inputs DATASET... --out PATH...``: draw one figure."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import FIGURES, render
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.figures", description=__doc__)
+    ap.add_argument("figure", choices=sorted(FIGURES), metavar="ID", help="figure id")
+    ap.add_argument("--inputs", nargs="+", required=True, help="datasets, in the figure's order")
+    ap.add_argument("--out", nargs="+", required=True, help="output files (.png, .pdf, .gif)")
+    args = ap.parse_args(argv)
+    paths = render(args.figure, args.inputs, args.out)
+    for p in paths:
+        print(f"wrote {p}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,128 @@
+"""The shared headless style of every figure: backend, sizes, colours, saving.
+
+Importing this module selects matplotlib's Agg backend (no display needed). Figures are sized
+for a journal column (3.4 in wide, one panel) or a page (7 in); fonts are 8 pt. Saving strips
+the timestamps from PNG and PDF metadata so regenerating a figure from the same data gives
+the same bytes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+COLUMN = 3.4  # in, one journal column
+PAGE = 7.0  # in, full page width
+DPI = 200
+
+RC = {
+    "font.size": 8,
+    "axes.labelsize": 8,
+    "axes.titlesize": 8,
+    "legend.fontsize": 6.5,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "lines.linewidth": 1.0,
+    "lines.markersize": 3.5,
+    "errorbar.capsize": 1.5,
+    "legend.frameon": False,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "savefig.dpi": DPI,
+    "savefig.bbox": "tight",
+    "savefig.pad_inches": 0.03,
+    "pdf.fonttype": 42,
+    "svg.hashsalt": "pipeclog",
+}
+plt.rcParams.update(RC)
+
+REF = dict(color="k", ls="--", lw=0.8)  # paper reference lines (Eq. 1, Eq. 8, D/d = 2.73)
+MARKERS = "osD^v<>ph*"
+
+# Axis labels: quantity (units)
+LABEL = {
+    "D_over_d": r"$D/d$",
+    "mu": r"friction coefficient $\mu$",
+    "J": r"clogging probability $J$",
+    "phi_b": r"bulk packing fraction $\phi_b$",
+    "h_p_i": r"initial bed height $h_{p,i}$ (mm)",
+    "h_p_f": r"final bed height $h_{p,f}$ (mm)",
+    "P_free": r"free-flowing fraction $P_{t_f>2\sqrt{2d/g}}$",
+    "theta": r"arch angle $\theta$ (deg)",
+    "theta_mean": r"mean arch angle $\bar\theta$ (deg)",
+    "pdf_theta": r"PDF of $\theta$ (deg$^{-1}$)",
+    "N_f": r"contacts per disk in the bulk $N_f$",
+    "fn": r"normal force $f_n$ (N m$^{-1}$)",
+    "ft": r"tangential force $f_t$ (N m$^{-1}$)",
+    "mobilized": r"mobilized friction $f_t/(\mu f_n)$",
+    "pdf_mobilized": r"PDF of $f_t/(\mu f_n)$",
+    "fn_norm": r"$f_n/\langle f_n\rangle$",
+    "pdf_fn_norm": r"PDF of $f_n/\langle f_n\rangle$",
+    "x_mm": r"$x$ (mm)",
+    "y_mm": r"$y$ (mm)",
+}
+
+
+def colors(n: int, cmap: str = "viridis"):
+    """n distinguishable colours along a perceptual colour map (end trimmed for contrast)."""
+    cm = plt.get_cmap(cmap)
+    return [cm(v) for v in np.linspace(0.0, 0.85, n)]
+
+
+def figure(width: float = COLUMN, height: float = 2.5, ncols: int = 1, nrows: int = 1, **kw):
+    fig, ax = plt.subplots(nrows, ncols, figsize=(width, height), squeeze=False, **kw)
+    return fig, ax
+
+
+def note(ax, text: str, loc: str = "center"):
+    """Write a message in a panel (e.g. 'n = 0 clogs' when the data cannot fill it)."""
+    pos = {
+        "center": (0.5, 0.5, "center", "center"),
+        "upper": (0.5, 0.93, "center", "top"),
+        "lower right": (0.97, 0.04, "right", "bottom"),
+        "upper left": (0.03, 0.95, "left", "top"),
+    }[loc]
+    ax.text(
+        pos[0], pos[1], text, transform=ax.transAxes, ha=pos[2], va=pos[3], fontsize=7, color="0.3"
+    )
+
+
+def outputs(out) -> list[Path]:
+    """``out``: one path or a sequence of paths (e.g. the .png and the .pdf)."""
+    if isinstance(out, str | Path):
+        return [Path(out)]
+    return [Path(p) for p in out]
+
+
+def save(fig, out) -> list[Path]:
+    """Save to every path of ``out`` (format from the suffix) without timestamps; close."""
+    paths = outputs(out)
+    for p in paths:
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fmt = p.suffix.lstrip(".").lower()
+        meta = {
+            "pdf": {"CreationDate": None, "ModDate": None, "Producer": None},
+            "png": {"Software": None},
+            "svg": {"Date": None},
+        }.get(fmt)
+        fig.savefig(p, format=fmt, metadata=meta)
+    plt.close(fig)
+    return paths
+
+
+def params(**values) -> str:
+    """A panel title from point parameters, skipping the absent ones: '$N = 40$, $\\mu = 0.4$'."""
+    sym = {"N": "N", "mu": r"\mu", "D_over_d": "D/d", "d": "d"}
+    return ", ".join(rf"${sym.get(k, k)} = {v:g}$" for k, v in values.items() if v is not None)
+
+
+def legend(ax, **kw):
+    """A legend if the panel has labelled artists (an empty panel gets none)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(**kw)
