@@ -188,8 +188,8 @@ def _impulse(i, j, nx, ny, drn, drt, vx, vy, w, rad, im, iI):
 
 
 @jit
-def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, tol, max_iter, check_every,
-                 mode, rng):
+def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, tol,
+                 max_iter, check_every, mode, rng):
     """Nonlinear Gauss-Seidel on the contact impulses R[:m] (N s); body velocities are kept
     equal to V_free + M^-1 H R throughout, so each contact reads its local velocity directly.
 
@@ -199,8 +199,37 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, tol, max_iter
     under-estimates the error when Gauss-Seidel converges slowly (long force chains), so a
     test after a single sweep can accept a creeping state: see the convergence study.
     Returns (sweeps, residual, rng state).
+
+    Layout for the sweep: the contacts are packed into one row of 8 doubles each (a cache
+    line: n, gap term, W_nn, W_tt, mu, r_n, r_t) and the bodies into rows of 3 (v_x, v_y, w)
+    with their constants (1/m, R/I, R) beside; the walls and the plate are three extra bodies
+    of zero velocity and zero inverse mass, so the sweep has no branch on the contact kind.
+    The arithmetic is the same, operation for operation, as the plain formulation.
     """
+    n = vx.shape[0]
+    V = np.zeros((n + 3, 3))
+    K = np.zeros((n + 3, 3))
+    for a in range(nalive):
+        i = order[a]
+        V[i, 0] = vx[i]
+        V[i, 1] = vy[i]
+        V[i, 2] = w[i]
+        K[i, 0] = im[i]
+        K[i, 1] = iI[i] * rad[i]
+        K[i, 2] = rad[i]
+    Q = np.empty((m, 8))
+    IJ = np.empty((m, 2), np.int64)
     for k in range(m):
+        IJ[k, 0] = ci[k]
+        IJ[k, 1] = cj[k] if cj[k] >= 0 else n - 1 - cj[k]
+        Q[k, 0] = C[k, 0]
+        Q[k, 1] = C[k, 1]
+        Q[k, 2] = max(0.0, C[k, 2]) / h
+        Q[k, 3] = C[k, 3]
+        Q[k, 4] = C[k, 4]
+        Q[k, 5] = C[k, 5]
+        Q[k, 6] = R[k, 0]
+        Q[k, 7] = R[k, 1]
         perm[k] = k if mode != ORDER_REVERSED else m - 1 - k
     it = 0
     err = 0.0
@@ -217,33 +246,28 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, tol, max_iter
         sum_v = 0.0
         for kk in range(m):
             k = perm[kk]
-            i = ci[k]
-            j = cj[k]
-            nx = C[k, 0]
-            ny = C[k, 1]
-            wn = C[k, 3]
-            wt = C[k, 4]
-            if j >= 0:
-                dvx = vx[i] - vx[j]
-                dvy = vy[i] - vy[j]
-                spin = rad[i] * w[i] + rad[j] * w[j]
-            else:
-                dvx = vx[i]
-                dvy = vy[i]
-                spin = rad[i] * w[i]
-            rn0 = R[k, 0]
-            rt0 = R[k, 1]
+            i = IJ[k, 0]
+            j = IJ[k, 1]
+            nx = Q[k, 0]
+            ny = Q[k, 1]
+            wn = Q[k, 3]
+            wt = Q[k, 4]
+            rn0 = Q[k, 6]
+            rt0 = Q[k, 7]
+            dvx = V[i, 0] - V[j, 0]
+            dvy = V[i, 1] - V[j, 1]
+            spin = K[i, 2] * V[i, 2] + K[j, 2] * V[j, 2]
             # local free velocity: everything but this contact's own impulse
             unf = dvx * nx + dvy * ny - wn * rn0
             utf = dvx * ny - dvy * nx + spin - wt * rt0
-            target = unf + max(0.0, C[k, 2]) / h
+            target = unf + Q[k, 2]
             if target >= 0.0:
                 rn = 0.0
                 rt = 0.0
             else:
                 rn = -target / wn
                 rt = -utf / wt
-                lim = C[k, 5] * rn
+                lim = Q[k, 5] * rn
                 if rt > lim:
                     rt = lim
                 elif rt < -lim:
@@ -251,15 +275,34 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, tol, max_iter
             drn = rn - rn0
             drt = rt - rt0
             if drn != 0.0 or drt != 0.0:
-                _impulse(i, j, nx, ny, drn, drt, vx, vy, w, rad, im, iI)
-                R[k, 0] = rn
-                R[k, 1] = rt
-            sum_dv += (wn * drn) ** 2 + (wt * drt) ** 2
-            sum_v += (wn * rn) ** 2 + (wt * rt) ** 2
+                px = drn * nx + drt * ny
+                py = drn * ny - drt * nx
+                V[i, 0] += K[i, 0] * px
+                V[i, 1] += K[i, 0] * py
+                V[i, 2] += K[i, 1] * drt
+                V[j, 0] -= K[j, 0] * px
+                V[j, 1] -= K[j, 0] * py
+                V[j, 2] += K[j, 1] * drt
+                Q[k, 6] = rn
+                Q[k, 7] = rt
+            dvn = wn * drn
+            dvt = wt * drt
+            vn = wn * rn
+            vt = wt * rt
+            sum_dv += dvn * dvn + dvt * dvt
+            sum_v += vn * vn + vt * vt
         it += 1
         err = np.sqrt(sum_dv / sum_v) if sum_v > 0.0 else 0.0
         if err < tol and (it % check_every == 0 or sum_v == 0.0):
             break
+    for a in range(nalive):
+        i = order[a]
+        vx[i] = V[i, 0]
+        vy[i] = V[i, 1]
+        w[i] = V[i, 2]
+    for k in range(m):
+        R[k, 0] = Q[k, 6]
+        R[k, 1] = Q[k, 7]
     return it, err, rng
 
 
@@ -292,8 +335,8 @@ def step(S, W, order, nalive, has_base, p, rng):
         pen = max(pen, -C[k, 2])
         if R[k, 0] != 0.0 or R[k, 1] != 0.0:
             _impulse(ci[k], cj[k], C[k, 0], C[k, 1], R[k, 0], R[k, 1], vx, vy, w, rad, im, iI)
-    it, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, h, p.tol,
-                                p.max_iter, p.check_every, p.order, rng)
+    it, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive,
+                                h, p.tol, p.max_iter, p.check_every, p.order, rng)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
     for a in range(nalive):
         i = order[a]

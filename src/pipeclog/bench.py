@@ -1,0 +1,221 @@
+"""`pipeclog bench`: what the engine costs, on fixed reference workloads.
+
+Workloads (each timed in one process after a warm-up, so compile time is reported apart):
+  trial_N50      full trials of the protocol, N = 50, mu = 0.4, D/d = 2.6, one core
+  trial_N500     full trial, N = 500, mu = 0.4, D/d = 2.3, one core
+  static_N200    a settled column of N = 200 on its plate (D/d = 2.6): pure solver throughput
+Figures: seconds per trial (median over trials run one by one), steps per second, contacts
+per step, Gauss-Seidel sweeps per step, nanoseconds per contact update (one single-contact
+solve inside a sweep: core time / (sweeps x contacts)), the speedup of a batch from one core
+to all, peak memory, and the projected cost of config/paper.yaml and config/config.yaml from
+measured per-N costs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import statistics
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+import yaml
+
+from . import engine
+from .engine.core import WARM_SLOTS, step
+from .protocol import PipePoint, pipe_height, prepare, run_trials
+from .settings import EngineSettings, preset
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _peak_mb():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def time_trials(point, trials, settings, threads=1):
+    """Run trials one by one on `threads` cores; per-trial seconds and summed stats."""
+    per = []
+    stats = []
+    for t in trials:
+        res = run_trials(point, [int(t)], settings, threads=threads)
+        per.append(res.wall_seconds)
+        stats.append(res.stats[0])
+    stats = np.array(stats)
+    col = {n: stats[:, k] for k, n in enumerate(engine.STAT_NAMES)}
+    steps = col["total_steps"].sum()
+    sweeps = col["total_iterations"].sum()
+    updates = col["contact_updates"].sum()
+    total = float(np.sum(per))
+    return dict(
+        seconds_per_trial=statistics.median(per),
+        seconds_per_trial_max=max(per),
+        steps_per_second=steps / total,
+        contacts_per_step=updates / max(sweeps, 1),
+        iterations_per_step=sweeps / steps,
+        ns_per_contact_update=total / max(updates, 1) * 1e9,
+        trials=len(per),
+        clogged=int((col["outcome"] == 1).sum()),
+    )
+
+
+def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
+    """Settle a column on its plate, then time `steps` more steps of the static bed."""
+    s = settings or EngineSettings()
+    point = PipePoint(0.01, D_over_d, 0.4, N)
+    X0, Y0, seeds = prepare(point, [0])
+    n = N
+    x, y = X0[0].copy(), Y0[0].copy()
+    vx, vy, w = np.zeros(n), np.zeros(n), np.zeros(n)
+    rad = np.full(n, 0.005)
+    m = 7800.0 * np.pi * rad**2
+    im, iI = 1 / m, 2 / (m * rad**2)
+    S = (x, y, vx, vy, w, rad, im, iI, *(np.empty(n) for _ in range(4)))
+    cap = engine.contact_capacity(n)
+    W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
+         np.zeros((cap, 2)), np.empty(cap, np.int64), np.zeros(n, np.int64),
+         np.empty((n, WARM_SLOTS), np.int64), np.empty((n, WARM_SLOTS, 2)))
+    p = s.kernel(point.D, pipe_height(point), 0.4, 0.4)
+    order = np.argsort(y)
+    rng = np.uint64(seeds[0])
+    for _ in range(s.max_settle_steps):
+        _, _, _, _, _, rng = step(S, W, order, n, True, p, rng)
+        if max(np.hypot(vx, vy).max(), (np.abs(w) * rad).max()) < s.settle_speed:
+            break
+    sweeps = 0
+    updates = 0
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        nc, it, _, _, _, rng = step(S, W, order, n, True, p, rng)
+        sweeps += it
+        updates += it * nc
+    total = time.perf_counter() - t0
+    return dict(
+        seconds_per_trial=float("nan"),
+        steps_per_second=steps / total,
+        contacts_per_step=updates / max(sweeps, 1),
+        iterations_per_step=sweeps / steps,
+        ns_per_contact_update=total / max(updates, 1) * 1e9,
+        trials=0,
+    )
+
+
+def parallel_efficiency(point, settings, trials_per_core=6):
+    cores = numba.config.NUMBA_NUM_THREADS
+    trials = np.arange(1000, 1000 + trials_per_core * cores)
+    one = run_trials(point, trials, settings, threads=1).wall_seconds
+    allc = run_trials(point, trials, settings, threads=cores).wall_seconds
+    speedup = one / allc
+    return dict(cores=cores, speedup=speedup, efficiency=speedup / cores)
+
+
+def sweep_points(cfg):
+    """(N, D_over_d, mu, trials) of every grid point of a config's sweeps."""
+    out = []
+    for sweep in (cfg.get("sweeps") or {}).values():
+        trials = sweep.get("trials", 0)
+        for N in sweep["N"]:
+            t = trials
+            if isinstance(trials, dict):
+                t = trials.get(N, trials.get(str(N), trials.get("default", 0)))
+            for Dd in sweep["D_over_d"]:
+                for mu in sweep["mu"]:
+                    out.append((int(N), float(Dd), float(mu), int(t)))
+    return out
+
+
+def project(cfg_path, cost_per_N):
+    """Core-seconds of a config's sweeps from per-N costs (log-log interpolation in N)."""
+    cfg = yaml.safe_load(Path(cfg_path).read_text())
+    Ns = np.array(sorted(cost_per_N))
+    cs = np.array([cost_per_N[n] for n in Ns])
+    total = 0.0
+    for N, _Dd, _mu, t in sweep_points(cfg):
+        c = float(np.exp(np.interp(np.log(N), np.log(Ns), np.log(cs))))
+        if N > Ns[-1]:  # extrapolate with the slope of the last two measured sizes
+            slope = np.log(cs[-1] / cs[-2]) / np.log(Ns[-1] / Ns[-2])
+            c = cs[-1] * (N / Ns[-1]) ** slope
+        total += c * t
+    return total
+
+
+def run(quick=False, accuracy="paper"):
+    s = preset(accuracy)
+    t0 = time.perf_counter()
+    run_trials(PipePoint(0.01, 2.6, 0.4, 10), 1, s, threads=1)  # compile (or load the cache)
+    compile_s = time.perf_counter() - t0
+    n50 = 6 if quick else 16
+    w50 = time_trials(PipePoint(0.01, 2.6, 0.4, 50), range(n50), s)
+    w500 = time_trials(PipePoint(0.01, 2.3, 0.4, 500), range(1 if quick else 2), s)
+    st = static_column(200, 2.6, 50 if quick else 200, s)
+    workloads = [dict(name="trial_N50", **w50), dict(name="trial_N500", **w500),
+                 dict(name="static_N200", **st)]
+    # per-N cost for the projections: the N = 50 and N = 500 workloads plus short samples
+    cost = {50: w50["seconds_per_trial"], 500: w500["seconds_per_trial"]}
+    for N in (25, 100, 200):
+        cost[N] = time_trials(PipePoint(0.01, 2.6, 0.4, N), range(2 if quick else 4),
+                              s)["seconds_per_trial"]
+    par = parallel_efficiency(PipePoint(0.01, 2.6, 0.4, 50), s, 3 if quick else 6)
+    for wl in workloads:
+        wl["peak_memory_mb"] = _peak_mb()
+    paper = project(REPO / "config" / "paper.yaml", cost)
+    default = project(REPO / "config" / "config.yaml", cost)
+    cores = par["cores"]
+    return dict(
+        workloads=workloads,
+        compile_seconds=compile_s,
+        cost_per_trial_by_N=cost,
+        parallel_efficiency=par["efficiency"],
+        parallel_speedup=par["speedup"],
+        paper_core_hours=paper / 3600.0,
+        default_minutes=default / 60.0 / (cores * par["efficiency"]),
+        default_core_minutes=default / 60.0,
+        machine=dict(cores=os.cpu_count(), numba_threads=cores, processor=_cpu_model(),
+                     python=platform.python_version(), numba=numba.__version__),
+        settings=s.as_dict(),
+    )
+
+
+def _cpu_model():
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="pipeclog bench", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions (noisier)")
+    ap.add_argument("--accuracy", default="paper", help="engine preset: fast, paper, fine")
+    a = ap.parse_args(argv)
+    out = run(a.quick, a.accuracy)
+    if a.json:
+        print(json.dumps(out))
+        return 0
+    m = out["machine"]
+    print(f"machine: {m['processor']}, {m['cores']} cores; numba {m['numba']}; "
+          f"compile/cache load {out['compile_seconds']:.1f} s")
+    print(f"{'workload':<13}{'s/trial':>10}{'steps/s':>10}{'contacts':>10}{'sweeps':>9}"
+          f"{'ns/update':>11}{'peak MB':>9}")
+    for wl in out["workloads"]:
+        print(f"{wl['name']:<13}{wl['seconds_per_trial']:>10.4f}{wl['steps_per_second']:>10.0f}"
+              f"{wl['contacts_per_step']:>10.1f}{wl['iterations_per_step']:>9.1f}"
+              f"{wl['ns_per_contact_update']:>11.1f}{wl['peak_memory_mb']:>9.0f}")
+    print(f"speedup 1 -> {m['numba_threads']} cores: {out['parallel_speedup']:.2f} "
+          f"(efficiency {100 * out['parallel_efficiency']:.0f}%)")
+    print("seconds per trial by N (one core): " + ", ".join(
+        f"N={k}: {v:.3f}" for k, v in sorted(out["cost_per_trial_by_N"].items())))
+    print(f"config/paper.yaml: {out['paper_core_hours']:.1f} core-hours projected")
+    print(f"config/config.yaml: {out['default_minutes']:.1f} min on this machine "
+          f"({out['default_core_minutes']:.1f} core-minutes)")
+    return 0
