@@ -43,8 +43,10 @@ def time_trials(point, trials, settings, threads=1):
     per = []
     stats = []
     for t in trials:
+        c0 = time.process_time()
         res = run_trials(point, [int(t)], settings, threads=threads)
-        per.append(res.wall_seconds)
+        # core-seconds: on a shared machine CPU time is steadier than wall time
+        per.append(time.process_time() - c0 if threads == 1 else res.wall_seconds)
         stats.append(res.stats[0])
     stats = np.array(stats)
     col = {n: stats[:, k] for k, n in enumerate(engine.STAT_NAMES)}
@@ -89,12 +91,12 @@ def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
             break
     sweeps = 0
     updates = 0
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for _ in range(steps):
         nc, it, _, _, _, rng = step(S, W, order, n, True, p, rng)
         sweeps += it
         updates += it * nc
-    total = time.perf_counter() - t0
+    total = time.process_time() - t0
     return dict(
         seconds_per_trial=float("nan"),
         steps_per_second=steps / total,

@@ -244,6 +244,10 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
                 perm[k], perm[s] = perm[s], perm[k]
         sum_dv = 0.0
         sum_v = 0.0
+        # the residual is needed only on test sweeps (and the last); other sweeps only ask
+        # whether any impulse is left, which ends force-free steps after one sweep
+        check = (it + 1) % check_every == 0 or it + 1 == max_iter
+        loaded = False
         for kk in range(m):
             k = perm[kk]
             i = IJ[k, 0]
@@ -285,15 +289,22 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
                 V[j, 2] += K[j, 1] * drt
                 Q[k, 6] = rn
                 Q[k, 7] = rt
-            dvn = wn * drn
-            dvt = wt * drt
-            vn = wn * rn
-            vt = wt * rt
-            sum_dv += dvn * dvn + dvt * dvt
-            sum_v += vn * vn + vt * vt
+            if check:
+                dvn = wn * drn
+                dvt = wt * drt
+                vn = wn * rn
+                vt = wt * rt
+                sum_dv += dvn * dvn + dvt * dvt
+                sum_v += vn * vn + vt * vt
+            elif rn != 0.0 or rt != 0.0:
+                loaded = True
         it += 1
-        err = np.sqrt(sum_dv / sum_v) if sum_v > 0.0 else 0.0
-        if err < tol and (it % check_every == 0 or sum_v == 0.0):
+        if check:
+            err = np.sqrt(sum_dv / sum_v) if sum_v > 0.0 else 0.0
+            if err < tol:
+                break
+        elif not loaded:
+            err = 0.0
             break
     for a in range(nalive):
         i = order[a]
