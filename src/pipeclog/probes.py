@@ -91,7 +91,7 @@ PAPER_PROBES = {
     },
     "movie": {
         "mu": 0.4,
-        "panels": [{"D_over_d": 2.8, "want": "clogged", "times": "movie", "min_t_clog": 0.05}],
+        "panels": [{"D_over_d": 2.8, "want": "clogged", "times": "movie", "min_t_clog": 0.15}],
     },
 }
 PROBES = tuple(PAPER_PROBES)
@@ -102,7 +102,7 @@ DEFAULTS = {
     "N": 40,  # disks per probe trial
     "search_trials": 20,  # trials tried per panel for one with the paper's outcome
     "accuracy": "paper",  # engine preset (pipeclog.settings.PRESETS)
-    "movie": {"D_over_d": 2.8, "mu": 0.4, "frame_interval": 0.004},  # clog_movie.gif; s
+    "movie": {"D_over_d": 2.8, "mu": 0.4, "frame_interval": 0.0025},  # clog_movie.gif; s
 }
 BATCH = 4  # trials run together while searching
 LAG_STEPS = 3  # steps before the end searched for the contacts of a final state (run_panel)

@@ -261,10 +261,10 @@ def plot_clog_movie(ds_probe, out, fps=12):
     F = ds_probe.sizes.get("frame", 0)
     paths = style.outputs(out)
     D = float(ds_probe["probe_D"].values[0]) if F else 0.025
-    H = float(ds_probe["probe_H"].values[0]) if F else 0.1
+    H = column_top(ds_probe) if F else 0.1
     R = _radius(ds_probe)
-    width = 1.6
-    height = min(6.0, max(2.5, width * (H + 4 * R) / (D + 2 * R) * 0.6))
+    width = 1.8
+    height = float(np.clip(0.75 * width * (H + 4 * R) / (D + 2 * R), 2.5, 6.0))
     fig, axs = style.figure(width, height)
     ax = axs[0, 0]
     ref = _fn_ref(ds_probe) if F else 1.0
@@ -277,7 +277,7 @@ def plot_clog_movie(ds_probe, out, fps=12):
         draw_frame(ax, ds_probe, f, ref)
         ax.set_xlim(-R * 1e3, (D + R) * 1e3)
         ax.set_ylim(-4 * R * 1e3, H * 1e3)
-        ax.set_xticks([])
+        ax.set_xlabel(LABEL["x_mm"])
         ax.set_ylabel(LABEL["y_mm"])
         t = float(ds_probe["frame_time"].values[f])
         fin = " (final)" if int(ds_probe["frame_final"].values[f]) else ""
@@ -288,6 +288,6 @@ def plot_clog_movie(ds_probe, out, fps=12):
     anim = FuncAnimation(fig, draw, frames=frames, interval=1000 / fps)
     for p in paths:
         p.parent.mkdir(parents=True, exist_ok=True)
-        anim.save(p, writer=PillowWriter(fps=fps), dpi=90)
+        anim.save(p, writer=PillowWriter(fps=fps), dpi=110)
     style.plt.close(fig)
     return paths
