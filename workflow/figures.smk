@@ -2,14 +2,17 @@
 # one rule per figure (pipeclog.figures.FIGURES: its datasets, its plotting function, its
 # caption file). Figures read datasets only; nothing here simulates but the probes.
 # Sweeps the figures read must record the observable groups in pipeclog.figures.NEEDS
-# (n40_d10 and mu_scan: core, arch, bulk).
+# (n40_d10 and mu_scan: core, arch, bulk). The config's `probes:` block: pipeclog.probes.
 
 import json
 
 from pipeclog import figures as _figs
 from pipeclog.probes import PROBES as _PROBES
 
-FIGURES = _figs.all_outputs()
+# the figures whose sweeps this config defines (every figure for the shipped configs);
+# a sweep lacking an observable group a figure needs stops here, naming the key
+_FIGURE_IDS = _figs.configured(config)
+FIGURES = _figs.all_outputs(ids=_FIGURE_IDS)
 
 
 rule probe:
@@ -35,7 +38,7 @@ rule probe:
         " --block {params.block:q} --seed {params.seed} --out {output} > {log} 2>&1"
 
 
-for _fid, _fig in _figs.FIGURES.items():
+for _fid in _FIGURE_IDS:
 
     rule:
         name:

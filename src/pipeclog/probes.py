@@ -186,13 +186,15 @@ def frame_times(times, stats, settings: EngineSettings, interval: float):
 def run_panel(point, trial, times, finals, settings, seed, t_end):
     """Snapshots of one trial: list of frames (time, final, x, y, alive, contacts, lag).
 
-    The engine drops the contact list in a step where a disk leaves the pipe; when that step
-    is the last one, the final state has no contacts. A final frame that lost its contacts
-    so takes those of the latest of the LAG_STEPS steps before the end that has them (the
-    disks are at rest there), restricted to the disks still in the pipe; ``lag`` says how
-    many steps earlier (0 normally)."""
-    pre = [t_end - k * settings.dt for k in range(1, LAG_STEPS + 1) if t_end - k * settings.dt >= 0]
-    asked = list(times) + pre
+    The engine drops its contact list in a step where a disk leaves the pipe, so a snapshot
+    right after such a step (often the final state of a clog) has no contacts. Such a frame
+    takes the contacts of the latest of the LAG_STEPS steps before it that has them,
+    restricted to the disks still in the pipe; ``lag`` says how many steps earlier (0
+    normally, and always 0 once the engine keeps those contacts)."""
+    dt = settings.dt
+    shown = [min(float(t), t_end) for t in times]
+    earlier = [max(t - k * dt, 0.0) for t in shown for k in range(1, LAG_STEPS + 1)]
+    asked = list(times) + earlier
     out = run_single(point, trial, settings, seed=seed, snapshot_times=asked)
     t_end = float(out["stats"][engine.STAT_NAMES.index("t_end")])
     order = np.argsort(np.asarray(asked), kind="stable")
@@ -212,9 +214,9 @@ def run_panel(point, trial, times, finals, settings, seed, t_end):
     for k in range(len(times)):
         x, y, alive, c = snap(k)
         lag = 0
-        if finals[k] and len(c) == 0 and alive.any():
-            for j, _ in enumerate(pre):
-                cp = snap(len(times) + j)[3]
+        if len(c) == 0 and alive.any():
+            for j in range(LAG_STEPS):
+                cp = snap(len(times) + k * LAG_STEPS + j)[3]
                 ci, cj = cp[:, 0].astype(int), cp[:, 1].astype(int)
                 keep = alive[ci] & np.where(cj >= 0, alive[np.maximum(cj, 0)], True)
                 if keep.any():

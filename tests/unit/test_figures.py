@@ -307,3 +307,13 @@ def test_tiny_probe_run_has_the_paper_frames():
         assert (out == probes.OUTCOMES[panel["want"]]) == (match > 0)
     assert ds.sizes["disk"] == 6
     assert int(ds["frame_contact_count"].sum()) == ds.sizes["frame_contact"]
+
+
+def test_configured_figures_and_missing_groups():
+    sweeps = {n: {"observables": list(g)} for n, g in figures.NEEDS.items()}
+    assert set(figures.configured({"sweeps": sweeps})) == set(figures.FIGURES)
+    only_n = figures.configured({"sweeps": {"n_scan": {}}})
+    assert "fig2a" in only_n and "fig3b" in only_n and "fig2b" not in only_n
+    sweeps["mu_scan"] = {"observables": ["core", "arch"]}
+    with pytest.raises(ValueError, match=r"sweeps.mu_scan.observables.*add \['bulk'\]"):
+        figures.configured({"sweeps": sweeps})

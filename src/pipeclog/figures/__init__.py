@@ -77,6 +77,27 @@ NEEDS = {
 }
 
 
+def sweeps_of(fid: str) -> list[str]:
+    return [n.split("/", 1)[1] for n in FIGURES[fid].inputs if n.startswith("sweeps/")]
+
+
+def configured(config: dict) -> list[str]:
+    """Ids of the figures whose sweeps the config defines (all of them for the shipped
+    configs). A sweep a figure reads that lacks an observable group the figure needs is a
+    config error, raised here before any job runs."""
+    sweeps = config.get("sweeps", {})
+    for name, groups in NEEDS.items():
+        if name in sweeps:
+            have = set(sweeps[name].get("observables", ["core"])) | {"core"}
+            lack = [g for g in groups if g not in have]
+            if lack:
+                raise ValueError(
+                    f"sweeps.{name}.observables={sorted(have)}: the figures need "
+                    f"{list(groups)} (add {lack})"
+                )
+    return [fid for fid in FIGURES if all(s in sweeps for s in sweeps_of(fid))]
+
+
 def input_paths(fid: str, results: str = "results") -> list[str]:
     return [f"{results}/{name}.nc" for name in FIGURES[fid].inputs]
 
@@ -85,8 +106,8 @@ def output_paths(fid: str, figures: str = "figures") -> list[str]:
     return [f"{figures}/{fid}.{ext}" for ext in FIGURES[fid].formats]
 
 
-def all_outputs(figures: str = "figures") -> list[str]:
-    return [p for fid in FIGURES for p in output_paths(fid, figures)]
+def all_outputs(figures: str = "figures", ids=None) -> list[str]:
+    return [p for fid in (FIGURES if ids is None else ids) for p in output_paths(fid, figures)]
 
 
 def caption_path(fid: str) -> Path:
