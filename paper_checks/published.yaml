@@ -1,0 +1,332 @@
+# Published claims of Zhou et al., "Clogging-flowing transition of granular media in a 2D
+# vertical pipe", as data. `pipeclog.checks` measures each one from the sweep datasets.
+#
+# Per claim:
+#   id         unique, used as the key of report.json
+#   claim      the sentence it comes from, in our own short words
+#   source     where the paper says it (section / figure / equation)
+#   figure     the figure id that shows it (figures/<figure>.*)
+#   published  the paper's value (a number, or a text for a qualitative claim)
+#   statistic  what measures it (kind + parameters; see paper_checks/README.md)
+#   data       candidate (sweep, selection) pairs; the first one present is used, except for
+#              statistics that pool (arch_share pools every candidate)
+#   verdict    the rule and tolerance that decide it:
+#                within:  pass if the 95% interval meets [published - tolerance, published +
+#                         tolerance]; fail if it misses it; not enough data if it is wider than
+#                         the band (max_width, default 2 x tolerance).
+#                sign:    pass if the interval lies beyond min_effect on the claimed side
+#                         (direction positive / negative); fail if it lies on the other side;
+#                         not enough data if it contains min_effect.
+#                at_most: pass if high <= limit; fail if low > limit; else not enough data.
+#   explain    what could explain a difference, where the paper itself hints at it
+#
+# D/d values are the grid of Table II (supplement): d = 10 mm gives 2.0, 2.1, ..., 2.5, 2.55,
+# 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0.
+
+defaults:
+  # The intervals carry the uncertainty; the minima only keep an estimate from resting on a
+  # handful of trials (the default config runs 16-32 trials per point, the paper >= 500).
+  min_trials: 10            # decided (flowed or clogged), healthy trials a J point needs
+  min_events: 10            # clogged trials with a three-disk arch a per-arch statistic needs
+  max_unhealthy_share: 0.05 # share of a point's trials with healthy = 0 that we tolerate
+  max_undecided_share: 0.05 # share of a point's trials with outcome = 2 (step cap) we tolerate
+  n_boot: 2000              # bootstrap replicates
+  seed: 20250101            # bootstrap seed (numpy SeedSequence with the claim id)
+
+sources:
+  mu04_N50: &mu04_N50
+    - {sweep: n_scan, select: {mu: 0.4, N: 50}}
+    - {sweep: mu_scan, select: {mu: 0.4, N: 50}}
+  mu04_N40: &mu04_N40
+    - {sweep: n40_d10, select: {mu: 0.4, N: 40}}
+    - {sweep: n_scan, select: {mu: 0.4, N: 40}}
+  arches_mu04: &arches_mu04
+    - {sweep: n40_d10, select: {mu: 0.4, N: 40}}
+    - {sweep: n_scan, select: {mu: 0.4, N: 50}}
+    - {sweep: mu_scan, select: {mu: 0.4, N: 50}}
+
+claims:
+  # ---------------------------------------------------------------- the transition at mu = 0.4
+  - id: transition_mu04
+    claim: A critical (D/d)_c of about 2.45 separates flowing from clogging at mu = 0.4.
+    source: Results, Fig. 2(a); Eq. 8 with mu = 0.4 gives 2.448
+    figure: fig2a
+    published: 2.45
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 2.7]}
+    data: *mu04_N50
+    verdict: {rule: within, tolerance: 0.05}
+    explain: The paper's curves use at least 500 trials per point (Table II); a coarser grid
+      near 2.45 (2.4, 2.5) limits any estimate to the bracket.
+
+  - id: transition_mu04_N40
+    claim: At N = 40 and mu = 0.4 clogging starts above D/d = 2.45 (besides the peak at 2).
+    source: Results, Fig. 1(e) (simulation curve)
+    figure: fig1e
+    published: 2.45
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 2.7]}
+    data: *mu04_N40
+    verdict: {rule: within, tolerance: 0.05}
+
+  - id: transition_independent_of_N
+    claim: Increasing N does not move (D/d)_c (sharp transition).
+    source: Results, Fig. 2(a)
+    figure: fig2a
+    published: 0.0
+    statistic:
+      kind: threshold_slope
+      method: half_max         # crossing of max(J)/2: defined even if J stays below 1/2
+      range: [2.0, 2.7]
+      over: N
+      transform: log10         # slope in D/d per decade of N
+      values: [25, 40, 50, 75, 100, 200, 500]
+    data: [{sweep: n_scan, select: {mu: 0.4}}]
+    verdict: {rule: within, tolerance: 0.05}
+
+  # ------------------------------------------------------------------ Eq. 8 for every mu (Fig. 2c)
+  # Eq. 8: the flowing region ends at D/d = max((3 - mu^2)/(1 + mu^2), 2). For mu >= 0.6 the
+  # bound is 2, the edge of the studied range: J >= 1/2 from D/d = 2 on gives (D/d)_c = 2.
+  # For mu >= 0.4 the search stops at 2.7, below the drop at 2.73, so that a rise after the drop
+  # is not mistaken for the boundary.
+  - id: eq8_mu0.1
+    claim: The flowing region extends to (3 - mu^2)/(1 + mu^2) = 2.960 at mu = 0.1.
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.960
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 3.0]}
+    data: [{sweep: mu_scan, select: {mu: 0.1, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+    explain: Near D/d = 3 a three-disk arch is geometrically unlikely (Eq. 1), so J may never
+      reach 1/2 and the grid cannot bracket the boundary.
+  - id: eq8_mu0.25
+    claim: The flowing region extends to 2.765 at mu = 0.25.
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.765
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 3.0]}
+    data: [{sweep: mu_scan, select: {mu: 0.25, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+    explain: The paper notes Eq. 8 slightly underestimates the flowing range for 2.73 < D/d < 3.
+  - id: eq8_mu0.3
+    claim: The flowing region extends to 2.670 at mu = 0.3.
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.670
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 3.0]}
+    data: [{sweep: mu_scan, select: {mu: 0.3, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+  - id: eq8_mu0.4
+    claim: The flowing region extends to 2.448 at mu = 0.4.
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.448
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 2.7]}
+    data: [{sweep: mu_scan, select: {mu: 0.4, N: 50}}, {sweep: n_scan, select: {mu: 0.4, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+  - id: eq8_mu0.5
+    claim: The flowing region extends to 2.200 at mu = 0.5.
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.200
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 2.7]}
+    data: [{sweep: mu_scan, select: {mu: 0.5, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+  - id: eq8_mu0.6
+    claim: At mu = 0.6 Eq. 8 leaves no flowing region ((3 - mu^2)/(1 + mu^2) = 1.94 < 2).
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.0
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 2.7], clip: [2.0, 3.0]}
+    data: [{sweep: mu_scan, select: {mu: 0.6, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+  - id: eq8_mu0.75
+    claim: At mu = 0.75 Eq. 8 leaves no flowing region.
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.0
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 2.7], clip: [2.0, 3.0]}
+    data: [{sweep: mu_scan, select: {mu: 0.75, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+  - id: eq8_mu0.9
+    claim: At mu = 0.9 Eq. 8 leaves no flowing region.
+    source: Eq. 8; Fig. 2(c)
+    figure: fig2c
+    published: 2.0
+    statistic: {kind: threshold, method: interpolation, level: 0.5, range: [2.0, 2.7], clip: [2.0, 3.0]}
+    data: [{sweep: mu_scan, select: {mu: 0.9, N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+
+  # ----------------------------------------------------------------------------- trends of J
+  - id: transition_decreases_with_mu
+    claim: (D/d)_c decreases as mu increases.
+    source: Results, Fig. 2(b)
+    figure: fig2b
+    published: "< 0 (Eq. 8 slope from mu = 0.25 to 0.5: -2.3)"
+    statistic:
+      kind: threshold_slope
+      method: interpolation
+      range: [2.0, 3.0]
+      over: mu
+      values: [0.1, 0.25, 0.3, 0.4, 0.5]
+    data: [{sweep: mu_scan, select: {N: 50}}]
+    verdict: {rule: sign, direction: negative, min_effect: 0.0}
+
+  - id: J_increases_with_N
+    claim: J increases with N.
+    source: Results, Fig. 2(a)
+    figure: fig2a
+    published: "> 0"
+    statistic:
+      kind: J_window_slope
+      window: [2.5, 2.9]       # the clogging regime at mu = 0.4
+      over: N
+      transform: log10         # slope of the window-mean J per decade of N
+      values: [25, 40, 50, 75, 100, 200, 500]
+    data: [{sweep: n_scan, select: {mu: 0.4}}]
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+
+  - id: drop_at_2.73
+    claim: J drops abruptly at D/d = 2.73 (mu = 0.4).
+    source: Results and Conclusion; Fig. 2(a,b) (dashed line at 2.73)
+    figure: fig2a
+    published: "> 0 (J(2.70) - J(2.75))"
+    statistic: {kind: J_difference, a: [2.7], b: [2.75]}
+    data: *mu04_N50
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+    explain: The paper links the drop to the bottom wall disk touching two disks above 2.73;
+      the N_f claims below test that mechanism.
+
+  - id: second_decrease_2.9
+    claim: A second decrease of J occurs around D/d = 2.9 (mu = 0.4).
+    source: Conclusion; Fig. 2(a)
+    figure: fig2a
+    published: "> 0 (J(2.85) - J(2.95))"
+    statistic: {kind: J_difference, a: [2.85], b: [2.95]}
+    data: *mu04_N50
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+
+  - id: J_near_zero_at_3
+    claim: At D/d = 3 a three-disk arch, hence a clog, becomes very unlikely (J near 0).
+    source: Results (after Eq. 1); Fig. 2(a)
+    figure: fig2a
+    published: "~0 (at most 0.1)"
+    statistic: {kind: J_value, at: 3.0}
+    data: *mu04_N50
+    verdict: {rule: at_most, limit: 0.1}
+
+  - id: J_order_2.7_2.9_2.5
+    claim: At mu = 0.4, J(2.7) > J(2.9) > J(2.5).
+    source: Supplement, Sec. III (discussion of Fig. S6)
+    figure: fig2a
+    published: "> 0 (smaller of the two differences)"
+    statistic: {kind: J_chain, points: [2.7, 2.9, 2.5]}
+    data: *mu04_N50
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+
+  # -------------------------------------------------------- the second peak at D/d = 2 (mu >= 0.6)
+  - id: second_peak_mu0.6
+    claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.6).
+    source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
+    figure: fig2b
+    published: "> 0 (J(2.0) - min J over 2.1..2.5)"
+    statistic: {kind: J_difference, a: [2.0], b_min_over: [2.05, 2.5]}
+    data: [{sweep: mu_scan, select: {mu: 0.6, N: 50}}]
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+  - id: second_peak_mu0.75
+    claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.75).
+    source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
+    figure: fig2b
+    published: "> 0 (J(2.0) - min J over 2.1..2.5)"
+    statistic: {kind: J_difference, a: [2.0], b_min_over: [2.05, 2.5]}
+    data: [{sweep: mu_scan, select: {mu: 0.75, N: 50}}]
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+  - id: second_peak_mu0.9
+    claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.9).
+    source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
+    figure: fig2b
+    published: "> 0 (J(2.0) - min J over 2.1..2.5)"
+    statistic: {kind: J_difference, a: [2.0], b_min_over: [2.05, 2.5]}
+    data: [{sweep: mu_scan, select: {mu: 0.9, N: 50}}]
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+
+  # -------------------------------------------------------------------------- arch geometry
+  - id: theta_eq1
+    claim: The mean arch angle follows Eq. 1, theta = arccos(D/(2d) - 1/2).
+    source: Eq. 1; Fig. 4(b,c) (d = 10 mm, N = 40, mu = 0.4)
+    figure: fig4c
+    published: 0.0
+    statistic: {kind: theta_deviation, range: [2.05, 2.95]}   # largest |mean theta - Eq. 1|, rad
+    data: *mu04_N40
+    verdict: {rule: within, tolerance: 0.05}
+    explain: Eq. 1 assumes a symmetric arch; the paper finds wider theta distributions above
+      D/d = 2.5, which move the mean where the distribution is skewed.
+
+  - id: theta_independent_of_mu
+    claim: The mean arch angle hardly depends on mu (D/d = 2.7).
+    source: Results (after Eq. 1); Supplement Fig. S4(a)
+    figure: figS4a
+    published: 0.0
+    statistic: {kind: theta_range, at: 2.7, over: mu}   # max - min of mean theta over mu, rad
+    data: [{sweep: mu_scan, select: {N: 50}}]
+    verdict: {rule: within, tolerance: 0.05}
+
+  - id: three_disk_arches
+    claim: Every clog for 2 < D/d < 3 is mediated by a three-disk arch.
+    source: Results (discussion of Fig. 3); Fig. 3(c)
+    figure: fig3c
+    published: 1.0
+    statistic: {kind: arch_share, size: 3, open_range: [2.0, 3.0]}
+    data:
+      - {sweep: n_scan}
+      - {sweep: mu_scan}
+      - {sweep: n40_d10}
+      - {sweep: n40_d12}
+    verdict: {rule: within, tolerance: 0.05}
+
+  # ------------------------------------------------------------------------ arch contact forces
+  - id: ft_eq7_near_transition
+    claim: In arches near the transition f_t is close to (1 - cos theta) f_n / sin theta.
+    source: Results, Fig. 5(a); Eq. 7
+    figure: fig5a
+    published: 1.0
+    statistic: {kind: contact_ratio, mode: eq7, at: 2.5, kinds: [0]}   # median f_t / (tan(theta/2) f_n)
+    data: *arches_mu04
+    verdict: {rule: within, tolerance: 0.15}
+
+  - id: mobilized_friction_D2.5_mu0.4
+    claim: Near the transition (D/d = 2.5, mu = 0.4) arch contacts nearly reach f_t = mu f_n.
+    source: Results (Fig. 5(a)); Supplement Fig. S5(a)
+    figure: figS5a
+    published: 1.0
+    statistic: {kind: contact_ratio, mode: mobilized, at: 2.5, kinds: [0, 1]}   # median f_t / (mu f_n)
+    data: *arches_mu04
+    verdict: {rule: within, tolerance: 0.1}
+    explain: By Eqs. 4-6 the disk-disk and disk-wall contacts saturate together; a solver
+      tolerance that leaves residual force imbalance lowers the mobilized friction.
+
+  - id: mobilized_friction_mu0.3_D2.7
+    claim: Near the transition (mu = 0.3, D/d = 2.7) arch contacts nearly reach f_t = mu f_n.
+    source: Supplement Fig. S5(b)
+    figure: figS5b
+    published: 1.0
+    statistic: {kind: contact_ratio, mode: mobilized, at: 2.7, kinds: [0, 1]}
+    data: [{sweep: mu_scan, select: {mu: 0.3, N: 50}}]
+    verdict: {rule: within, tolerance: 0.1}
+
+  # -------------------------------------------------------------------------- bulk contacts
+  - id: Nf_pp_rises_at_2.73
+    claim: Disk-disk contacts per disk N_f start to increase at D/d ~ 2.73 (mu = 0.4).
+    source: Results, Fig. 5(b)
+    figure: fig5b
+    published: "> 0 (mean over 2.75, 2.8 minus mean over 2.65, 2.7)"
+    statistic: {kind: mean_difference, variable: N_f_pp, after: [2.75, 2.8], before: [2.65, 2.7]}
+    data: *arches_mu04
+    verdict: {rule: sign, direction: positive, min_effect: 0.0}
+
+  - id: Nf_pw_falls_at_2.73
+    claim: Disk-wall contacts per disk N_f start to decrease at D/d ~ 2.73 (mu = 0.4).
+    source: Results, Fig. 5(b)
+    figure: fig5b
+    published: "< 0 (mean over 2.75, 2.8 minus mean over 2.65, 2.7)"
+    statistic: {kind: mean_difference, variable: N_f_pw, after: [2.75, 2.8], before: [2.65, 2.7]}
+    data: *arches_mu04
+    verdict: {rule: sign, direction: negative, min_effect: 0.0}
