@@ -1,0 +1,35 @@
+# Paper checks: every claim of paper_checks/published.yaml measured from the sweep datasets
+# (pipeclog.checks), with a 95% interval and a verdict; writes paper_checks/report.{md,json}.
+# A sweep of the config that a claim needs and the config lacks gives "not enough data".
+#
+#   snakemake -c2 paper_checks                       report from the config's sweeps
+#   snakemake -c2 paper_checks --config strict=true  and fail when any claim fails
+#
+# With strict=true a failing claim makes the job fail; Snakemake then removes the outputs, so
+# the log (results/logs/paper_checks/report.log) lists each failing claim.
+
+CHECKS = ["paper_checks/report.md", "paper_checks/report.json"]
+_STRICT = str(config.get("strict", False)).lower() in ("true", "1", "yes")
+
+
+rule paper_checks_report:
+    input:
+        claims="paper_checks/published.yaml",
+        sweeps=grid.sweep_paths(config),
+    output:
+        report="paper_checks/report.md",
+        json="paper_checks/report.json",
+    log:
+        "results/logs/paper_checks/report.log",
+    params:
+        strict="--strict" if _STRICT else "",
+        out=lambda wildcards, output: os.path.dirname(output.report),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=15,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.checks --claims {input.claims} --sweeps {input.sweeps}"
+        " --out {params.out} {params.strict} > {log} 2>&1"
