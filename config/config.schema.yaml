@@ -11,6 +11,11 @@ type: object
 additionalProperties: false
 required: [sweeps]
 properties:
+  strict:
+    description: "paper_checks fails the run when any published claim fails (set with --config strict=true)"
+    type: [boolean, string]
+    enum: [true, false, "true", "false", "True", "False", "1", "0", "yes", "no"]
+    default: false
   seed:
     type: integer
     minimum: 0
