@@ -19,8 +19,8 @@ ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
 # the kernels' view of the settings (a numba-friendly named tuple; floats and ints only)
 KernelParams = namedtuple(
     "KernelParams",
-    "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed max_settle_steps "
-    "stop_speed max_discharge_steps flow_speed cold_start order",
+    "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed "
+    "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order",
 )
 
 

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from conftest import (
     D_DISK,
-    G,
     R_DISK,
     RHO,
     WEIGHT,
+    G,
     bare_arch_threshold,
     loaded_arch_threshold,
     run_disks,
