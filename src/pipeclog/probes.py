@@ -32,6 +32,7 @@ rows after those of frames 0..f-1: ``frame_contact_i``, ``frame_contact_j`` (ant
 from __future__ import annotations
 
 import copy
+import json
 
 import numpy as np
 import xarray as xr
@@ -275,7 +276,9 @@ def run_probe(name: str, cfg: dict | None = None, seed: int = DEFAULT_SEED, log=
         )
         frames += [dict(f, panel=p) for f in fr]
     ds = assemble(rows, frames, d=float(cfg["d"]), N=int(cfg["N"]))
-    ds.attrs.update(probe=name, engine_settings=str(settings.as_dict()), seed=int(seed))
+    ds.attrs.update(
+        probe=name, engine_settings=json.dumps(settings.as_dict(), sort_keys=True), seed=int(seed)
+    )
     return ds
 
 
@@ -354,7 +357,6 @@ def write_probe(name: str, out, cfg: dict | None = None, seed: int = DEFAULT_SEE
 
 def main(argv=None) -> int:
     import argparse
-    import json
 
     ap = argparse.ArgumentParser(
         prog="python -m pipeclog.probes", description="run one probe into a netCDF file"
