@@ -8,11 +8,13 @@ import json
 
 from pipeclog import figures as _figs
 from pipeclog.probes import PROBES as _PROBES
+from pipeclog.probes import probe_config as _probe_config
 
 # the figures whose sweeps this config defines (every figure for the shipped configs);
 # a sweep lacking an observable group a figure needs stops here, naming the key
 _FIGURE_IDS = _figs.configured(config)
 FIGURES = _figs.all_outputs(ids=_FIGURE_IDS)
+_probe_config(config.get("probes", {}))  # an unknown or out-of-range probes key stops here
 
 
 rule probe:
