@@ -70,6 +70,22 @@ def _top(order, nalive, y, rad):
 
 
 @jit
+def _drop_departed(m, ci, cj, C, R, alive):
+    """Keep the contacts whose disks are all still in the pipe (in order); returns their count.
+    Only the exported lists use them: the next step detects its contacts afresh."""
+    k_out = 0
+    for k in range(m):
+        if alive[ci[k]] and (cj[k] < 0 or alive[cj[k]]):
+            if k_out != k:
+                ci[k_out] = ci[k]
+                cj[k_out] = cj[k]
+                C[k_out] = C[k]
+                R[k_out] = R[k]
+            k_out += 1
+    return k_out
+
+
+@jit
 def _export_contacts(m, ci, cj, C, R, h, out):
     """Contacts with their impulse converted to a mean force over the step (N)."""
     k_out = 0
@@ -190,7 +206,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
                 k += 1
         if k < nalive:
             nalive = k
-            m = 0  # contacts of departed disks are stale; no snapshot may show them
+            m = _drop_departed(m, ci, cj, C, R, alive)
         vmax = 0.0
         for a in range(nalive):
             i = order[a]
