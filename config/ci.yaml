@@ -43,3 +43,21 @@ sweeps:
     chunk: 3
     observables: [core]
     accuracy: fast
+# speed/accuracy study, tiny: two N = 10 scenes, 2 trials, one value per knob kind
+convergence:
+  N: 10
+  scenes:
+    - {D_over_d: 2.5, mu: 0.4}
+    - {D_over_d: 2.7, mu: 0.3}
+  trials: 2
+  reference: {dt: 2.5e-4, tol: 1.0e-5}
+  knobs:
+    dt: [1.0e-3]
+    tol: [1.0e-3]
+    order: [shuffled]
+    cold_start: [true]
+  n_boot: 200
+probes:
+  N: 10
+  search_trials: 2
+  accuracy: fast

@@ -7,7 +7,8 @@
 # engine gets there), growing like N^2.5 as measured (N = 100 ~ 0.57 s, N = 200 ~ 3.2 s at the
 # target). That gives ~730 core-s of trials plus ~1.7 core-s of start-up per job (271 jobs,
 # one per grid point: chunk >= trials), ~10 min on 2 cores, figures included.
-# N = 500 (~30 core-s per trial at the target) is left to config/paper.yaml.
+# N = 500 runs one trial per D/d (~5-13 core-s each): enough to draw its curve in Fig. 2(a),
+# with the Wilson interval saying how little one trial tells; config/paper.yaml has 300.
 # To re-size: change the trials, check `snakemake -n figures`, and read the measured cost in
 # results/tables/<sweep>.tsv (core_seconds_per_trial).
 seed: 20250101
@@ -21,8 +22,8 @@ sweeps:
     d: 0.01
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
-    N: [25, 40, 50, 75, 100, 200]
-    trials: {default: 16, 100: 12, 200: 4}
+    N: [25, 40, 50, 75, 100, 200, 500]
+    trials: {default: 16, 100: 12, 200: 4, 500: 1}
     chunk: 16
     observables: [core]
     accuracy: paper
@@ -56,3 +57,30 @@ sweeps:
     chunk: 32
     observables: [core]
     accuracy: paper
+# Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob
+# alone from the paper preset on five N = 50 scenes, against the reference (dt = 1.25e-4 s,
+# tol = 1e-6). 21 settings x 5 scenes x 24 trials (~0.7 core-s per trial-scene summed over
+# the settings when measured; the reference alone ~1 core-s): ~12 core-min, ~6 min on 2 cores.
+# Results: paper_checks/speed_accuracy.md, figures/speed_accuracy.png.
+convergence:
+  d: 0.01
+  N: 50
+  scenes:
+    - {D_over_d: 2.4, mu: 0.4}
+    - {D_over_d: 2.5, mu: 0.4}
+    - {D_over_d: 2.6, mu: 0.4}
+    - {D_over_d: 2.8, mu: 0.4}
+    - {D_over_d: 2.7, mu: 0.3}   # just above its Eq. 8 boundary, (3 - mu^2)/(1 + mu^2) = 2.67
+  trials: 24
+  base: paper
+  reference: {dt: 1.25e-4, tol: 1.0e-6}
+  knobs:
+    dt: [2.0e-3, 1.0e-3, 5.0e-4, 2.5e-4, 1.25e-4]
+    tol: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
+    max_iter: [200, 2000, 20000]
+    check_every: [1, 10, 50, 200]
+    order: [detection, reversed, shuffled, symmetric]
+    theta: [0.5, 0.75, 1.0]
+    cold_start: [false, true]
+  extras:
+    - {tol: 1.0e-6, order: shuffled}   # does the sweep order still matter at a tight tolerance?
