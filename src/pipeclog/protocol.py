@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+import warnings
 
 import numba
 import numpy as np
@@ -162,9 +163,30 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
     finally:
         numba.set_num_threads(old)
     wall = time.perf_counter() - t0
+    _warn_unhealthy(point, settings, stats)
     return TrialResults(point, settings, trials, int(seed), stats,
                         disks if keep_state else None, conts if keep_state else None,
                         point.D, H, wall, threads)
+
+
+class ConvergenceWarning(UserWarning):
+    """Gauss-Seidel stopped at its iteration cap, or the bed did not settle, in some trials."""
+
+
+def _warn_unhealthy(point, settings, stats):
+    capped = int((stats[:, engine.STAT_NAMES.index("cap_hits")] > 0).sum())
+    unsettled = int((stats[:, engine.STAT_NAMES.index("settled")] == 0).sum())
+    if capped:
+        warnings.warn(
+            f"{capped} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "
+            f"N={point.N}: Gauss-Seidel hit its cap of {settings.max_iter} sweeps during the "
+            f"discharge without reaching tol={settings.tol} (flagged in cap_hits; the trials "
+            "count as unhealthy)", ConvergenceWarning, stacklevel=3)
+    if unsettled:
+        warnings.warn(
+            f"{unsettled} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "
+            f"N={point.N}: the bed was still moving after {settings.max_settle_steps} "
+            "deposition steps (flagged in settled)", ConvergenceWarning, stacklevel=3)
 
 
 def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = None,
