@@ -50,7 +50,7 @@ wildcard_constraints:
 include: "workflow/simulate.smk"
 
 
-for _stage in ("figures", "checks"):
+for _stage in ("figures", "checks", "convergence"):
     if os.path.exists(os.path.join(workflow.basedir, "workflow", f"{_stage}.smk")):
 
         include: f"workflow/{_stage}.smk"

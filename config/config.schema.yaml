@@ -61,9 +61,90 @@ properties:
     description: single-trial snapshot runs for the figures (defined by the figures issue)
   convergence:
     type: object
-    additionalProperties: true
+    additionalProperties: false
     default: {}
-    description: speed/accuracy study (defined by a later issue)
+    description: "speed/accuracy study (pipeclog.convergence, rule convergence): each knob changed alone from the base preset, on reference scenes, against the reference setting; absent keys take pipeclog.convergence.DEFAULTS"
+    properties:
+      d:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 0.01
+        description: disk diameter d of the scenes (m)
+      N:
+        type: integer
+        minimum: 1
+        maximum: 1000000
+        default: 50
+        description: number of disks of every scene (1)
+      scenes:
+        type: array
+        minItems: 1
+        description: "reference scenes: pipe width over d (1) and friction (1); default D/d 2.4, 2.5, 2.6, 2.8 at mu = 0.4 and D/d = 2.7 at mu = 0.3 (Eq. 8 boundary 2.67)"
+        items:
+          type: object
+          additionalProperties: false
+          required: [D_over_d, mu]
+          properties:
+            D_over_d: {type: number, exclusiveMinimum: 1.0, maximum: 100.0, description: "pipe width over disk diameter (1)"}
+            mu: {type: number, minimum: 0.0, maximum: 100.0, description: "friction, disk-disk = disk-wall (1)"}
+      trials:
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 24
+        description: trials per scene and setting (1); trial indices 0..trials-1 in every setting, so the same initial columns
+      base:
+        type: string
+        enum: [fast, paper, fine]
+        default: paper
+        description: the preset every setting starts from (the baseline)
+      reference:
+        type: object
+        default: {dt: 1.25e-4, tol: 1.0e-6}
+        description: "engine overrides of the reference setting, the finest one, against which the error in J is measured (default dt = 1.25e-4 s, tol = 1e-6)"
+        additionalProperties: false
+        properties: &knobvalues
+          dt: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2, description: "time step (s)"}
+          tol: {type: number, exclusiveMinimum: 0, minimum: 1.0e-12, maximum: 1.0, description: "Gauss-Seidel 'Quad' tolerance (1)"}
+          max_iter: {type: integer, minimum: 1, maximum: 10000000, description: "Gauss-Seidel sweeps per step at most (1)"}
+          check_every: {type: integer, minimum: 1, maximum: 1000000, description: "sweeps between convergence tests (1)"}
+          order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
+          theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}
+          cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
+      knobs:
+        type: object
+        additionalProperties: false
+        description: "values of each knob, each changed alone (a value equal to the base preset's is the baseline); step caps scale with dt so the simulated durations stay the base preset's; default dt 2e-3..1.25e-4 s, tol 1e-2..1e-6, max_iter 200/2000/20000, check_every 1/10/50/200, every order, theta 0.5/0.75/1, cold and warm start"
+        properties:
+          dt: {type: array, minItems: 1, uniqueItems: true, description: "time steps (s)", items: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2}}
+          tol: {type: array, minItems: 1, uniqueItems: true, description: "Gauss-Seidel tolerances (1)", items: {type: number, exclusiveMinimum: 0, minimum: 1.0e-12, maximum: 1.0}}
+          max_iter: {type: array, minItems: 1, uniqueItems: true, description: "sweep caps (1)", items: {type: integer, minimum: 1, maximum: 10000000}}
+          check_every: {type: array, minItems: 1, uniqueItems: true, description: "sweeps between convergence tests (1)", items: {type: integer, minimum: 1, maximum: 1000000}}
+          order: {type: array, minItems: 1, uniqueItems: true, description: "Gauss-Seidel contact orders", items: {type: string, enum: [detection, reversed, shuffled, symmetric]}}
+          theta: {type: array, minItems: 1, uniqueItems: true, description: "Moreau-Jean theta values (1)", items: {type: number, minimum: 0.5, maximum: 1.0}}
+          cold_start: {type: array, minItems: 1, uniqueItems: true, description: "warm (false) and cold (true) start at the plate's removal", items: {type: boolean}}
+      extras:
+        type: array
+        default: []
+        description: "further settings, several knobs at once (engine overrides on the base preset), e.g. {tol: 1e-6, order: shuffled}: does a knob's effect survive a tight tolerance"
+        items:
+          type: object
+          minProperties: 1
+          additionalProperties: false
+          properties: *knobvalues
+      presets:
+        type: array
+        default: []
+        uniqueItems: true
+        description: "shipped presets measured as they are (pipeclog.settings.PRESETS, their own step caps); the base preset is the baseline"
+        items: {type: string, enum: [fast, paper, fine]}
+      n_boot:
+        type: integer
+        minimum: 100
+        maximum: 1000000
+        default: 2000
+        description: bootstrap and permutation replicates of the error in J (1)
 
 $defs:
   sweep:

@@ -59,9 +59,10 @@ sweeps:
     accuracy: paper
 # Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob
 # alone from the paper preset on five N = 50 scenes, against the reference (dt = 1.25e-4 s,
-# tol = 1e-6). 21 settings x 5 scenes x 24 trials (~0.7 core-s per trial-scene summed over
-# the settings when measured; the reference alone ~1 core-s): ~12 core-min, ~6 min on 2 cores.
-# Results: paper_checks/speed_accuracy.md, figures/speed_accuracy.png.
+# tol = 1e-6), plus two combinations and the shipped fast/fine presets: 24 settings x 5 scenes
+# x 24 trials. Measured: ~730 core-s in all (the reference 0.9 and shuffled+tol=1e-6 0.84
+# core-s per trial, paper 0.17), ~6 min on 2 free cores. Results:
+# paper_checks/speed_accuracy.md, figures/speed_accuracy.png.
 convergence:
   d: 0.01
   N: 50
@@ -78,9 +79,11 @@ convergence:
     dt: [2.0e-3, 1.0e-3, 5.0e-4, 2.5e-4, 1.25e-4]
     tol: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
     max_iter: [200, 2000, 20000]
-    check_every: [1, 10, 50, 200]
+    check_every: [1, 10, 50]
     order: [detection, reversed, shuffled, symmetric]
     theta: [0.5, 0.75, 1.0]
     cold_start: [false, true]
   extras:
     - {tol: 1.0e-6, order: shuffled}   # does the sweep order still matter at a tight tolerance?
+    - {dt: 1.0e-3, tol: 1.0e-3, check_every: 10}        # candidate fast preset
+  presets: [fast, fine]   # the shipped presets as they are (paper is the baseline)
