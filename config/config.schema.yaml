@@ -217,5 +217,5 @@ $defs:
       max_discharge_steps: {type: integer, minimum: 1, maximum: 100000000, description: "discharge steps at most (1)"}
       flow_speed: {type: number, minimum: 0.0, maximum: 10.0, description: "a disk faster than this is flowing, for t_f (m/s)"}
       cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
-      order: {type: string, enum: [detection, reversed, shuffled], description: "Gauss-Seidel contact order"}
+      order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
       g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}

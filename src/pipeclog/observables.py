@@ -70,7 +70,13 @@ def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
     h_p_i = res.stat("h_p_i")
     with np.errstate(divide="ignore", invalid="ignore"):
         phi_b = p.N * np.pi * p.d**2 / (4.0 * h_p_i * p.D)
-    healthy = (res.stat("settled") > 0) & (res.stat("cap_hits") == 0) & (res.stat("overflow") == 0)
+    # Transient steps (impacts, the arrest of a clog) may stop at the sweep cap without harm;
+    # the outcome is decided on the last step, so that one must have converged.
+    healthy = (
+        (res.stat("settled") > 0)
+        & (res.stat("final_converged") > 0)
+        & (res.stat("overflow") == 0)
+    )
     return {
         "outcome": res.outcome,
         "h_p_i": h_p_i,
@@ -88,6 +94,7 @@ def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
         "iterations_mean": res.stat("iterations_mean"),
         "iterations_max": res.stat("iterations_max").astype(np.int32),
         "max_speed_end": res.stat("max_speed_end"),
+        "final_converged": res.stat("final_converged").astype(np.int8),
         "healthy": healthy.astype(np.int8),
     }
 

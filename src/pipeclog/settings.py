@@ -31,7 +31,7 @@ class EngineSettings:
     dt: float = 5e-4  # s, time step (paper: 5e-4 s)
     theta: float = 0.5  # 1, Moreau-Jean theta
     tol: float = 1e-4  # 1, Gauss-Seidel 'Quad' tolerance (LMGC90's module default)
-    max_iter: int = 2000  # sweeps per step at most
+    max_iter: int = 20000  # sweeps per step at most
     check_every: int = 50  # sweeps between convergence tests (as LMGC90)
     alert: float = 1e-3  # m, alert distance of contact detection
     settle_speed: float = 1e-5  # m/s, the bed counts as at rest below this largest speed
@@ -91,9 +91,18 @@ class EngineSettings:
         )
 
 
+# Measured in paper_checks/speed_accuracy.md (N = 50, five scenes near the transition, 24
+# trials each, against dt = 1.25e-4 s with tol = 1e-6): no preset's J differs detectably from
+# the reference's (error E = mean |J - J_ref| at the sampling floor, ~0.06).
+#   paper  the paper's dt = 5e-4 s; a 20000-sweep cap (+7% cost) leaves 8% of trials with a
+#          capped step instead of 62%, J unchanged (p = 0.76)
+#   fast   dt = 1e-3 s, tol = 1e-3, tested every 10 sweeps: 0.19x the paper's cost, largest
+#          overlap 0.8% of d, J indistinguishable from the reference (p = 0.78)
+#   fine   dt = 2.5e-4 s, tol = 1e-6: 3.8x the cost, half the overlap, no gain in J
 PRESETS = {
     "paper": EngineSettings(),
-    "fast": EngineSettings(tol=1e-3, check_every=20),
+    "fast": EngineSettings(dt=1e-3, tol=1e-3, check_every=10, max_discharge_steps=1000,
+                           max_settle_steps=10000),
     "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000, max_settle_steps=40000),
 }
 

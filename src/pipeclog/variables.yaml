@@ -30,11 +30,12 @@ variables:
   settled:  {dims: [trial], units: "1", long_name: 1 if the bed came to rest before the deposition cap, dtype: i1, group: core}
   max_penetration: {dims: [trial], units: m, long_name: largest interpenetration of any contact, dtype: f8, group: core}
   max_residual: {dims: [trial], units: "1", long_name: largest final Gauss-Seidel residual of any step, dtype: f8, group: core}
-  cap_hits: {dims: [trial], units: "1", long_name: steps whose Gauss-Seidel hit the iteration cap, dtype: i4, group: core}
+  cap_hits: {dims: [trial], units: "1", long_name: discharge steps whose Gauss-Seidel hit the iteration cap, dtype: i4, group: core}
   iterations_mean: {dims: [trial], units: "1", long_name: mean Gauss-Seidel sweeps per step, dtype: f8, group: core}
   iterations_max: {dims: [trial], units: "1", long_name: largest Gauss-Seidel sweeps in a step, dtype: i4, group: core}
   max_speed_end: {dims: [trial], units: m s-1, long_name: largest disk speed at the end of the run, dtype: f8, group: core}
-  healthy:  {dims: [trial], units: "1", long_name: "1 if settled, no iteration-cap hit and no contact overflow", dtype: i1, group: core}
+  final_converged: {dims: [trial], units: "1", long_name: 1 if the Gauss-Seidel of the deciding last step reached its tolerance, dtype: i1, group: core}
+  healthy:  {dims: [trial], units: "1", long_name: "1 if settled, the last step converged and no contact overflow", dtype: i1, group: core}
 
   # ---- arch: clogged trials only (NaN / -1 otherwise)
   arch_found: {dims: [trial], units: "1", long_name: 1 if a spanning arch was identified, dtype: i1, group: arch}

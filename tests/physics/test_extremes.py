@@ -245,9 +245,16 @@ def test_unreachable_tolerance_ends_and_flags():
     assert st["outcome"] == CLOGGED
     assert st["cap_hits"] > 0 and st["max_residual"] > 1e-12
     assert st["iterations_max"] == 20
+    # the clog is decided on a step that stopped at the cap: that trial is not healthy
+    assert st["final_converged"] == 0
     res = column(2.6, 0.4, 20, 2, **UNREACHABLE)
     assert (res.stat("cap_hits") > 0).all()
-    assert (compute_observables(res, ["core"])["healthy"] == 0).all()
+    obs = compute_observables(res, ["core"])
+    # a trial whose deciding step did not converge is unhealthy; one that flowed out ended
+    # on a contact-free step, which has nothing to converge
+    decided_on_cap = res.stat("final_converged") == 0
+    assert (obs["healthy"][decided_on_cap] == 0).all()
+    assert (decided_on_cap | (res.outcome == FLOWED)).all()
 
 
 def test_unreachable_tolerance_warns():

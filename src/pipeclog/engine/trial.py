@@ -27,13 +27,14 @@ MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONT
 TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SETTLE = range(
     16, 22
 )
-NSTATS = 22
+FINAL_CONVERGED = 22
+NSTATS = 23
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
     "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
     "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
-    "cap_hits_settle",
+    "cap_hits_settle", "final_converged",
 )
 
 FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
@@ -167,6 +168,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     # ---- discharge: the plate is gone
     outcome = UNDECIDED
     ds = 0
+    it = 0
     isnap = 0
     t_clog = np.nan
     while True:
@@ -227,6 +229,8 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
         snap_nc[isnap] = _export_contacts(m, ci, cj, C, R, p.dt, snap_cont[isnap])
         isnap += 1
 
+    # the decision rests on the last step: did its Gauss-Seidel reach the tolerance?
+    stats[FINAL_CONVERGED] = 1.0 if it < p.max_iter else 0.0
     stats[OUTCOME] = outcome
     stats[DISCHARGE_STEPS] = ds
     stats[T_END] = ds * p.dt
