@@ -58,6 +58,7 @@ for _stage in ("figures", "checks", "convergence"):
 
 FIGURES = globals().get("FIGURES", [])
 CHECKS = globals().get("CHECKS", [])
+CONVERGENCE = globals().get("CONVERGENCE", [])
 
 
 rule all:
@@ -67,6 +68,7 @@ rule all:
         grid.sweep_paths(config),
         FIGURES,
         CHECKS,
+        CONVERGENCE,
 
 
 rule simulations:

@@ -1,14 +1,12 @@
 # Default config: every figure of the paper at reduced trial counts, on the Table II D/d
-# grid (config/paper.yaml has the full counts). Target: `snakemake -c2 figures` in at most
-# 20 minutes on a 2-core laptop.
+# grid (config/paper.yaml has the paper's counts and its dt). Target: `snakemake -c2 figures`
+# in at most 20 minutes on a 2-core laptop.
 #
-# Sizing: about 0.1 core-s per N = 50 trial (the engine's target; measured on this machine at
-# the time of writing: 0.4-1.1 s per N = 50 trial on one core, so expect ~5x longer until the
-# engine gets there), growing like N^2.5 as measured (N = 100 ~ 0.57 s, N = 200 ~ 3.2 s at the
-# target). That gives ~730 core-s of trials plus ~1.7 core-s of start-up per job (271 jobs,
-# one per grid point: chunk >= trials), ~10 min on 2 cores, figures included.
-# N = 500 runs one trial per D/d (~5-13 core-s each): enough to draw its curve in Fig. 2(a),
-# with the Wilson interval saying how little one trial tells; config/paper.yaml has 300.
+# Engine: the `fast` preset (dt = 1e-3 s, tol = 1e-3): paper_checks/speed_accuracy.md
+# measures it at 0.19x the cost of the paper's settings with J indistinguishable from the
+# finest setting (dt = 1.25e-4 s, tol = 1e-6) at 24 trials per scene, so a laptop buys
+# more trials with it; config/paper.yaml keeps the paper's dt = 5e-4 s.
+# Sizing (measured with `pipeclog bench --accuracy fast`): see README "Cost".
 # To re-size: change the trials, check `snakemake -n figures`, and read the measured cost in
 # results/tables/<sweep>.tsv (core_seconds_per_trial).
 seed: 20250101
@@ -23,40 +21,40 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [25, 40, 50, 75, 100, 200, 500]
-    trials: {default: 16, 100: 12, 200: 4, 500: 1}
-    chunk: 16
+    trials: {default: 24, 100: 16, 200: 8, 500: 1}
+    chunk: 24
     observables: [core]
-    accuracy: paper
+    accuracy: fast
   mu_scan:
     description: "Fig. 2(b,c), S1, S2, S4-S6: J(D/d) and arches for all mu at N = 50 (reduced trials)"
     d: 0.01
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.1, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9]
     N: [50]
-    trials: 16
-    chunk: 16
+    trials: 24
+    chunk: 24
     observables: [core, arch, bulk]
-    accuracy: paper
+    accuracy: fast
   n40_d10:
     description: "Fig. 1(e,f), 4, 5: N = 40, mu = 0.4, d = 10 mm (reduced trials)"
     d: 0.01
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [40]
-    trials: 32
-    chunk: 32
+    trials: 64
+    chunk: 64
     observables: [core, arch, bulk]
-    accuracy: paper
+    accuracy: fast
   n40_d12:
     description: "Fig. 1(e,f): N = 40, mu = 0.4, d = 12 mm (reduced trials)"
     d: 0.012
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [40]
-    trials: 32
-    chunk: 32
+    trials: 48
+    chunk: 48
     observables: [core]
-    accuracy: paper
+    accuracy: fast
 # Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob
 # alone from the paper preset on five N = 50 scenes, against the reference (dt = 1.25e-4 s,
 # tol = 1e-6), plus two combinations and the shipped fast/fine presets: 24 settings x 5 scenes

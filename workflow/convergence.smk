@@ -19,6 +19,12 @@ from pipeclog import convergence as _conv
 
 _CONV_BLOCK = _conv.block_with_defaults(config.get("convergence", {}))
 _CONV_IDS = [s.id for s in _conv.settings_of(_CONV_BLOCK)]
+# the study's outputs, for the Snakefile's `all` target
+CONVERGENCE = [
+    "results/convergence/convergence.nc",
+    "figures/speed_accuracy.png",
+    "paper_checks/speed_accuracy.md",
+]
 
 
 rule convergence_setting:
