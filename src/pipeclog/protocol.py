@@ -180,8 +180,9 @@ def _warn_unhealthy(point, settings, stats):
         warnings.warn(
             f"{capped} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "
             f"N={point.N}: Gauss-Seidel hit its cap of {settings.max_iter} sweeps during the "
-            f"discharge without reaching tol={settings.tol} (flagged in cap_hits; the trials "
-            "count as unhealthy)", ConvergenceWarning, stacklevel=3)
+            f"discharge without reaching tol={settings.tol} (flagged in cap_hits; a trial "
+            "whose deciding last step stopped there is unhealthy)",
+            ConvergenceWarning, stacklevel=3)
     if unsettled:
         warnings.warn(
             f"{unsettled} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "

@@ -104,6 +104,30 @@ def _export_contacts(m, ci, cj, C, R, h, out):
 
 
 @jit
+def _account(stats, cap_slot, m, it, err, pen, overflow, max_iter):
+    """Per-step solver bookkeeping: counts, largest residual and overlap, cap hits."""
+    stats[TOTAL_STEPS] += 1.0
+    stats[TOTAL_ITER] += it
+    stats[CONTACT_UPDATES] += it * m
+    stats[MAX_PEN] = max(stats[MAX_PEN], pen)
+    stats[MAX_RES] = max(stats[MAX_RES], err)
+    stats[ITER_MAX] = max(stats[ITER_MAX], it)
+    if it >= max_iter:
+        stats[cap_slot] += 1.0
+    if overflow:
+        stats[OVERFLOW] = 1.0
+
+
+@jit
+def _snapshot(k, x, y, alive, m, ci, cj, C, R, h, snap_disk, snap_cont, snap_nc):
+    for i in range(x.shape[0]):
+        snap_disk[k, i, 0] = x[i]
+        snap_disk[k, i, 1] = y[i]
+        snap_disk[k, i, 2] = 1.0 if alive[i] else 0.0
+    snap_nc[k] = _export_contacts(m, ci, cj, C, R, h, snap_cont[k])
+
+
+@jit
 def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps, snap_disk,
               snap_cont, snap_nc):
     """One trial of the protocol. ``has_base``: settle on the plate first (pipe protocol);
@@ -134,9 +158,6 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     last_fast = np.zeros(n)
 
     stats[:] = 0.0
-    total_steps = 0
-    total_iter = 0
-    updates = 0.0
     m = 0
     # ---- deposition on the plate
     settle = 0
@@ -144,16 +165,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     while has_base and settle < p.max_settle_steps:
         m, it, err, pen, of, rng = step(S, W, order, nalive, True, p, rng)
         settle += 1
-        total_steps += 1
-        total_iter += it
-        updates += it * m
-        stats[MAX_PEN] = max(stats[MAX_PEN], pen)
-        stats[MAX_RES] = max(stats[MAX_RES], err)
-        stats[ITER_MAX] = max(stats[ITER_MAX], it)
-        if it >= p.max_iter:
-            stats[CAP_HITS_SETTLE] += 1
-        if of:
-            stats[OVERFLOW] = 1.0
+        _account(stats, CAP_HITS_SETTLE, m, it, err, pen, of, p.max_iter)
         if _max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
             settled = True
             break
@@ -173,11 +185,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     t_clog = np.nan
     while True:
         while isnap < snap_steps.shape[0] and snap_steps[isnap] == ds:
-            for i in range(n):
-                snap_disk[isnap, i, 0] = x[i]
-                snap_disk[isnap, i, 1] = y[i]
-                snap_disk[isnap, i, 2] = 1.0 if alive[i] else 0.0
-            snap_nc[isnap] = _export_contacts(m, ci, cj, C, R, p.dt, snap_cont[isnap])
+            _snapshot(isnap, x, y, alive, m, ci, cj, C, R, p.dt, snap_disk, snap_cont, snap_nc)
             isnap += 1
         if nalive == 0:
             outcome = FLOWED
@@ -186,17 +194,8 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
             break
         m, it, err, pen, of, rng = step(S, W, order, nalive, False, p, rng)
         ds += 1
-        total_steps += 1
-        total_iter += it
-        updates += it * m
-        stats[MAX_PEN] = max(stats[MAX_PEN], pen)
-        stats[MAX_RES] = max(stats[MAX_RES], err)
+        _account(stats, CAP_HITS, m, it, err, pen, of, p.max_iter)
         stats[MAX_RES_DISCHARGE] = max(stats[MAX_RES_DISCHARGE], err)
-        stats[ITER_MAX] = max(stats[ITER_MAX], it)
-        if it >= p.max_iter:
-            stats[CAP_HITS] += 1
-        if of:
-            stats[OVERFLOW] = 1.0
         # disks whose top is below the open end have left the pipe
         k = 0
         for a in range(nalive):
@@ -222,11 +221,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
             break
     # snapshots asked for after the end show the final state
     while isnap < snap_steps.shape[0]:
-        for i in range(n):
-            snap_disk[isnap, i, 0] = x[i]
-            snap_disk[isnap, i, 1] = y[i]
-            snap_disk[isnap, i, 2] = 1.0 if alive[i] else 0.0
-        snap_nc[isnap] = _export_contacts(m, ci, cj, C, R, p.dt, snap_cont[isnap])
+        _snapshot(isnap, x, y, alive, m, ci, cj, C, R, p.dt, snap_disk, snap_cont, snap_nc)
         isnap += 1
 
     # the decision rests on the last step: did its Gauss-Seidel reach the tolerance?
@@ -238,10 +233,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     stats[REMAINING] = nalive
     stats[H_P_F] = _top(order, nalive, y, rad)
     stats[MAX_SPEED_END] = _max_speed(order, nalive, vx, vy, w, rad)
-    stats[TOTAL_STEPS] = total_steps
-    stats[TOTAL_ITER] = total_iter
-    stats[ITER_MEAN] = total_iter / max(total_steps, 1)
-    stats[CONTACT_UPDATES] = updates
+    stats[ITER_MEAN] = stats[TOTAL_ITER] / max(stats[TOTAL_STEPS], 1.0)
     stats[N_CONTACTS] = _export_contacts(m, ci, cj, C, R, p.dt, cont)
     for i in range(n):
         disk[i, DX] = x[i]
