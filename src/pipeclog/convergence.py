@@ -10,7 +10,7 @@ The study (config block ``convergence:``, schema in config/config.schema.yaml):
   of its values, the ``reference`` (the finest: dt = 1.25e-4 s with tol = 1e-6) and the
   ``extras`` (several knobs at once, e.g. a sweep order at tol = 1e-6). A knob value equal to
   the baseline's is the baseline. Whatever dt a setting has, its step caps are scaled so the
-  simulated durations stay the base preset's (1 s of discharge, 10 s of deposition at most).
+  simulated durations stay the base preset's (1 s of discharge, 3 s of deposition at most).
 
 Measured per (setting, scene): J (clogged / decided) with its Wilson 95% interval; the mean
 arch angle of the clogged trials, theta = (theta_left + theta_right)/2 (deg, observables

@@ -47,6 +47,7 @@ import numpy as np
 from .protocol import TrialResults
 
 GROUPS = ("core", "arch", "bulk")
+QUIET_SPEED = 1e-3  # m/s: largest disk speed at the plate's removal for a healthy trial
 
 LEFT, RIGHT, BASE = -1, -2, -3  # antagonist ids of the obstacles (engine/core.py)
 FORCE_EPS = 1e-3  # a contact carries force if f_n > FORCE_EPS * (weight of one disk)
@@ -71,9 +72,11 @@ def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
     with np.errstate(divide="ignore", invalid="ignore"):
         phi_b = p.N * np.pi * p.d**2 / (4.0 * h_p_i * p.D)
     # Transient steps (impacts, the arrest of a clog) may stop at the sweep cap without harm;
-    # the outcome is decided on the last step, so that one must have converged.
+    # the outcome is decided on the last step, so that one must have converged. The bed must
+    # be quiet at release: a disk left rolling on the plate (a free mode of rigid disks)
+    # keeps it from reaching settle_speed, which does not matter below QUIET_SPEED.
     healthy = (
-        (res.stat("settled") > 0)
+        (res.stat("release_speed") < QUIET_SPEED)
         & (res.stat("final_converged") > 0)
         & (res.stat("overflow") == 0)
     )
@@ -95,6 +98,7 @@ def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
         "iterations_max": res.stat("iterations_max").astype(np.int32),
         "max_speed_end": res.stat("max_speed_end"),
         "final_converged": res.stat("final_converged").astype(np.int8),
+        "release_speed": res.stat("release_speed"),
         "healthy": healthy.astype(np.int8),
     }
 

@@ -35,7 +35,7 @@ class EngineSettings:
     check_every: int = 50  # sweeps between convergence tests (as LMGC90)
     alert: float = 1e-3  # m, alert distance of contact detection
     settle_speed: float = 1e-5  # m/s, the bed counts as at rest below this largest speed
-    max_settle_steps: int = 20000  # deposition steps at most
+    max_settle_steps: int = 6000  # deposition steps at most (3 s at 5e-4 s: N = 500 needs 1.2 s)
     stop_speed: float = 1e-6  # m/s, clog criterion (paper, Methods)
     max_discharge_steps: int = 2000  # discharge steps at most (paper, Methods: N_s = 2000)
     flow_speed: float = 1e-3  # m/s, a disk faster than this is flowing (for t_f)
@@ -102,8 +102,8 @@ class EngineSettings:
 PRESETS = {
     "paper": EngineSettings(),
     "fast": EngineSettings(dt=1e-3, tol=1e-3, check_every=10, max_discharge_steps=1000,
-                           max_settle_steps=10000),
-    "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000, max_settle_steps=40000),
+                           max_settle_steps=3000),
+    "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000, max_settle_steps=12000),
 }
 
 

@@ -35,7 +35,8 @@ variables:
   iterations_max: {dims: [trial], units: "1", long_name: largest Gauss-Seidel sweeps in a step, dtype: i4, group: core}
   max_speed_end: {dims: [trial], units: m s-1, long_name: largest disk speed at the end of the run, dtype: f8, group: core}
   final_converged: {dims: [trial], units: "1", long_name: 1 if the Gauss-Seidel of the deciding last step reached its tolerance, dtype: i1, group: core}
-  healthy:  {dims: [trial], units: "1", long_name: "1 if settled, the last step converged and no contact overflow", dtype: i1, group: core}
+  release_speed: {dims: [trial], units: m s-1, long_name: largest disk speed when the plate is removed, dtype: f8, group: core}
+  healthy:  {dims: [trial], units: "1", long_name: "1 if the bed was quiet at release (below 1e-3 m/s), the last step converged and no contact overflow", dtype: i1, group: core}
 
   # ---- arch: clogged trials only (NaN / -1 otherwise)
   arch_found: {dims: [trial], units: "1", long_name: 1 if a spanning arch was identified, dtype: i1, group: arch}

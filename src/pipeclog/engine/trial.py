@@ -27,14 +27,14 @@ MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONT
 TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SETTLE = range(
     16, 22
 )
-FINAL_CONVERGED = 22
-NSTATS = 23
+FINAL_CONVERGED, RELEASE_SPEED = 22, 23
+NSTATS = 24
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
     "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
     "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
-    "cap_hits_settle", "final_converged",
+    "cap_hits_settle", "final_converged", "release_speed",
 )
 
 FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
@@ -170,6 +170,9 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
             settled = True
             break
     stats[SETTLE_STEPS] = settle
+    # a disk rolling on the plate keeps rolling (no rolling resistance in the model): the bed
+    # may not reach settle_speed; the speed at release says how quiet it was
+    stats[RELEASE_SPEED] = _max_speed(order, nalive, vx, vy, w, rad)
     stats[SETTLED] = 1.0 if settled else 0.0
     stats[H_P_I] = _top(order, nalive, y, rad)
     for i in range(n):
