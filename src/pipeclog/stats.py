@@ -2,7 +2,7 @@
 
 Inputs are plain arrays over the grid points of one curve J(D/d): ``x[P]`` (D/d, units 1,
 increasing), ``k[P]`` (clogged trials) and ``n[P]`` (decided, healthy trials), so J = k / n.
-Nothing here reads files; ``checks.py`` builds these arrays from the sweep datasets.
+Nothing here reads files; ``pipeclog.checks`` builds these arrays from the sweep datasets.
 
 Estimators (each function's docstring states its own):
 

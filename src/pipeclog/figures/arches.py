@@ -251,104 +251,53 @@ def normalized_bulk(ds, **sel) -> np.ndarray:
     return fn / mean[inv]
 
 
-def _family(ax, ds, dim, wanted, fixed, fn, label, bins, log, xlabel, ylabel, mark_one=False):
+MOB_BINS = np.linspace(0.0, 1.0, 26)
+FORCE_BINS = np.linspace(0.0, 6.0, 31)
+# quantity: (its values at a point, bins, log y axis); axis labels LABEL[q], LABEL["pdf_" + q]
+PDFS = {"mobilized": (mobilized, MOB_BINS, False), "fn_norm": (normalized_bulk, FORCE_BINS, True)}
+
+
+def _family(ds, out, dim, quantity):
+    """PDF of ``quantity`` (a key of PDFS) for several D/d at mu = 0.4, N = 40 (``dim``
+    "D_over_d", panels (a)) or for several mu at D/d = 2.7, N = 50 (``dim`` "mu", panels (b))."""
+    fig, ax = style.figure()
+    if dim == "D_over_d":
+        fixed = dict(mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
+        wanted, label = WANTED_D_OVER_D, lambda v: f"$D/d={v:g}$"
+        title = style.params(N=fixed["N"], mu=fixed["mu"])
+    else:
+        fixed = dict(D_over_d=_at_Dd(ds), N=only(ds, "N", 50))
+        wanted, label = list(data.coord(ds, "mu")), lambda v: rf"$\mu={v:g}$"
+        title = style.params(D_over_d=fixed["D_over_d"], N=fixed["N"])
+    fn, bins, log = PDFS[quantity]
     pts = _clog_points(ds, dim, wanted, **fixed)
     cs = style.colors(len(pts), "viridis" if dim == "D_over_d" else "plasma")
     groups = [(label(v), fn(ds, **{dim: v}, **fixed), c) for v, c in zip(pts, cs, strict=True)]
-    if not _pdf(ax, groups, bins, log=log, xlabel=xlabel, ylabel=ylabel):
-        style.note(ax, "n = 0 clogs")
-    if mark_one:
-        ax.axvline(1.0, **REF, label=r"$f_t=\mu f_n$")
-    style.legend(ax)
-
-
-MOB_BINS = np.linspace(0.0, 1.0, 26)
-FORCE_BINS = np.linspace(0.0, 6.0, 31)
+    xlabel, ylabel = LABEL[quantity], LABEL[f"pdf_{quantity}"]
+    if not _pdf(ax[0, 0], groups, bins, log=log, xlabel=xlabel, ylabel=ylabel):
+        style.note(ax[0, 0], "n = 0 clogs")
+    if quantity == "mobilized":
+        ax[0, 0].axvline(1.0, **REF, label=r"$f_t=\mu f_n$")
+    style.legend(ax[0, 0])
+    ax[0, 0].set_title(title)
+    return style.save(fig, out)
 
 
 def plot_figS5a(ds, out):
     """PDF of mobilized friction of arch contacts for several D/d (mu = 0.4)."""
-    fig, ax = style.figure()
-    fixed = dict(mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
-    _family(
-        ax[0, 0],
-        ds,
-        "D_over_d",
-        WANTED_D_OVER_D,
-        fixed,
-        mobilized,
-        lambda v: f"$D/d={v:g}$",
-        MOB_BINS,
-        False,
-        LABEL["mobilized"],
-        LABEL["pdf_mobilized"],
-        mark_one=True,
-    )
-    ax[0, 0].set_title(style.params(N=fixed["N"], mu=fixed["mu"]))
-    return style.save(fig, out)
+    return _family(ds, out, "D_over_d", "mobilized")
 
 
 def plot_figS5b(ds, out):
     """PDF of mobilized friction of arch contacts for several mu (D/d = 2.7)."""
-    fig, ax = style.figure()
-    x = _at_Dd(ds)
-    fixed = dict(D_over_d=x, N=only(ds, "N", 50))
-    _family(
-        ax[0, 0],
-        ds,
-        "mu",
-        list(data.coord(ds, "mu")),
-        fixed,
-        mobilized,
-        lambda v: rf"$\mu={v:g}$",
-        MOB_BINS,
-        False,
-        LABEL["mobilized"],
-        LABEL["pdf_mobilized"],
-        mark_one=True,
-    )
-    ax[0, 0].set_title(style.params(D_over_d=x, N=fixed["N"]))
-    return style.save(fig, out)
+    return _family(ds, out, "mu", "mobilized")
 
 
 def plot_figS6a(ds, out):
     """Distribution of f_n / <f_n> of bulk disk-disk contacts for several D/d (mu = 0.4)."""
-    fig, ax = style.figure()
-    fixed = dict(mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
-    _family(
-        ax[0, 0],
-        ds,
-        "D_over_d",
-        WANTED_D_OVER_D,
-        fixed,
-        normalized_bulk,
-        lambda v: f"$D/d={v:g}$",
-        FORCE_BINS,
-        True,
-        LABEL["fn_norm"],
-        LABEL["pdf_fn_norm"],
-    )
-    ax[0, 0].set_title(style.params(N=fixed["N"], mu=fixed["mu"]))
-    return style.save(fig, out)
+    return _family(ds, out, "D_over_d", "fn_norm")
 
 
 def plot_figS6b(ds, out):
     """Distribution of f_n / <f_n> of bulk disk-disk contacts for several mu (D/d = 2.7)."""
-    fig, ax = style.figure()
-    x = _at_Dd(ds)
-    fixed = dict(D_over_d=x, N=only(ds, "N", 50))
-    _family(
-        ax[0, 0],
-        ds,
-        "mu",
-        list(data.coord(ds, "mu")),
-        fixed,
-        normalized_bulk,
-        lambda v: rf"$\mu={v:g}$",
-        FORCE_BINS,
-        True,
-        LABEL["fn_norm"],
-        LABEL["pdf_fn_norm"],
-    )
-    ax[0, 0].set_title(style.params(D_over_d=x, N=fixed["N"]))
-    return style.save(fig, out)
+    return _family(ds, out, "mu", "fn_norm")

@@ -107,26 +107,27 @@ def plot_fig1f(ds_d10, ds_d12, out):
     return style.save(fig, out)
 
 
-def plot_fig2a(ds_n, out):
-    """J vs D/d for each N at mu = 0.4, with the line D/d = 2.73."""
+def _J_figure(ds, out, family, fixed, label, cmap):
+    """One J(D/d) curve per value of ``family`` at the ``fixed`` coordinates, with D/d = 2.73."""
     fig, ax = style.figure()
     ax = ax[0, 0]
-    _J_family(ax, ds_n, "N", {"mu": only(ds_n, "mu", 0.4)}, lambda v: f"$N = {v:g}$", "viridis")
+    _J_family(ax, ds, family, fixed, label, cmap)
     _J_axes(ax)
-    ax.set_title(style.params(mu=only(ds_n, "mu", 0.4)))
+    ax.set_title(style.params(**fixed))
     style.legend(ax, ncol=2)
     return style.save(fig, out)
+
+
+def plot_fig2a(ds_n, out):
+    """J vs D/d for each N at mu = 0.4, with the line D/d = 2.73."""
+    fixed = {"mu": only(ds_n, "mu", 0.4)}
+    return _J_figure(ds_n, out, "N", fixed, lambda v: f"$N = {v:g}$", "viridis")
 
 
 def plot_fig2b(ds_mu, out):
     """J vs D/d for each mu at N = 50, with the line D/d = 2.73."""
-    fig, ax = style.figure()
-    ax = ax[0, 0]
-    _J_family(ax, ds_mu, "mu", {"N": only(ds_mu, "N", 50)}, lambda v: rf"$\mu = {v:g}$", "plasma")
-    _J_axes(ax)
-    ax.set_title(style.params(N=only(ds_mu, "N", 50)))
-    style.legend(ax, ncol=2)
-    return style.save(fig, out)
+    fixed = {"N": only(ds_mu, "N", 50)}
+    return _J_figure(ds_mu, out, "mu", fixed, lambda v: rf"$\mu = {v:g}$", "plasma")
 
 
 def _edges(v):

@@ -1,0 +1,119 @@
+"""The claims of published.yaml checked one by one: load and validate the claims, open the
+sweeps, measure each claim with its statistic kind and decide the verdict from its rule.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .. import stats
+from .data import NED, NotEnoughData
+from .statistics import STATISTICS
+
+
+# --------------------------------------------------------------------------------- verdicts
+def verdict(rule, published, measured, low, high):
+    """(verdict, signed difference, reason) from the rule (see published.yaml's header)."""
+    kind = rule["rule"]
+    if measured is None or not np.isfinite(measured) or math.isnan(low) or math.isnan(high):
+        return NED, None, "no finite estimate or interval"
+    if kind == "within":
+        tol = float(rule["tolerance"])
+        p = float(published)
+        width = float(rule.get("max_width", 2 * tol))
+        if high < p - tol or low > p + tol:
+            return "fail", measured - p, ""
+        if high - low > width:
+            return NED, measured - p, (f"the interval is {high - low:.3g} wide, more than the "
+                                       f"{width:.3g} the tolerance can decide")
+        return "pass", measured - p, ""
+    if kind == "sign":
+        m = float(rule.get("min_effect", 0.0))
+        s = 1.0 if rule["direction"] == "positive" else -1.0
+        a, b = sorted((s * low, s * high))
+        if a > m:
+            return "pass", s * measured - m, ""
+        if b < m:
+            return "fail", s * measured - m, ""
+        return NED, s * measured - m, f"the interval contains {s * m:g}: the sign is unresolved"
+    if kind == "at_most":
+        L = float(rule["limit"])
+        if high <= L:
+            return "pass", measured - L, ""
+        if low > L:
+            return "fail", measured - L, ""
+        return NED, measured - L, f"the interval contains the limit {L:g}"
+    raise ValueError(f"verdict rule {kind!r}: allowed within, sign, at_most")
+
+
+# ----------------------------------------------------------------------------------- running
+def load_claims(path):
+    with open(path) as f:
+        doc = yaml.safe_load(f)
+    ids = [c["id"] for c in doc["claims"]]
+    dup = {i for i in ids if ids.count(i) > 1}
+    if dup:
+        raise ValueError(f"{path}: duplicate claim ids {sorted(dup)}")
+    for c in doc["claims"]:
+        kind = c["statistic"]["kind"]
+        if kind not in STATISTICS:
+            raise ValueError(f"{path}: claim {c['id']}: statistic kind {kind!r}; "
+                             f"allowed {sorted(STATISTICS)}")
+    return doc.get("defaults", {}), doc["claims"]
+
+
+def sweep_files(paths):
+    """{sweep name: path} from .nc files and folders of them."""
+    out = {}
+    for p in map(Path, paths):
+        for f in sorted(p.glob("*.nc")) if p.is_dir() else [p]:
+            if f.exists():
+                out[f.stem] = f
+    return out
+
+
+def open_sweeps(files):
+    import xarray as xr
+
+    return {name: xr.load_dataset(f) for name, f in files.items()}
+
+
+def check_claim(claim, sweeps, defaults):
+    opts = {**{"min_trials": 10, "min_events": 10, "max_unhealthy_share": 0.05,
+               "max_undecided_share": 0.05, "n_boot": stats.N_BOOT,
+               "seed": stats.DEFAULT_SEED}, **defaults, **claim.get("options", {})}
+    st = claim["statistic"]
+    fn, needs = STATISTICS[st["kind"]]
+    rng = stats.rng_for(opts["seed"], claim["id"])
+    entry = {k: claim.get(k) for k in ("claim", "source", "figure", "published")}
+    entry.update(statistic=st, rule=claim["verdict"])
+    try:
+        res = fn(claim, st, sweeps, opts, rng, needs)
+    except NotEnoughData as e:
+        entry.update(measured=None, low=None, high=None, verdict=NED, reason=str(e))
+        return entry
+    v, diff, why = verdict(claim["verdict"], claim.get("published"), res["measured"],
+                           res["low"], res["high"])
+    entry.update(measured=res["measured"], low=res["low"], high=res["high"], verdict=v,
+                 difference=diff, reason=why, data=res.get("data"), detail=res.get("detail"))
+    if v == "fail":
+        entry["explain"] = claim.get("explain", "")
+        entry["diagnostics"] = res.get("diagnostics")
+    return entry
+
+
+def run_checks(claims_path, sweep_paths):
+    defaults, claims = load_claims(claims_path)
+    files = sweep_files(sweep_paths)
+    sweeps = open_sweeps(files)
+    meta = {"claims": str(claims_path), "sweeps": {}}
+    keys = ("title", "source", "config", "config_hash", "settings_hash", "engine_settings",
+            "history")
+    for name, ds in sweeps.items():
+        meta["sweeps"][name] = {"path": str(files[name]),
+                                **{k: str(ds.attrs[k]) for k in keys if k in ds.attrs}}
+    return meta, {c["id"]: check_claim(c, sweeps, defaults) for c in claims}
