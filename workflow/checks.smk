@@ -14,7 +14,7 @@ _STRICT = str(config.get("strict", False)).lower() in ("true", "1", "yes")
 
 rule paper_checks_report:
     input:
-        claims="paper_checks/published.yaml",
+        claims=os.path.join(workflow.basedir, "paper_checks", "published.yaml"),
         sweeps=grid.sweep_paths(config),
     output:
         report="paper_checks/report.md",

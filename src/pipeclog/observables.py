@@ -45,9 +45,9 @@ import heapq
 import numpy as np
 
 from .protocol import TrialResults
+from .settings import QUIET_SPEED
 
 GROUPS = ("core", "arch", "bulk")
-QUIET_SPEED = 1e-3  # m/s: largest disk speed at the plate's removal for a healthy trial
 
 LEFT, RIGHT, BASE = -1, -2, -3  # antagonist ids of the obstacles (engine/core.py)
 FORCE_EPS = 1e-3  # a contact carries force if f_n > FORCE_EPS * (weight of one disk)

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import engine
 from .engine.trial import DALIVE, DTF, DX, DY, DYREL, NDISK
-from .settings import STEEL_DENSITY, EngineSettings
+from .settings import QUIET_SPEED, STEEL_DENSITY, EngineSettings
 
 SEED_RULE = (
     "numpy.random.SeedSequence(entropy=seed, spawn_key=(round(d*1e6), round(D_over_d*1e6), "
@@ -175,7 +175,8 @@ class ConvergenceWarning(UserWarning):
 
 def _warn_unhealthy(point, settings, stats):
     capped = int((stats[:, engine.STAT_NAMES.index("cap_hits")] > 0).sum())
-    unsettled = int((stats[:, engine.STAT_NAMES.index("settled")] == 0).sum())
+    # a disk may roll on the plate for ever (no rolling resistance): only a loud bed counts
+    unsettled = int((stats[:, engine.STAT_NAMES.index("release_speed")] >= QUIET_SPEED).sum())
     if capped:
         warnings.warn(
             f"{capped} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "
@@ -186,8 +187,9 @@ def _warn_unhealthy(point, settings, stats):
     if unsettled:
         warnings.warn(
             f"{unsettled} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "
-            f"N={point.N}: the bed was still moving after {settings.max_settle_steps} "
-            "deposition steps (flagged in settled)", ConvergenceWarning, stacklevel=3)
+            f"N={point.N}: the bed still moved faster than {QUIET_SPEED} m/s after "
+            f"{settings.max_settle_steps} deposition steps (release_speed; the trials count as "
+            "unhealthy)", ConvergenceWarning, stacklevel=3)
 
 
 def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = None,

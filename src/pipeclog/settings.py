@@ -14,6 +14,8 @@ from collections import namedtuple
 G_STANDARD = 9.81  # m/s^2, gravity used by the paper's LMGC90 runs (LMGC90 default)
 STEEL_DENSITY = 7800.0  # kg/m^3, stainless steel disks (paper, Methods)
 
+QUIET_SPEED = 1e-3  # m/s: largest disk speed at the plate's removal for a healthy trial
+
 ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
 
 # the kernels' view of the settings (a numba-friendly named tuple; floats and ints only)
