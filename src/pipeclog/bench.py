@@ -159,7 +159,7 @@ def run(quick=False, accuracy="paper"):
                  dict(name="static_N200", **st)]
     # per-N cost for the projections: the N = 50 and N = 500 workloads plus short samples
     cost = {50: w50["seconds_per_trial"], 500: w500["seconds_per_trial"]}
-    for N in (25, 100, 200):
+    for N in (25, 40, 100, 200):
         cost[N] = time_trials(PipePoint(0.01, 2.6, 0.4, N), range(2 if quick else 4),
                               s)["seconds_per_trial"]
     par = parallel_efficiency(PipePoint(0.01, 2.6, 0.4, 50), s, 3 if quick else 6)
