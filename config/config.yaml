@@ -6,7 +6,9 @@
 # measures it at 0.19x the cost of the paper's settings with J indistinguishable from the
 # finest setting (dt = 1.25e-4 s, tol = 1e-6) at 24 trials per scene, so a laptop buys
 # more trials with it; config/paper.yaml keeps the paper's dt = 5e-4 s.
-# Sizing (measured with `pipeclog bench --accuracy fast`): see README "Cost".
+# Sizing: `pipeclog bench` measures the fast preset at 0.008, 0.016, 0.024, 0.058, 0.15 and
+# 1.3 core-s per trial for N = 25, 40, 50, 100, 200, 500: ~10 core-minutes of trials here;
+# the ~290 jobs' start-up (~1.7 core-s each) and the figures come on top.
 # To re-size: change the trials, check `snakemake -n figures`, and read the measured cost in
 # results/tables/<sweep>.tsv (core_seconds_per_trial).
 seed: 20250101
@@ -21,8 +23,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [25, 40, 50, 75, 100, 200, 500]
-    trials: {default: 24, 100: 16, 200: 8, 500: 1}
-    chunk: 24
+    trials: {default: 64, 100: 48, 200: 24, 500: 4}
+    chunk: 64
     observables: [core]
     accuracy: fast
   mu_scan:
@@ -31,8 +33,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.1, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9]
     N: [50]
-    trials: 24
-    chunk: 24
+    trials: 64
+    chunk: 64
     observables: [core, arch, bulk]
     accuracy: fast
   n40_d10:
@@ -41,8 +43,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [40]
-    trials: 64
-    chunk: 64
+    trials: 160
+    chunk: 160
     observables: [core, arch, bulk]
     accuracy: fast
   n40_d12:
@@ -51,8 +53,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [40]
-    trials: 48
-    chunk: 48
+    trials: 128
+    chunk: 128
     observables: [core]
     accuracy: fast
 # Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob

@@ -8,7 +8,7 @@ Figures: seconds per trial (median over trials run one by one), steps per second
 per step, Gauss-Seidel sweeps per step, nanoseconds per contact update (one single-contact
 solve inside a sweep: core time / (sweeps x contacts)), the speedup of a batch from one core
 to all, peak memory, and the projected cost of config/paper.yaml and config/config.yaml from
-measured per-N costs.
+measured per-N costs of the preset each of their sweeps uses (trials only).
 """
 
 from __future__ import annotations
@@ -131,19 +131,42 @@ def sweep_points(cfg):
     return out
 
 
-def project(cfg_path, cost_per_N):
-    """Core-seconds of a config's sweeps from per-N costs (log-log interpolation in N)."""
-    cfg = yaml.safe_load(Path(cfg_path).read_text())
+def _cost(cost_per_N, N):
+    """Seconds per trial at N from measured sizes (log-log interpolation, and extrapolation
+    with the slope of the last two sizes)."""
     Ns = np.array(sorted(cost_per_N))
     cs = np.array([cost_per_N[n] for n in Ns])
+    if N > Ns[-1]:
+        slope = np.log(cs[-1] / cs[-2]) / np.log(Ns[-1] / Ns[-2])
+        return float(cs[-1] * (N / Ns[-1]) ** slope)
+    return float(np.exp(np.interp(np.log(N), np.log(Ns), np.log(cs))))
+
+
+def presets_of(cfg_path):
+    cfg = yaml.safe_load(Path(cfg_path).read_text())
+    return {sw.get("accuracy", "paper") for sw in (cfg.get("sweeps") or {}).values()}
+
+
+def project(cfg_path, costs):
+    """Core-seconds of a config's sweeps' trials from per-N costs of each sweep's preset
+    (``costs[preset][N]``); job start-up and plotting are not included."""
+    cfg = yaml.safe_load(Path(cfg_path).read_text())
     total = 0.0
-    for N, _Dd, _mu, t in sweep_points(cfg):
-        c = float(np.exp(np.interp(np.log(N), np.log(Ns), np.log(cs))))
-        if N > Ns[-1]:  # extrapolate with the slope of the last two measured sizes
-            slope = np.log(cs[-1] / cs[-2]) / np.log(Ns[-1] / Ns[-2])
-            c = cs[-1] * (N / Ns[-1]) ** slope
-        total += c * t
+    for sweep in (cfg.get("sweeps") or {}).values():
+        cost = costs[sweep.get("accuracy", "paper")]
+        for N, _Dd, _mu, t in sweep_points({"sweeps": {"s": sweep}}):
+            total += _cost(cost, N) * t
     return total
+
+
+def per_N_costs(settings, quick, known=None):
+    cost = dict(known or {})
+    for N in (25, 40, 50, 100, 200, 500):
+        if N not in cost:
+            n = 1 if N >= 500 else (2 if quick else 4)
+            cost[N] = time_trials(PipePoint(0.01, 2.6 if N < 500 else 2.3, 0.4, N), range(n),
+                                  settings)["seconds_per_trial"]
+    return cost
 
 
 def run(quick=False, accuracy="paper"):
@@ -157,21 +180,26 @@ def run(quick=False, accuracy="paper"):
     st = static_column(200, 2.6, 50 if quick else 200, s)
     workloads = [dict(name="trial_N50", **w50), dict(name="trial_N500", **w500),
                  dict(name="static_N200", **st)]
-    # per-N cost for the projections: the N = 50 and N = 500 workloads plus short samples
-    cost = {50: w50["seconds_per_trial"], 500: w500["seconds_per_trial"]}
-    for N in (25, 40, 100, 200):
-        cost[N] = time_trials(PipePoint(0.01, 2.6, 0.4, N), range(2 if quick else 4),
-                              s)["seconds_per_trial"]
-    par = parallel_efficiency(PipePoint(0.01, 2.6, 0.4, 50), s, 3 if quick else 6)
+    # per-N cost for the projections, for every preset the two configs use: the N = 50 and
+    # N = 500 workloads plus short samples
+    costs = {accuracy: per_N_costs(s, quick, {50: w50["seconds_per_trial"],
+                                              500: w500["seconds_per_trial"]})}
+    paper_cfg, default_cfg = REPO / "config" / "paper.yaml", REPO / "config" / "config.yaml"
+    for name in presets_of(paper_cfg) | presets_of(default_cfg):
+        if name not in costs:
+            costs[name] = per_N_costs(preset(name), quick)
+    par = parallel_efficiency(PipePoint(0.01, 2.6, 0.4, 50), s, 6 if quick else 20)
     for wl in workloads:
         wl["peak_memory_mb"] = _peak_mb()
-    paper = project(REPO / "config" / "paper.yaml", cost)
-    default = project(REPO / "config" / "config.yaml", cost)
+    paper = project(paper_cfg, costs)
+    default = project(default_cfg, costs)
+    cost = costs[accuracy]
     cores = par["cores"]
     return dict(
         workloads=workloads,
         compile_seconds=compile_s,
         cost_per_trial_by_N=cost,
+        cost_per_trial_by_N_and_preset=costs,
         parallel_efficiency=par["efficiency"],
         parallel_speedup=par["speedup"],
         paper_core_hours=paper / 3600.0,
@@ -215,9 +243,11 @@ def main(argv=None):
               f"{wl['ns_per_contact_update']:>11.1f}{wl['peak_memory_mb']:>9.0f}")
     print(f"speedup 1 -> {m['numba_threads']} cores: {out['parallel_speedup']:.2f} "
           f"(efficiency {100 * out['parallel_efficiency']:.0f}%)")
-    print("seconds per trial by N (one core): " + ", ".join(
-        f"N={k}: {v:.3f}" for k, v in sorted(out["cost_per_trial_by_N"].items())))
+    for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items()):
+        print(f"seconds per trial by N (one core, {name}): " + ", ".join(
+            f"N={k}: {v:.3f}" for k, v in sorted(cost.items())))
     print(f"config/paper.yaml: {out['paper_core_hours']:.1f} core-hours projected")
     print(f"config/config.yaml: {out['default_minutes']:.1f} min on this machine "
-          f"({out['default_core_minutes']:.1f} core-minutes)")
+          f"({out['default_core_minutes']:.1f} core-minutes of trials; job start-up and plotting "
+          "come on top)")
     return 0
