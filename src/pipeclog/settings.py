@@ -95,12 +95,12 @@ class EngineSettings:
 
 # Measured in paper_checks/speed_accuracy.md (N = 50, five scenes near the transition, 24
 # trials each, against dt = 1.25e-4 s with tol = 1e-6): no preset's J differs detectably from
-# the reference's (error E = mean |J - J_ref| at the sampling floor, ~0.06).
-#   paper  the paper's dt = 5e-4 s; a 20000-sweep cap (+7% cost) leaves 8% of trials with a
-#          capped step instead of 62%, J unchanged (p = 0.76)
-#   fast   dt = 1e-3 s, tol = 1e-3, tested every 10 sweeps: 0.19x the paper's cost, largest
-#          overlap 0.8% of d, J indistinguishable from the reference (p = 0.78)
-#   fine   dt = 2.5e-4 s, tol = 1e-6: 3.8x the cost, half the overlap, no gain in J
+# the reference's (error E = mean |J - J_ref| at the sampling floor, ~0.07).
+#   paper  the paper's dt = 5e-4 s; the 20000-sweep cap leaves 8% of trials with a capped
+#          step instead of 62% with 2000, J unchanged; 0.166 core-s per N = 50 trial
+#   fast   dt = 1e-3 s, tol = 1e-3, tested every 10 sweeps: 0.17x the paper's cost, largest
+#          overlap 0.8% of d, J indistinguishable from the reference (p = 0.89)
+#   fine   dt = 2.5e-4 s, tol = 1e-6: ~10x the paper's cost, overlaps 30x smaller, no gain in J
 PRESETS = {
     "paper": EngineSettings(),
     "fast": EngineSettings(dt=1e-3, tol=1e-3, check_every=10, max_discharge_steps=1000,
