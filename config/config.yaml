@@ -3,7 +3,7 @@
 # in at most 20 minutes on a 2-core laptop.
 #
 # Engine: the `fast` preset (dt = 1e-3 s, tol = 1e-3): paper_checks/speed_accuracy.md
-# measures it at 0.19x the cost of the paper's settings with J indistinguishable from the
+# measures it at 0.17x the cost of the paper's settings with J indistinguishable from the
 # finest setting (dt = 1.25e-4 s, tol = 1e-6) at 24 trials per scene, so a laptop buys
 # more trials with it; config/paper.yaml keeps the paper's dt = 5e-4 s.
 # Sizing: `pipeclog bench` measures the fast preset at 0.008, 0.016, 0.024, 0.058, 0.15 and
