@@ -122,6 +122,13 @@ class TrialResults:
         return self.stat("contacts_final").astype(np.int64)
 
 
+def kernel_params(point: PipePoint, settings: EngineSettings):
+    """(wall height H in m, the kernels' parameter tuple) of a point."""
+    H = pipe_height(point)
+    mu_w = point.mu if point.mu_w is None else point.mu_w
+    return H, settings.kernel(point.D, H, point.mu, mu_w)
+
+
 def prepare(point: PipePoint, trials, seed=DEFAULT_SEED):
     trials = np.asarray(trials, dtype=np.int64)
     T, n = len(trials), point.N
@@ -146,9 +153,7 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
     T, n = X0.shape
     RAD = np.full((T, n), 0.5 * point.d)
     RHO = np.full((T, n), point.density)
-    H = pipe_height(point)
-    mu_w = point.mu if point.mu_w is None else point.mu_w
-    p = settings.kernel(point.D, H, point.mu, mu_w)
+    H, p = kernel_params(point, settings)
     cap = engine.contact_capacity(n)
     stats = np.zeros((T, engine.NSTATS))
     disks = np.zeros((T if keep_state else 1, n, NDISK))
@@ -201,9 +206,7 @@ def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = N
     n = point.N
     rad = np.full(n, 0.5 * point.d)
     rho = np.full(n, point.density)
-    H = pipe_height(point)
-    mu_w = point.mu if point.mu_w is None else point.mu_w
-    p = settings.kernel(point.D, H, point.mu, mu_w)
+    H, p = kernel_params(point, settings)
     cap = engine.contact_capacity(n)
     steps = np.array(sorted(int(round(t / settings.dt)) for t in snapshot_times), np.int64)
     S = len(steps)
@@ -215,7 +218,8 @@ def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = N
     snap_nc = np.zeros(S, np.int64)
     engine.run_trial(X0[0], Y0[0], rad, rho, True, p, seeds[0], stats, disk, cont, steps,
                      snap_disk, snap_cont, snap_nc)
-    return dict(stats=stats, disk=disk, contacts=cont[: int(stats[15])], snap_steps=steps,
+    n_contacts = int(stats[engine.STAT_NAMES.index("contacts_final")])
+    return dict(stats=stats, disk=disk, contacts=cont[:n_contacts], snap_steps=steps,
                 snap_disk=snap_disk, snap_contacts=snap_cont, snap_nc=snap_nc, D=point.D, H=H,
                 dt=settings.dt)
 
