@@ -218,4 +218,5 @@ $defs:
       flow_speed: {type: number, minimum: 0.0, maximum: 10.0, description: "a disk faster than this is flowing, for t_f (m/s)"}
       cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
+      skip_unchanged: {type: boolean, description: "skip a contact whose last solve changed nothing while its disks stayed unchanged (bitwise the same results; off only to measure it)"}
       g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}

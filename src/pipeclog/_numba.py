@@ -35,5 +35,8 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
 FLAGS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")
 
 jit = numba.njit(**FLAGS)
+# small helpers called once per contact: inlined into their caller at numba's level, so a call
+# costs no argument passing (each array argument otherwise pays a reference count in and out)
+jit_inline = numba.njit(inline="always", **FLAGS)
 pjit = numba.njit(parallel=True, **FLAGS)
 prange = numba.prange

@@ -52,15 +52,18 @@ def time_trials(point, trials, settings, threads=1):
     col = {n: stats[:, k] for k, n in enumerate(engine.STAT_NAMES)}
     steps = col["total_steps"].sum()
     sweeps = col["total_iterations"].sum()
-    updates = col["contact_updates"].sum()
+    visits = col["contact_updates"].sum()
+    solves = col["contact_solves"].sum()
     total = float(np.sum(per))
     return dict(
         seconds_per_trial=statistics.median(per),
         seconds_per_trial_max=max(per),
         steps_per_second=steps / total,
-        contacts_per_step=updates / max(sweeps, 1),
+        contacts_per_step=visits / max(sweeps, 1),
         iterations_per_step=sweeps / steps,
-        ns_per_contact_update=total / max(updates, 1) * 1e9,
+        ns_per_contact_update=total / max(solves, 1) * 1e9,
+        ns_per_contact_visit=total / max(visits, 1) * 1e9,
+        solved_share=solves / max(visits, 1),
         trials=len(per),
         clogged=int((col["outcome"] == 1).sum()),
     )
@@ -86,23 +89,24 @@ def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
     order = np.argsort(y)
     rng = np.uint64(seeds[0])
     for _ in range(s.max_settle_steps):
-        _, _, _, _, _, rng = step(S, W, order, n, True, p, rng)
+        _, _, _, _, _, _, rng = step(S, W, order, n, True, p, rng)
         if max(np.hypot(vx, vy).max(), (np.abs(w) * rad).max()) < s.settle_speed:
             break
-    sweeps = 0
-    updates = 0
+    counts = np.zeros(3, np.int64)
+    engine.run_steps(S, W, order, n, True, p, rng, 1, counts)  # compile outside the timing
+    counts[:] = 0
     t0 = time.process_time()
-    for _ in range(steps):
-        nc, it, _, _, _, rng = step(S, W, order, n, True, p, rng)
-        sweeps += it
-        updates += it * nc
+    engine.run_steps(S, W, order, n, True, p, rng, steps, counts)
     total = time.process_time() - t0
+    sweeps, visits, solves = (int(c) for c in counts)
     return dict(
         seconds_per_trial=float("nan"),
         steps_per_second=steps / total,
-        contacts_per_step=updates / max(sweeps, 1),
+        contacts_per_step=visits / max(sweeps, 1),
         iterations_per_step=sweeps / steps,
-        ns_per_contact_update=total / max(updates, 1) * 1e9,
+        ns_per_contact_update=total / max(solves, 1) * 1e9,
+        ns_per_contact_visit=total / max(visits, 1) * 1e9,
+        solved_share=solves / max(visits, 1),
         trials=0,
     )
 

@@ -22,7 +22,7 @@ ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
 KernelParams = namedtuple(
     "KernelParams",
     "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed "
-    "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order",
+    "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order skip",
 )
 
 
@@ -43,6 +43,9 @@ class EngineSettings:
     flow_speed: float = 1e-3  # m/s, a disk faster than this is flowing (for t_f)
     cold_start: bool = False  # forget the contact forces when the plate is removed
     order: str = "detection"  # Gauss-Seidel contact order: detection, reversed, shuffled, symmetric
+    # re-solve a contact only if a disk of it moved since its last solve changed nothing: the
+    # same numbers bitwise, fewer solves (off only to measure what it saves)
+    skip_unchanged: bool = True
     g: float = G_STANDARD  # m/s^2
 
     BOUNDS = {
@@ -89,7 +92,7 @@ class EngineSettings:
             settle_speed=float(self.settle_speed), max_settle_steps=int(self.max_settle_steps),
             stop_speed=float(self.stop_speed), max_discharge_steps=int(self.max_discharge_steps),
             flow_speed=float(self.flow_speed), cold_start=int(bool(self.cold_start)),
-            order=int(ORDERS[self.order]),
+            order=int(ORDERS[self.order]), skip=int(bool(self.skip_unchanged)),
         )
 
 

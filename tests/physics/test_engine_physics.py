@@ -57,7 +57,7 @@ def test_disk_at_rest_on_plate_carries_its_weight():
     order = np.arange(n)
     rng = np.uint64(1)
     for _ in range(200):
-        nc, it, err, pen, of, rng = step(S, W, order, n, True, p, rng)
+        nc, it, solves, err, pen, of, rng = step(S, W, order, n, True, p, rng)
     assert nc == 1 and W[1][0] == BASE
     assert W[3][0, 0] == pytest.approx(m * G * DT, rel=1e-12)
     assert abs(W[3][0, 1]) < 1e-15
@@ -114,6 +114,24 @@ def test_same_seed_same_numbers_and_chunk_invariance():
     np.testing.assert_array_equal(a.stats, np.vstack([c1.stats, c2.stats]))
     d = run_trials(point, np.arange(6), seed=1)
     assert not np.array_equal(a.stats, d.stats)
+
+
+@pytest.mark.parametrize("order", ["detection", "reversed", "symmetric", "shuffled"])
+def test_skipping_unchanged_contacts_changes_no_number(order):
+    # the skip is exact: bitwise the same trials, only fewer single-contact solves (and, at an
+    # exact fixed point, fewer sweeps); shuffled keeps its sweeps (its random stream)
+    point = PipePoint(D_DISK, 2.6, 0.4, 30)
+    on = run_trials(point, np.arange(3), EngineSettings(order=order), keep_state=True)
+    off = run_trials(point, np.arange(3), EngineSettings(order=order, skip_unchanged=False),
+                     keep_state=True)
+    counts = [engine.STAT_NAMES.index(k) for k in (
+        "total_iterations", "contact_updates", "contact_solves", "iterations_mean",
+        "iterations_max")]
+    np.testing.assert_array_equal(np.delete(on.stats, counts, 1), np.delete(off.stats, counts, 1))
+    np.testing.assert_array_equal(on.disks, off.disks)
+    np.testing.assert_array_equal(on.contacts, off.contacts)
+    assert (off.stat("contact_solves") == off.stat("contact_updates")).all()
+    assert on.stat("contact_solves").sum() < 0.9 * off.stat("contact_solves").sum()
 
 
 def test_large_column_ends_sanely():

@@ -10,10 +10,11 @@ from .trial import (
     UNDECIDED,
     contact_capacity,
     run_batch,
+    run_steps,
     run_trial,
 )
 
 __all__ = [
     "BASE", "WALL_LEFT", "WALL_RIGHT", "CLOGGED", "FLOWED", "UNDECIDED", "NSTATS",
-    "OUTCOME_NAMES", "STAT_NAMES", "contact_capacity", "run_batch", "run_trial",
+    "OUTCOME_NAMES", "STAT_NAMES", "contact_capacity", "run_batch", "run_steps", "run_trial",
 ]

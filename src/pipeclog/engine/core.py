@@ -30,7 +30,7 @@ u_t = (v_i - v_j).t + R_i w_i + R_j w_j and an impulse r_t t on i turns both dis
 
 import numpy as np
 
-from .._numba import jit
+from .._numba import jit, jit_inline
 
 WALL_LEFT = -1
 WALL_RIGHT = -2
@@ -44,7 +44,7 @@ ORDER_SHUFFLED = 2
 ORDER_SYMMETRIC = 3  # forward and backward sweeps in turn
 
 
-@jit
+@jit_inline
 def splitmix64(state):
     """Tiny counter-based generator: returns (new_state, uniform in [0, 1))."""
     state = (state + np.uint64(0x9E3779B97F4A7C15)) & np.uint64(0xFFFFFFFFFFFFFFFF)
@@ -72,7 +72,7 @@ def sort_by_height(order, nalive, key):
         order[b + 1] = i
 
 
-@jit
+@jit_inline
 def _add(C, ci, cj, m, i, j, nx, ny, gap, wn, wt, mu):
     if m >= ci.shape[0]:
         return m, True
@@ -175,120 +175,165 @@ def remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r):
 
 
 @jit
-def _impulse(i, j, nx, ny, drn, drt, vx, vy, w, rad, im, iI):
-    px = drn * nx + drt * ny
-    py = drn * ny - drt * nx
-    vx[i] += im[i] * px
-    vy[i] += im[i] * py
-    w[i] += iI[i] * rad[i] * drt
-    if j >= 0:
-        vx[j] -= im[j] * px
-        vy[j] -= im[j] * py
-        w[j] += iI[j] * rad[j] * drt
-
-
-@jit
 def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, tol,
-                 max_iter, check_every, mode, rng):
-    """Nonlinear Gauss-Seidel on the contact impulses R[:m] (N s); body velocities are kept
-    equal to V_free + M^-1 H R throughout, so each contact reads its local velocity directly.
+                 max_iter, check_every, mode, skip, rng):
+    """Nonlinear Gauss-Seidel on the contact impulses R[:m] (N s), from the warm start R[:m]
+    and the free velocities (vx, vy, w); body velocities are kept equal to
+    V_free + M^-1 H R throughout, so each contact reads its local velocity directly. On
+    return (vx, vy, w) hold the end-of-step velocities.
 
     Convergence (LMGC90's 'Quad' norm): the quadratic mean of the local velocity change made
     by one sweep, relative to the quadratic mean of the local velocity the impulses produce,
     is below tol, tested every ``check_every`` sweeps as LMGC90 does. The per-sweep change
     under-estimates the error when Gauss-Seidel converges slowly (long force chains), so a
     test after a single sweep can accept a creeping state: see the convergence study.
-    Returns (sweeps, residual, rng state).
+    Returns (sweeps, single-contact solves, residual, rng state).
 
-    Layout for the sweep: the contacts are packed into one row of 8 doubles each (a cache
-    line: n, gap term, W_nn, W_tt, mu, r_n, r_t) and the bodies into rows of 3 (v_x, v_y, w)
-    with their constants (1/m, R/I, R) beside; the walls and the plate are three extra bodies
-    of zero velocity and zero inverse mass, so the sweep has no branch on the contact kind.
-    The arithmetic is the same, operation for operation, as the plain formulation.
+    Layout for the sweep: the contacts are packed, in the order the sweep visits them, into
+    one row of 8 doubles each (a cache line: n, gap term, W_nn, W_tt, mu, r_n, r_t), and each
+    body into one row of 8 (v_x, v_y, w, stamp, 1/m, R/I, R, 1 for a disk); the walls and the
+    plate are three extra bodies of zero velocity and zero inverse mass, so the sweep has no
+    branch on the contact kind. Body indices are unsigned (no negative-index wraparound
+    test). The arithmetic is the same, operation for operation, as the plain formulation.
+
+    Exact skipping (``skip``): a single-contact solve is a function of its two bodies'
+    velocities and its own row only. A contact whose last solve changed nothing, and whose
+    bodies have not changed since (the stamp: the visit at which a body's velocity last
+    changed), would compute the very same numbers again, so it is not solved; and a sweep in
+    which no contact changed is a fixed point (every later sweep would repeat it), so the
+    solve ends there with residual 0. Falling disks inside each other's alert distance and
+    parts of a bed the current step does not disturb cost a few loads instead of a solve.
+    The results are bitwise those of solving every contact every sweep (tested); only the
+    count of sweeps and solves differs. The shuffled order skips contacts too but sweeps on to
+    the next test, as its random stream depends on the number of sweeps.
     """
     n = vx.shape[0]
-    V = np.zeros((n + 3, 3))
-    K = np.zeros((n + 3, 3))
+    V = np.zeros((n + 3, 8))  # v_x, v_y, w, stamp | 1/m, R/I, R, 1 for a disk
     for a in range(nalive):
         i = order[a]
         V[i, 0] = vx[i]
         V[i, 1] = vy[i]
         V[i, 2] = w[i]
-        K[i, 0] = im[i]
-        K[i, 1] = iI[i] * rad[i]
-        K[i, 2] = rad[i]
-    Q = np.empty((m, 8))
-    IJ = np.empty((m, 2), np.int64)
+        V[i, 4] = im[i]
+        V[i, 5] = iI[i] * rad[i]
+        V[i, 6] = rad[i]
+        V[i, 7] = 1.0  # a disk: its stamp moves (an obstacle's stays 0)
+    # the warm start's impulses, in detection order: V = V_free + M^-1 H R
     for k in range(m):
-        IJ[k, 0] = ci[k]
-        IJ[k, 1] = cj[k] if cj[k] >= 0 else n - 1 - cj[k]
-        Q[k, 0] = C[k, 0]
-        Q[k, 1] = C[k, 1]
-        Q[k, 2] = max(0.0, C[k, 2]) / h
-        Q[k, 3] = C[k, 3]
-        Q[k, 4] = C[k, 4]
-        Q[k, 5] = C[k, 5]
-        Q[k, 6] = R[k, 0]
-        Q[k, 7] = R[k, 1]
-        perm[k] = k if mode != ORDER_REVERSED else m - 1 - k
+        rn = R[k, 0]
+        rt = R[k, 1]
+        if rn != 0.0 or rt != 0.0:
+            i = ci[k]
+            px = rn * C[k, 0] + rt * C[k, 1]
+            py = rn * C[k, 1] - rt * C[k, 0]
+            V[i, 0] += V[i, 4] * px
+            V[i, 1] += V[i, 4] * py
+            V[i, 2] += V[i, 5] * rt
+            j = cj[k]
+            if j >= 0:
+                V[j, 0] -= V[j, 4] * px
+                V[j, 1] -= V[j, 4] * py
+                V[j, 2] += V[j, 5] * rt
+    # rows are packed in sweep order (kk), so a forward sweep reads them one after another;
+    # perm[kk] is the detection-order index of row kk
+    for kk in range(m):
+        perm[kk] = kk if mode != ORDER_REVERSED else m - 1 - kk
+    Q = np.empty((m, 8))
+    IJ = np.empty((m, 2), np.uint64)
+    last = np.full(m, -1.0)  # visit of the row's last solve that changed nothing, or -1
+    for kk in range(m):
+        k = perm[kk]
+        IJ[kk, 0] = ci[k]
+        IJ[kk, 1] = cj[k] if cj[k] >= 0 else n - 1 - cj[k]
+        Q[kk, 0] = C[k, 0]
+        Q[kk, 1] = C[k, 1]
+        Q[kk, 2] = max(0.0, C[k, 2]) / h
+        Q[kk, 3] = C[k, 3]
+        Q[kk, 4] = C[k, 4]
+        Q[kk, 5] = C[k, 5]
+        Q[kk, 6] = R[k, 0]
+        Q[kk, 7] = R[k, 1]
+    # the sweep visits rows sweep[0..m-1]: in turn forward, or backward (symmetric), or in
+    # a fresh random order (shuffled)
+    sweep = np.arange(m).astype(np.uint64)
+    lazy = skip != 0
+    # a fixed point ends the solve, except in shuffled order (its random stream would change)
+    stop_at_fixed_point = lazy and mode != ORDER_SHUFFLED
     it = 0
+    solves = 0
+    visit = 0.0
     err = 0.0
     while it < max_iter and m > 0:
         if mode == ORDER_SYMMETRIC and it > 0:
             for k in range(m // 2):
-                perm[k], perm[m - 1 - k] = perm[m - 1 - k], perm[k]
+                sweep[k], sweep[m - 1 - k] = sweep[m - 1 - k], sweep[k]
         elif mode == ORDER_SHUFFLED:
             for k in range(m - 1, 0, -1):
                 rng, u = splitmix64(rng)
                 s = int(u * (k + 1))
-                perm[k], perm[s] = perm[s], perm[k]
+                sweep[k], sweep[s] = sweep[s], sweep[k]
         sum_dv = 0.0
         sum_v = 0.0
         # the residual is needed only on test sweeps (and the last); other sweeps only ask
         # whether any impulse is left, which ends force-free steps after one sweep
         check = (it + 1) % check_every == 0 or it + 1 == max_iter
         loaded = False
+        changed = False
         for kk in range(m):
-            k = perm[kk]
+            k = sweep[kk]
             i = IJ[k, 0]
             j = IJ[k, 1]
-            nx = Q[k, 0]
-            ny = Q[k, 1]
+            visit += 1.0
             wn = Q[k, 3]
             wt = Q[k, 4]
             rn0 = Q[k, 6]
             rt0 = Q[k, 7]
-            dvx = V[i, 0] - V[j, 0]
-            dvy = V[i, 1] - V[j, 1]
-            spin = K[i, 2] * V[i, 2] + K[j, 2] * V[j, 2]
-            # local free velocity: everything but this contact's own impulse
-            unf = dvx * nx + dvy * ny - wn * rn0
-            utf = dvx * ny - dvy * nx + spin - wt * rt0
-            target = unf + Q[k, 2]
-            if target >= 0.0:
-                rn = 0.0
-                rt = 0.0
+            if lazy and last[k] > V[i, 3] and last[k] > V[j, 3]:
+                rn = rn0  # the same inputs as at its last solve, which changed nothing
+                rt = rt0
+                drn = 0.0
+                drt = 0.0
             else:
-                rn = -target / wn
-                rt = -utf / wt
-                lim = Q[k, 5] * rn
-                if rt > lim:
-                    rt = lim
-                elif rt < -lim:
-                    rt = -lim
-            drn = rn - rn0
-            drt = rt - rt0
-            if drn != 0.0 or drt != 0.0:
-                px = drn * nx + drt * ny
-                py = drn * ny - drt * nx
-                V[i, 0] += K[i, 0] * px
-                V[i, 1] += K[i, 0] * py
-                V[i, 2] += K[i, 1] * drt
-                V[j, 0] -= K[j, 0] * px
-                V[j, 1] -= K[j, 0] * py
-                V[j, 2] += K[j, 1] * drt
-                Q[k, 6] = rn
-                Q[k, 7] = rt
+                solves += 1
+                nx = Q[k, 0]
+                ny = Q[k, 1]
+                dvx = V[i, 0] - V[j, 0]
+                dvy = V[i, 1] - V[j, 1]
+                spin = V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
+                # local free velocity: everything but this contact's own impulse
+                unf = dvx * nx + dvy * ny - wn * rn0
+                utf = dvx * ny - dvy * nx + spin - wt * rt0
+                target = unf + Q[k, 2]
+                if target >= 0.0:
+                    rn = 0.0
+                    rt = 0.0
+                else:
+                    rn = -target / wn
+                    rt = -utf / wt
+                    lim = Q[k, 5] * rn
+                    if rt > lim:
+                        rt = lim
+                    elif rt < -lim:
+                        rt = -lim
+                drn = rn - rn0
+                drt = rt - rt0
+                if drn != 0.0 or drt != 0.0:
+                    px = drn * nx + drt * ny
+                    py = drn * ny - drt * nx
+                    V[i, 0] += V[i, 4] * px
+                    V[i, 1] += V[i, 4] * py
+                    V[i, 2] += V[i, 5] * drt
+                    V[j, 0] -= V[j, 4] * px
+                    V[j, 1] -= V[j, 4] * py
+                    V[j, 2] += V[j, 5] * drt
+                    V[i, 3] = visit
+                    V[j, 3] = visit * V[j, 7]
+                    Q[k, 6] = rn
+                    Q[k, 7] = rt
+                    last[k] = -1.0
+                    changed = True
+                else:
+                    last[k] = visit
             if check:
                 dvn = wn * drn
                 dvt = wt * drt
@@ -306,22 +351,25 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
         elif not loaded:
             err = 0.0
             break
+        if stop_at_fixed_point and not changed:
+            err = 0.0  # a fixed point: the next test would measure no change at all
+            break
     for a in range(nalive):
         i = order[a]
         vx[i] = V[i, 0]
         vy[i] = V[i, 1]
         w[i] = V[i, 2]
-    for k in range(m):
-        R[k, 0] = Q[k, 6]
-        R[k, 1] = Q[k, 7]
-    return it, err, rng
+    for kk in range(m):
+        R[perm[kk], 0] = Q[kk, 6]
+        R[perm[kk], 1] = Q[kk, 7]
+    return it, solves, err, rng
 
 
 @jit
 def step(S, W, order, nalive, has_base, p, rng):
     """Advance the state one time step. S = (x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y),
-    W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r). Returns (contacts, sweeps, residual,
-    largest overlap (m), overflow, rng)."""
+    W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r). Returns (contacts, sweeps, single-contact
+    solves, residual, largest overlap (m), overflow, rng)."""
     x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y = S
     ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
     h = p.dt
@@ -344,13 +392,12 @@ def step(S, W, order, nalive, has_base, p, rng):
     pen = 0.0
     for k in range(m):
         pen = max(pen, -C[k, 2])
-        if R[k, 0] != 0.0 or R[k, 1] != 0.0:
-            _impulse(ci[k], cj[k], C[k, 0], C[k, 1], R[k, 0], R[k, 1], vx, vy, w, rad, im, iI)
-    it, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive,
-                                h, p.tol, p.max_iter, p.check_every, p.order, rng)
+    it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
+                                        nalive, h, p.tol, p.max_iter, p.check_every, p.order,
+                                        p.skip, rng)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
     for a in range(nalive):
         i = order[a]
         x[i] += h * ((1.0 - th) * v0x[i] + th * vx[i])
         y[i] += h * ((1.0 - th) * v0y[i] + th * vy[i])
-    return m, it, err, pen, overflow, rng
+    return m, it, solves, err, pen, overflow, rng

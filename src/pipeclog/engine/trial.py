@@ -27,14 +27,14 @@ MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONT
 TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SETTLE = range(
     16, 22
 )
-FINAL_CONVERGED, RELEASE_SPEED = 22, 23
-NSTATS = 24
+FINAL_CONVERGED, RELEASE_SPEED, CONTACT_SOLVES = 22, 23, 24
+NSTATS = 25
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
     "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
     "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
-    "cap_hits_settle", "final_converged", "release_speed",
+    "cap_hits_settle", "final_converged", "release_speed", "contact_solves",
 )
 
 FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
@@ -104,11 +104,14 @@ def _export_contacts(m, ci, cj, C, R, h, out):
 
 
 @jit
-def _account(stats, cap_slot, m, it, err, pen, overflow, max_iter):
-    """Per-step solver bookkeeping: counts, largest residual and overlap, cap hits."""
+def _account(stats, cap_slot, m, it, solves, err, pen, overflow, max_iter):
+    """Per-step solver bookkeeping: counts, largest residual and overlap, cap hits.
+    contact_updates counts contact visits (sweeps x contacts), contact_solves the visits
+    that solved (the others were skipped as unchanged)."""
     stats[TOTAL_STEPS] += 1.0
     stats[TOTAL_ITER] += it
     stats[CONTACT_UPDATES] += it * m
+    stats[CONTACT_SOLVES] += solves
     stats[MAX_PEN] = max(stats[MAX_PEN], pen)
     stats[MAX_RES] = max(stats[MAX_RES], err)
     stats[ITER_MAX] = max(stats[ITER_MAX], it)
@@ -125,6 +128,18 @@ def _snapshot(k, x, y, alive, m, ci, cj, C, R, h, snap_disk, snap_cont, snap_nc)
         snap_disk[k, i, 1] = y[i]
         snap_disk[k, i, 2] = 1.0 if alive[i] else 0.0
     snap_nc[k] = _export_contacts(m, ci, cj, C, R, h, snap_cont[k])
+
+
+@jit
+def run_steps(S, W, order, nalive, has_base, p, rng, steps, counts):
+    """``steps`` time steps of a scene as it stands, with no protocol around them (to time the
+    step itself). Adds sweeps, contact visits and single-contact solves to counts[0:3]."""
+    for _ in range(steps):
+        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, has_base, p, rng)
+        counts[0] += it
+        counts[1] += it * m
+        counts[2] += solves
+    return rng
 
 
 @jit
@@ -163,9 +178,9 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     settle = 0
     settled = not has_base
     while has_base and settle < p.max_settle_steps:
-        m, it, err, pen, of, rng = step(S, W, order, nalive, True, p, rng)
+        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, True, p, rng)
         settle += 1
-        _account(stats, CAP_HITS_SETTLE, m, it, err, pen, of, p.max_iter)
+        _account(stats, CAP_HITS_SETTLE, m, it, solves, err, pen, of, p.max_iter)
         if _max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
             settled = True
             break
@@ -195,9 +210,9 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
             break
         if ds >= p.max_discharge_steps:
             break
-        m, it, err, pen, of, rng = step(S, W, order, nalive, False, p, rng)
+        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, False, p, rng)
         ds += 1
-        _account(stats, CAP_HITS, m, it, err, pen, of, p.max_iter)
+        _account(stats, CAP_HITS, m, it, solves, err, pen, of, p.max_iter)
         stats[MAX_RES_DISCHARGE] = max(stats[MAX_RES_DISCHARGE], err)
         # disks whose top is below the open end have left the pipe
         k = 0
