@@ -6,8 +6,11 @@ Workloads (each timed in one process after a warm-up, so compile time is reporte
   static_N200    a settled column of N = 200 on its plate (D/d = 2.6): pure solver throughput
 Figures: seconds per trial (median over trials run one by one), steps per second, contacts
 per step, Gauss-Seidel sweeps per step, nanoseconds per contact update (one single-contact
-solve inside a sweep: core time / (sweeps x contacts)), the speedup of a batch from one core
-to all, peak memory, and the projected cost of config/paper.yaml and config/config.yaml from
+solve inside a sweep: core time / solves; the solver skips contacts whose inputs did not
+change, so ns per visit = core time / (sweeps x contacts) is given too), the deposition's
+share of the work, the solver alone on one step of the static column against its floor (the
+same solves with none of the solver's bookkeeping), the speedup of a batch from one core to
+all, peak memory, and the projected cost of config/paper.yaml and config/config.yaml from
 measured per-N costs of the preset each of their sweeps uses (trials only).
 """
 
@@ -27,6 +30,7 @@ import numpy as np
 import yaml
 
 from . import engine
+from .engine import core
 from .engine.core import WARM_SLOTS, step
 from .protocol import PipePoint, pipe_height, prepare, run_trials
 from .settings import EngineSettings, preset
@@ -55,6 +59,7 @@ def time_trials(point, trials, settings, threads=1):
     visits = col["contact_updates"].sum()
     solves = col["contact_solves"].sum()
     total = float(np.sum(per))
+    settle = col["contact_updates_settle"].sum()
     return dict(
         seconds_per_trial=statistics.median(per),
         seconds_per_trial_max=max(per),
@@ -64,13 +69,14 @@ def time_trials(point, trials, settings, threads=1):
         ns_per_contact_update=total / max(solves, 1) * 1e9,
         ns_per_contact_visit=total / max(visits, 1) * 1e9,
         solved_share=solves / max(visits, 1),
+        deposition_share=settle / max(visits, 1),
         trials=len(per),
         clogged=int((col["outcome"] == 1).sum()),
     )
 
 
-def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
-    """Settle a column on its plate, then time `steps` more steps of the static bed."""
+def settled_column(N=200, D_over_d=2.6, settings=None):
+    """A column of N disks settled on its plate: (S, W, order, kernel params, rng)."""
     s = settings or EngineSettings()
     point = PipePoint(0.01, D_over_d, 0.4, N)
     X0, Y0, seeds = prepare(point, [0])
@@ -92,11 +98,17 @@ def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
         _, _, _, _, _, _, rng = step(S, W, order, n, True, p, rng)
         if max(np.hypot(vx, vy).max(), (np.abs(w) * rad).max()) < s.settle_speed:
             break
+    return S, W, order, p, rng
+
+
+def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
+    """Time `steps` more steps of a settled column, as the engine runs them."""
+    S, W, order, p, rng = settled_column(N, D_over_d, settings)
     counts = np.zeros(3, np.int64)
-    engine.run_steps(S, W, order, n, True, p, rng, 1, counts)  # compile outside the timing
+    engine.run_steps(S, W, order, N, True, p, rng, 1, counts)  # compile outside the timing
     counts[:] = 0
     t0 = time.process_time()
-    engine.run_steps(S, W, order, n, True, p, rng, steps, counts)
+    engine.run_steps(S, W, order, N, True, p, rng, steps, counts)
     total = time.process_time() - t0
     sweeps, visits, solves = (int(c) for c in counts)
     return dict(
@@ -108,6 +120,42 @@ def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
         ns_per_contact_visit=total / max(visits, 1) * 1e9,
         solved_share=solves / max(visits, 1),
         trials=0,
+    )
+
+
+def solver_floor(N=200, D_over_d=2.6, sweeps=50, repeats=40, samples=5, settings=None):
+    """Nanoseconds per single-contact solve inside a sweep, on the contacts of one step of a
+    settled column (median of `samples` timings of `repeats` solves of `sweeps` sweeps):
+    ``solver`` (the Gauss-Seidel of the engine, every contact solved), ``solver_skipping``
+    (unchanged contacts skipped: per visit, with the share solved) and ``floor`` (the same
+    single-contact solves and velocity updates with none of the solver's bookkeeping)."""
+    S, W, order, p, rng = settled_column(N, D_over_d, settings)
+    engine.run_steps(S, W, order, N, True, p, rng, 2000, np.zeros(3, np.int64))  # at rest
+    x, y, vx, vy, w, rad, im, iI = S[:8]
+    ci, cj, C, R, perm = W[:5]
+    m, _, _ = core.predict(S, W, order, N, True, p)
+    args = (m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, N, p.dt, sweeps)
+    V, Q, IJ = core.pack(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, N, p.dt,
+                         core.ORDER_DETECTION)
+
+    def timed(f):
+        f(1)  # compile or load outside the timing
+        out = []
+        for _ in range(samples):
+            t0 = time.perf_counter()
+            res = f(repeats)
+            out.append((time.perf_counter() - t0, res))
+        return statistics.median(t for t, _ in out), out[0][1]
+
+    t_solver, (visits, _) = timed(lambda r: core.solver_sweeps(*args, 0, r))
+    t_skip, (visits_skip, solves_skip) = timed(lambda r: core.solver_sweeps(*args, 1, r))
+    t_floor, _ = timed(lambda r: core.bare_sweeps(V, Q, IJ, sweeps, r))
+    return dict(
+        contacts=m,
+        solver_ns=t_solver / visits * 1e9,
+        solver_skipping_ns_per_visit=t_skip / visits_skip * 1e9,
+        solver_skipping_solved_share=solves_skip / visits_skip,
+        floor_ns=t_floor / (repeats * sweeps * m) * 1e9,
     )
 
 
@@ -151,13 +199,14 @@ def presets_of(cfg_path):
     return {sw.get("accuracy", "paper") for sw in (cfg.get("sweeps") or {}).values()}
 
 
-def project(cfg_path, costs):
+def project(cfg_path, costs, accuracy=None):
     """Core-seconds of a config's sweeps' trials from per-N costs of each sweep's preset
-    (``costs[preset][N]``); job start-up and plotting are not included."""
+    (``costs[preset][N]``), or of the preset ``accuracy`` for every sweep; job start-up and
+    plotting are not included."""
     cfg = yaml.safe_load(Path(cfg_path).read_text())
     total = 0.0
     for sweep in (cfg.get("sweeps") or {}).values():
-        cost = costs[sweep.get("accuracy", "paper")]
+        cost = costs[accuracy or sweep.get("accuracy", "paper")]
         for N, _Dd, _mu, t in sweep_points({"sweeps": {"s": sweep}}):
             total += _cost(cost, N) * t
     return total
@@ -179,9 +228,14 @@ def run(quick=False, accuracy="paper"):
     run_trials(PipePoint(0.01, 2.6, 0.4, 10), 1, s, threads=1)  # compile (or load the cache)
     compile_s = time.perf_counter() - t0
     n50 = 6 if quick else 16
+    peak_compiled = _peak_mb()
     w50 = time_trials(PipePoint(0.01, 2.6, 0.4, 50), range(n50), s)
+    w50["peak_memory_mb"] = _peak_mb()
     w500 = time_trials(PipePoint(0.01, 2.3, 0.4, 500), range(1 if quick else 2), s)
+    w500["peak_memory_mb"] = _peak_mb()
     st = static_column(200, 2.6, 50 if quick else 200, s)
+    st["solver"] = solver_floor(200, 2.6, settings=s, samples=3 if quick else 7)
+    st["peak_memory_mb"] = _peak_mb()
     workloads = [dict(name="trial_N50", **w50), dict(name="trial_N500", **w500),
                  dict(name="static_N200", **st)]
     # per-N cost for the projections, for every preset the two configs use: the N = 50 and
@@ -193,8 +247,6 @@ def run(quick=False, accuracy="paper"):
         if name not in costs:
             costs[name] = per_N_costs(preset(name), quick)
     par = parallel_efficiency(PipePoint(0.01, 2.6, 0.4, 50), s, 6 if quick else 20)
-    for wl in workloads:
-        wl["peak_memory_mb"] = _peak_mb()
     paper = project(paper_cfg, costs)
     default = project(default_cfg, costs)
     cost = costs[accuracy]
@@ -207,6 +259,8 @@ def run(quick=False, accuracy="paper"):
         parallel_efficiency=par["efficiency"],
         parallel_speedup=par["speedup"],
         paper_core_hours=paper / 3600.0,
+        paper_core_hours_by_preset={k: project(paper_cfg, costs, k) / 3600.0 for k in costs},
+        peak_memory_after_compile_mb=peak_compiled,
         default_minutes=default / 60.0 / (cores * par["efficiency"]),
         default_core_minutes=default / 60.0,
         machine=dict(cores=os.cpu_count(), numba_threads=cores, processor=_cpu_model(),
@@ -238,19 +292,35 @@ def main(argv=None):
         return 0
     m = out["machine"]
     print(f"machine: {m['processor']}, {m['cores']} cores; numba {m['numba']}; "
-          f"compile/cache load {out['compile_seconds']:.1f} s")
+          f"compile/cache load {out['compile_seconds']:.1f} s (peak memory after it "
+          f"{out['peak_memory_after_compile_mb']:.0f} MB; a cold cache compiles, which dominates "
+          "the peak)")
     print(f"{'workload':<13}{'s/trial':>10}{'steps/s':>10}{'contacts':>10}{'sweeps':>9}"
           f"{'ns/update':>11}{'peak MB':>9}")
     for wl in out["workloads"]:
         print(f"{wl['name']:<13}{wl['seconds_per_trial']:>10.4f}{wl['steps_per_second']:>10.0f}"
               f"{wl['contacts_per_step']:>10.1f}{wl['iterations_per_step']:>9.1f}"
               f"{wl['ns_per_contact_update']:>11.1f}{wl['peak_memory_mb']:>9.0f}")
+    for wl in out["workloads"]:
+        if "deposition_share" in wl:
+            print(f"{wl['name']}: {100 * wl['deposition_share']:.0f}% of the contact visits "
+                  f"in the deposition; {100 * wl['solved_share']:.0f}% of the visits solved, "
+                  f"the rest skipped as unchanged ({wl['ns_per_contact_visit']:.1f} ns per visit)")
+        if "solver" in wl:
+            f = wl["solver"]
+            share = 100 * f["solver_skipping_solved_share"]
+            print(f"{wl['name']} solver on one step's {f['contacts']} contacts: "
+                  f"{f['solver_ns']:.1f} ns per solve; {f['solver_skipping_ns_per_visit']:.1f} "
+                  f"ns per visit skipping unchanged ones ({share:.0f}% solved); floor (the "
+                  f"solves alone, no bookkeeping) {f['floor_ns']:.1f} ns")
     print(f"speedup 1 -> {m['numba_threads']} cores: {out['parallel_speedup']:.2f} "
           f"(efficiency {100 * out['parallel_efficiency']:.0f}%)")
     for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items()):
         print(f"seconds per trial by N (one core, {name}): " + ", ".join(
             f"N={k}: {v:.3f}" for k, v in sorted(cost.items())))
-    print(f"config/paper.yaml: {out['paper_core_hours']:.1f} core-hours projected")
+    print(f"config/paper.yaml: {out['paper_core_hours']:.1f} core-hours projected (" + ", ".join(
+        f"{v:.1f} with {k} for every sweep"
+        for k, v in sorted(out["paper_core_hours_by_preset"].items())) + ")")
     print(f"config/config.yaml: {out['default_minutes']:.1f} min on this machine "
           f"({out['default_core_minutes']:.1f} core-minutes of trials; job start-up and plotting "
           "come on top)")

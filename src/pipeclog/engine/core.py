@@ -174,6 +174,121 @@ def remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r):
             ws_cnt[i] = s + 1
 
 
+@jit_inline
+def solve_contact(Q, V, k, i, j):
+    """The exact single-contact solve (IQS and Coulomb) of row k between bodies i and j, the
+    other contacts' impulses held: its new (r_n, r_t) in N s."""
+    nx = Q[k, 0]
+    ny = Q[k, 1]
+    wn = Q[k, 3]
+    wt = Q[k, 4]
+    dvx = V[i, 0] - V[j, 0]
+    dvy = V[i, 1] - V[j, 1]
+    spin = V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
+    # local free velocity: everything but this contact's own impulse
+    unf = dvx * nx + dvy * ny - wn * Q[k, 6]
+    utf = dvx * ny - dvy * nx + spin - wt * Q[k, 7]
+    target = unf + Q[k, 2]
+    if target >= 0.0:
+        return 0.0, 0.0
+    rn = -target / wn
+    rt = -utf / wt
+    lim = Q[k, 5] * rn
+    if rt > lim:
+        rt = lim
+    elif rt < -lim:
+        rt = -lim
+    return rn, rt
+
+
+@jit_inline
+def apply_impulse(Q, V, k, i, j, drn, drt):
+    """Add the impulse change (drn, drt) of row k to the velocities of bodies i and j."""
+    nx = Q[k, 0]
+    ny = Q[k, 1]
+    px = drn * nx + drt * ny
+    py = drn * ny - drt * nx
+    V[i, 0] += V[i, 4] * px
+    V[i, 1] += V[i, 4] * py
+    V[i, 2] += V[i, 5] * drt
+    V[j, 0] -= V[j, 4] * px
+    V[j, 1] -= V[j, 4] * py
+    V[j, 2] += V[j, 5] * drt
+
+
+@jit
+def pack(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, mode):
+    """The solver's working rows: bodies V[n + 3, 8] (v_x, v_y, w, stamp, 1/m, R/I, R, 1 for a
+    disk; the last three rows are the walls and the plate) with the warm start's impulses
+    applied, and contacts Q[m, 8] (n, gap term, W_nn, W_tt, mu, r_n, r_t) with their bodies
+    IJ[m, 2], in sweep order: row kk is contact perm[kk] of the detection order."""
+    n = vx.shape[0]
+    V = np.zeros((n + 3, 8))
+    for a in range(nalive):
+        i = order[a]
+        V[i, 0] = vx[i]
+        V[i, 1] = vy[i]
+        V[i, 2] = w[i]
+        V[i, 4] = im[i]
+        V[i, 5] = iI[i] * rad[i]
+        V[i, 6] = rad[i]
+        V[i, 7] = 1.0  # a disk: its stamp moves (an obstacle's stays 0)
+    # the warm start's impulses, in detection order: V = V_free + M^-1 H R
+    for k in range(m):
+        rn = R[k, 0]
+        rt = R[k, 1]
+        if rn != 0.0 or rt != 0.0:
+            i = ci[k]
+            px = rn * C[k, 0] + rt * C[k, 1]
+            py = rn * C[k, 1] - rt * C[k, 0]
+            V[i, 0] += V[i, 4] * px
+            V[i, 1] += V[i, 4] * py
+            V[i, 2] += V[i, 5] * rt
+            j = cj[k]
+            if j >= 0:
+                V[j, 0] -= V[j, 4] * px
+                V[j, 1] -= V[j, 4] * py
+                V[j, 2] += V[j, 5] * rt
+    for kk in range(m):
+        perm[kk] = kk if mode != ORDER_REVERSED else m - 1 - kk
+    Q = np.empty((m, 8))
+    IJ = np.empty((m, 2), np.uint64)
+    for kk in range(m):
+        k = perm[kk]
+        IJ[kk, 0] = ci[k]
+        IJ[kk, 1] = cj[k] if cj[k] >= 0 else n - 1 - cj[k]
+        Q[kk, 0] = C[k, 0]
+        Q[kk, 1] = C[k, 1]
+        Q[kk, 2] = max(0.0, C[k, 2]) / h
+        Q[kk, 3] = C[k, 3]
+        Q[kk, 4] = C[k, 4]
+        Q[kk, 5] = C[k, 5]
+        Q[kk, 6] = R[k, 0]
+        Q[kk, 7] = R[k, 1]
+    return V, Q, IJ
+
+
+@jit
+def bare_sweeps(V, Q, IJ, sweeps, repeats):
+    """``repeats`` times ``sweeps`` sweeps of the single-contact solves alone, each from a copy
+    of the rows, without the solver's bookkeeping (no convergence test, no residual, no
+    skipping): the floor of a Gauss-Seidel sweep on these rows, for the benchmark."""
+    for _ in range(repeats):
+        V1 = V.copy()
+        Q1 = Q.copy()
+        for _ in range(sweeps):
+            for k in range(Q1.shape[0]):
+                i = IJ[k, 0]
+                j = IJ[k, 1]
+                rn, rt = solve_contact(Q1, V1, k, i, j)
+                drn = rn - Q1[k, 6]
+                drt = rt - Q1[k, 7]
+                if drn != 0.0 or drt != 0.0:
+                    apply_impulse(Q1, V1, k, i, j, drn, drt)
+                    Q1[k, 6] = rn
+                    Q1[k, 7] = rt
+
+
 @jit
 def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, tol,
                  max_iter, check_every, mode, skip, rng):
@@ -207,52 +322,8 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
     count of sweeps and solves differs. The shuffled order skips contacts too but sweeps on to
     the next test, as its random stream depends on the number of sweeps.
     """
-    n = vx.shape[0]
-    V = np.zeros((n + 3, 8))  # v_x, v_y, w, stamp | 1/m, R/I, R, 1 for a disk
-    for a in range(nalive):
-        i = order[a]
-        V[i, 0] = vx[i]
-        V[i, 1] = vy[i]
-        V[i, 2] = w[i]
-        V[i, 4] = im[i]
-        V[i, 5] = iI[i] * rad[i]
-        V[i, 6] = rad[i]
-        V[i, 7] = 1.0  # a disk: its stamp moves (an obstacle's stays 0)
-    # the warm start's impulses, in detection order: V = V_free + M^-1 H R
-    for k in range(m):
-        rn = R[k, 0]
-        rt = R[k, 1]
-        if rn != 0.0 or rt != 0.0:
-            i = ci[k]
-            px = rn * C[k, 0] + rt * C[k, 1]
-            py = rn * C[k, 1] - rt * C[k, 0]
-            V[i, 0] += V[i, 4] * px
-            V[i, 1] += V[i, 4] * py
-            V[i, 2] += V[i, 5] * rt
-            j = cj[k]
-            if j >= 0:
-                V[j, 0] -= V[j, 4] * px
-                V[j, 1] -= V[j, 4] * py
-                V[j, 2] += V[j, 5] * rt
-    # rows are packed in sweep order (kk), so a forward sweep reads them one after another;
-    # perm[kk] is the detection-order index of row kk
-    for kk in range(m):
-        perm[kk] = kk if mode != ORDER_REVERSED else m - 1 - kk
-    Q = np.empty((m, 8))
-    IJ = np.empty((m, 2), np.uint64)
+    V, Q, IJ = pack(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, mode)
     last = np.full(m, -1.0)  # visit of the row's last solve that changed nothing, or -1
-    for kk in range(m):
-        k = perm[kk]
-        IJ[kk, 0] = ci[k]
-        IJ[kk, 1] = cj[k] if cj[k] >= 0 else n - 1 - cj[k]
-        Q[kk, 0] = C[k, 0]
-        Q[kk, 1] = C[k, 1]
-        Q[kk, 2] = max(0.0, C[k, 2]) / h
-        Q[kk, 3] = C[k, 3]
-        Q[kk, 4] = C[k, 4]
-        Q[kk, 5] = C[k, 5]
-        Q[kk, 6] = R[k, 0]
-        Q[kk, 7] = R[k, 1]
     # the sweep visits rows sweep[0..m-1]: in turn forward, or backward (symmetric), or in
     # a fresh random order (shuffled)
     sweep = np.arange(m).astype(np.uint64)
@@ -284,8 +355,6 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
             i = IJ[k, 0]
             j = IJ[k, 1]
             visit += 1.0
-            wn = Q[k, 3]
-            wt = Q[k, 4]
             rn0 = Q[k, 6]
             rt0 = Q[k, 7]
             if lazy and last[k] > V[i, 3] and last[k] > V[j, 3]:
@@ -295,37 +364,11 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
                 drt = 0.0
             else:
                 solves += 1
-                nx = Q[k, 0]
-                ny = Q[k, 1]
-                dvx = V[i, 0] - V[j, 0]
-                dvy = V[i, 1] - V[j, 1]
-                spin = V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
-                # local free velocity: everything but this contact's own impulse
-                unf = dvx * nx + dvy * ny - wn * rn0
-                utf = dvx * ny - dvy * nx + spin - wt * rt0
-                target = unf + Q[k, 2]
-                if target >= 0.0:
-                    rn = 0.0
-                    rt = 0.0
-                else:
-                    rn = -target / wn
-                    rt = -utf / wt
-                    lim = Q[k, 5] * rn
-                    if rt > lim:
-                        rt = lim
-                    elif rt < -lim:
-                        rt = -lim
+                rn, rt = solve_contact(Q, V, k, i, j)
                 drn = rn - rn0
                 drt = rt - rt0
                 if drn != 0.0 or drt != 0.0:
-                    px = drn * nx + drt * ny
-                    py = drn * ny - drt * nx
-                    V[i, 0] += V[i, 4] * px
-                    V[i, 1] += V[i, 4] * py
-                    V[i, 2] += V[i, 5] * drt
-                    V[j, 0] -= V[j, 4] * px
-                    V[j, 1] -= V[j, 4] * py
-                    V[j, 2] += V[j, 5] * drt
+                    apply_impulse(Q, V, k, i, j, drn, drt)
                     V[i, 3] = visit
                     V[j, 3] = visit * V[j, 7]
                     Q[k, 6] = rn
@@ -335,6 +378,8 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
                 else:
                     last[k] = visit
             if check:
+                wn = Q[k, 3]
+                wt = Q[k, 4]
                 dvn = wn * drn
                 dvt = wt * drt
                 vn = wn * rn
@@ -366,10 +411,26 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
 
 
 @jit
-def step(S, W, order, nalive, has_base, p, rng):
-    """Advance the state one time step. S = (x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y),
-    W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r). Returns (contacts, sweeps, single-contact
-    solves, residual, largest overlap (m), overflow, rng)."""
+def solver_sweeps(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, sweeps,
+                  skip, repeats):
+    """``repeats`` solves of ``sweeps`` sweeps each (tol = 0: no early test), each from a copy
+    of the step's state, for the benchmark. Returns (contact visits, single-contact solves)."""
+    visits = 0
+    solves = 0
+    for _ in range(repeats):
+        it, sv, err, rng = gauss_seidel(m, ci, cj, C, R.copy(), perm, vx.copy(), vy.copy(),
+                                        w.copy(), rad, im, iI, order, nalive, h, 0.0, sweeps,
+                                        sweeps, ORDER_DETECTION, skip, np.uint64(1))
+        visits += it * m
+        solves += sv
+    return visits, solves
+
+
+@jit
+def predict(S, W, order, nalive, has_base, p):
+    """The first half of a step: the predicted configuration, the free velocities, the
+    contacts found there and their warm start. Returns (contacts, largest overlap (m),
+    overflow)."""
     x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y = S
     ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
     h = p.dt
@@ -392,6 +453,19 @@ def step(S, W, order, nalive, has_base, p, rng):
     pen = 0.0
     for k in range(m):
         pen = max(pen, -C[k, 2])
+    return m, pen, overflow
+
+
+@jit
+def step(S, W, order, nalive, has_base, p, rng):
+    """Advance the state one time step. S = (x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y),
+    W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r). Returns (contacts, sweeps, single-contact
+    solves, residual, largest overlap (m), overflow, rng)."""
+    x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y = S
+    ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
+    h = p.dt
+    th = p.theta
+    m, pen, overflow = predict(S, W, order, nalive, has_base, p)
     it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
                                         nalive, h, p.tol, p.max_iter, p.check_every, p.order,
                                         p.skip, rng)

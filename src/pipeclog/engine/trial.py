@@ -27,14 +27,15 @@ MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONT
 TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SETTLE = range(
     16, 22
 )
-FINAL_CONVERGED, RELEASE_SPEED, CONTACT_SOLVES = 22, 23, 24
-NSTATS = 25
+FINAL_CONVERGED, RELEASE_SPEED, CONTACT_SOLVES, CONTACT_UPDATES_SETTLE = 22, 23, 24, 25
+NSTATS = 26
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
     "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
     "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
     "cap_hits_settle", "final_converged", "release_speed", "contact_solves",
+    "contact_updates_settle",
 )
 
 FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
@@ -106,12 +107,15 @@ def _export_contacts(m, ci, cj, C, R, h, out):
 @jit
 def _account(stats, cap_slot, m, it, solves, err, pen, overflow, max_iter):
     """Per-step solver bookkeeping: counts, largest residual and overlap, cap hits.
-    contact_updates counts contact visits (sweeps x contacts), contact_solves the visits
-    that solved (the others were skipped as unchanged)."""
+    contact_updates counts contact visits (sweeps x contacts; contact_updates_settle those of
+    the deposition), contact_solves the visits that solved (the others were skipped as
+    unchanged)."""
     stats[TOTAL_STEPS] += 1.0
     stats[TOTAL_ITER] += it
     stats[CONTACT_UPDATES] += it * m
     stats[CONTACT_SOLVES] += solves
+    if cap_slot == CAP_HITS_SETTLE:
+        stats[CONTACT_UPDATES_SETTLE] += it * m
     stats[MAX_PEN] = max(stats[MAX_PEN], pen)
     stats[MAX_RES] = max(stats[MAX_RES], err)
     stats[ITER_MAX] = max(stats[ITER_MAX], it)

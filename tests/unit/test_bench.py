@@ -1,0 +1,37 @@
+"""The benchmark's pieces on tiny workloads: the figures it prints exist and add up."""
+
+import numpy as np
+import yaml
+
+from pipeclog import bench
+from pipeclog.protocol import PipePoint
+from pipeclog.settings import preset
+
+FIELDS = ("seconds_per_trial", "steps_per_second", "contacts_per_step", "iterations_per_step",
+          "ns_per_contact_update", "ns_per_contact_visit", "solved_share")
+
+
+def test_trial_figures_are_consistent():
+    w = bench.time_trials(PipePoint(0.01, 2.6, 0.4, 12), range(2), preset("fast"))
+    assert all(np.isfinite(w[k]) and w[k] > 0 for k in FIELDS)
+    assert 0 < w["solved_share"] <= 1 and 0 < w["deposition_share"] < 1
+    # a solve costs at least a visit: the skipped visits are in the same time
+    assert w["ns_per_contact_update"] >= w["ns_per_contact_visit"]
+
+
+def test_solver_floor_and_static_column():
+    f = bench.solver_floor(N=20, sweeps=5, repeats=2, samples=1)
+    assert f["contacts"] > 20
+    assert all(f[k] > 0 for k in ("solver_ns", "solver_skipping_ns_per_visit", "floor_ns"))
+    assert 0 < f["solver_skipping_solved_share"] <= 1
+    st = bench.static_column(N=20, steps=5)
+    assert st["iterations_per_step"] >= 1 and st["steps_per_second"] > 0
+
+
+def test_projection_counts_every_trial_of_a_config():
+    costs = {"paper": {25: 1.0, 50: 2.0}, "fast": {25: 0.5, 50: 1.0}}
+    cfg = bench.REPO / "config" / "ci.yaml"
+    points = bench.sweep_points(yaml.safe_load(cfg.read_text()))
+    expected = sum(t * bench._cost(costs["fast"], N) for N, _, _, t in points)
+    assert np.isclose(bench.project(cfg, costs, "fast"), expected)
+    assert np.isclose(bench.project(cfg, costs, "paper"), 2 * bench.project(cfg, costs, "fast"))
