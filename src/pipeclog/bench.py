@@ -59,7 +59,17 @@ def time_trials(point, trials, settings, threads=1):
     visits = col["contact_updates"].sum()
     solves = col["contact_solves"].sum()
     total = float(np.sum(per))
-    settle = col["contact_updates_settle"].sum()
+    # the counted profile: shares of the steps and of the contact visits by phase and by the
+    # sweeps a step took
+    profile = {}
+    for kind in ("steps", "visits"):
+        whole = sum(col[f"{kind}_{ph}_sweeps_{b}"].sum() for ph in engine.PROFILE_PHASES
+                    for b in engine.PROFILE_BINS)
+        for ph in engine.PROFILE_PHASES:
+            profile[f"{kind}_{ph}"] = {
+                b: col[f"{kind}_{ph}_sweeps_{b}"].sum() / max(whole, 1)
+                for b in engine.PROFILE_BINS}
+    settle = sum(col[f"visits_deposition_sweeps_{b}"].sum() for b in engine.PROFILE_BINS)
     return dict(
         seconds_per_trial=statistics.median(per),
         seconds_per_trial_max=max(per),
@@ -70,6 +80,7 @@ def time_trials(point, trials, settings, threads=1):
         ns_per_contact_visit=total / max(visits, 1) * 1e9,
         solved_share=solves / max(visits, 1),
         deposition_share=settle / max(visits, 1),
+        profile=profile,
         trials=len(per),
         clogged=int((col["outcome"] == 1).sum()),
     )
@@ -95,10 +106,10 @@ def settled_column(N=200, D_over_d=2.6, settings=None):
     order = np.argsort(y)
     rng = np.uint64(seeds[0])
     for _ in range(s.max_settle_steps):
-        _, _, _, _, _, _, rng = step(S, W, order, n, True, p, rng)
+        _, _, _, _, _, _, rng = step(S, W, order, n, True, p, np.uint64(rng))
         if max(np.hypot(vx, vy).max(), (np.abs(w) * rad).max()) < s.settle_speed:
             break
-    return S, W, order, p, rng
+    return S, W, order, p, np.uint64(rng)
 
 
 def static_column(N=200, D_over_d=2.6, steps=200, settings=None):
@@ -128,7 +139,10 @@ def solver_floor(N=200, D_over_d=2.6, sweeps=50, repeats=40, samples=5, settings
     settled column (median of `samples` timings of `repeats` solves of `sweeps` sweeps):
     ``solver`` (the Gauss-Seidel of the engine, every contact solved), ``solver_skipping``
     (unchanged contacts skipped: per visit, with the share solved) and ``floor`` (the same
-    single-contact solves and velocity updates with none of the solver's bookkeeping)."""
+    single-contact solves and velocity updates with none of the solver's bookkeeping).
+    The same step solved again and again is a best case (its branch pattern repeats, its
+    rows stay in cache): in a run, where every step differs, a visit costs more (see the
+    workloads' ns per visit)."""
     S, W, order, p, rng = settled_column(N, D_over_d, settings)
     engine.run_steps(S, W, order, N, True, p, rng, 2000, np.zeros(3, np.int64))  # at rest
     x, y, vx, vy, w, rad, im, iI = S[:8]
@@ -306,10 +320,17 @@ def main(argv=None):
             print(f"{wl['name']}: {100 * wl['deposition_share']:.0f}% of the contact visits "
                   f"in the deposition; {100 * wl['solved_share']:.0f}% of the visits solved, "
                   f"the rest skipped as unchanged ({wl['ns_per_contact_visit']:.1f} ns per visit)")
+        if "profile" in wl:
+            pr = wl["profile"]
+            for ph in engine.PROFILE_PHASES:
+                print(f"  {ph}, by sweeps per step: " + "; ".join(
+                    f"{b}: {100 * pr['steps_' + ph][b]:.0f}% of steps, "
+                    f"{100 * pr['visits_' + ph][b]:.0f}% of visits" for b in engine.PROFILE_BINS))
         if "solver" in wl:
             f = wl["solver"]
             share = 100 * f["solver_skipping_solved_share"]
-            print(f"{wl['name']} solver on one step's {f['contacts']} contacts: "
+            print(f"{wl['name']} solver alone on one step's {f['contacts']} contacts, solved "
+                  f"again and again (a best case: the branch pattern repeats): "
                   f"{f['solver_ns']:.1f} ns per solve; {f['solver_skipping_ns_per_visit']:.1f} "
                   f"ns per visit skipping unchanged ones ({share:.0f}% solved); floor (the "
                   f"solves alone, no bookkeeping) {f['floor_ns']:.1f} ns")

@@ -124,9 +124,9 @@ def test_skipping_unchanged_contacts_changes_no_number(order):
     on = run_trials(point, np.arange(3), EngineSettings(order=order), keep_state=True)
     off = run_trials(point, np.arange(3), EngineSettings(order=order, skip_unchanged=False),
                      keep_state=True)
-    counts = [engine.STAT_NAMES.index(k) for k in (
-        "total_iterations", "contact_updates", "contact_updates_settle", "contact_solves",
-        "iterations_mean", "iterations_max")]
+    counts = [k for k, name in enumerate(engine.STAT_NAMES) if name in (
+        "total_iterations", "contact_updates", "contact_solves", "iterations_mean",
+        "iterations_max") or name.startswith(("steps_", "visits_"))]
     np.testing.assert_array_equal(np.delete(on.stats, counts, 1), np.delete(off.stats, counts, 1))
     np.testing.assert_array_equal(on.disks, off.disks)
     np.testing.assert_array_equal(on.contacts, off.contacts)

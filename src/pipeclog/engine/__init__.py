@@ -6,6 +6,8 @@ from .trial import (
     FLOWED,
     NSTATS,
     OUTCOME_NAMES,
+    PROFILE_BINS,
+    PROFILE_PHASES,
     STAT_NAMES,
     UNDECIDED,
     contact_capacity,
@@ -16,5 +18,6 @@ from .trial import (
 
 __all__ = [
     "BASE", "WALL_LEFT", "WALL_RIGHT", "CLOGGED", "FLOWED", "UNDECIDED", "NSTATS",
-    "OUTCOME_NAMES", "STAT_NAMES", "contact_capacity", "run_batch", "run_steps", "run_trial",
+    "OUTCOME_NAMES", "PROFILE_BINS", "PROFILE_PHASES", "STAT_NAMES", "contact_capacity",
+    "run_batch", "run_steps", "run_trial",
 ]

@@ -27,16 +27,24 @@ MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONT
 TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SETTLE = range(
     16, 22
 )
-FINAL_CONVERGED, RELEASE_SPEED, CONTACT_SOLVES, CONTACT_UPDATES_SETTLE = 22, 23, 24, 25
-NSTATS = 26
+FINAL_CONVERGED, RELEASE_SPEED, CONTACT_SOLVES = 22, 23, 24
+# then a profile of the work, counted rather than timed: the steps and the contact visits of
+# each phase, by the number of sweeps the step took (bins: 1, 2-50, 51-100, 101-1000, more);
+# stats[PROFILE + 10 * kind + 5 * phase + bin], kind 0 steps, 1 visits, phase 0 deposition,
+# 1 discharge
+PROFILE = 25
+SWEEP_BIN_EDGES = (1, 50, 100, 1000)
+PROFILE_BINS = ("1", "2-50", "51-100", "101-1000", "over-1000")
+PROFILE_PHASES = ("deposition", "discharge")
+NSTATS = PROFILE + 20
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
     "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
     "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
     "cap_hits_settle", "final_converged", "release_speed", "contact_solves",
-    "contact_updates_settle",
-)
+) + tuple(f"{kind}_{phase}_sweeps_{b}" for kind in ("steps", "visits")
+          for phase in PROFILE_PHASES for b in PROFILE_BINS)
 
 FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
 OUTCOME_NAMES = ("flowed", "clogged", "undecided")
@@ -107,15 +115,18 @@ def _export_contacts(m, ci, cj, C, R, h, out):
 @jit
 def _account(stats, cap_slot, m, it, solves, err, pen, overflow, max_iter):
     """Per-step solver bookkeeping: counts, largest residual and overlap, cap hits.
-    contact_updates counts contact visits (sweeps x contacts; contact_updates_settle those of
-    the deposition), contact_solves the visits that solved (the others were skipped as
-    unchanged)."""
+    contact_updates counts contact visits (sweeps x contacts), contact_solves the visits
+    that solved (the others were skipped as unchanged); the profile bins them."""
     stats[TOTAL_STEPS] += 1.0
     stats[TOTAL_ITER] += it
     stats[CONTACT_UPDATES] += it * m
     stats[CONTACT_SOLVES] += solves
-    if cap_slot == CAP_HITS_SETTLE:
-        stats[CONTACT_UPDATES_SETTLE] += it * m
+    b = 0
+    while b < len(SWEEP_BIN_EDGES) and it > SWEEP_BIN_EDGES[b]:
+        b += 1
+    slot = PROFILE + (0 if cap_slot == CAP_HITS_SETTLE else 5) + b
+    stats[slot] += 1.0
+    stats[slot + 10] += it * m
     stats[MAX_PEN] = max(stats[MAX_PEN], pen)
     stats[MAX_RES] = max(stats[MAX_RES], err)
     stats[ITER_MAX] = max(stats[ITER_MAX], it)
