@@ -203,7 +203,8 @@ def solve_contact(Q, V, k, i, j):
 
 @jit_inline
 def apply_impulse(Q, V, k, i, j, drn, drt):
-    """Add the impulse change (drn, drt) of row k to the velocities of bodies i and j."""
+    """Add the impulse change (drn, drt) of row k (normal in Q[k, 0:2]) to the velocities of
+    bodies i and j."""
     nx = Q[k, 0]
     ny = Q[k, 1]
     px = drn * nx + drt * ny
@@ -233,22 +234,12 @@ def pack(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, mode):
         V[i, 5] = iI[i] * rad[i]
         V[i, 6] = rad[i]
         V[i, 7] = 1.0  # a disk: its stamp moves (an obstacle's stays 0)
-    # the warm start's impulses, in detection order: V = V_free + M^-1 H R
+    # the warm start's impulses, in detection order: V = V_free + M^-1 H R (C's rows begin
+    # with the normal as Q's do; an obstacle's row has zero inverse mass and stays at rest)
     for k in range(m):
-        rn = R[k, 0]
-        rt = R[k, 1]
-        if rn != 0.0 or rt != 0.0:
-            i = ci[k]
-            px = rn * C[k, 0] + rt * C[k, 1]
-            py = rn * C[k, 1] - rt * C[k, 0]
-            V[i, 0] += V[i, 4] * px
-            V[i, 1] += V[i, 4] * py
-            V[i, 2] += V[i, 5] * rt
-            j = cj[k]
-            if j >= 0:
-                V[j, 0] -= V[j, 4] * px
-                V[j, 1] -= V[j, 4] * py
-                V[j, 2] += V[j, 5] * rt
+        if R[k, 0] != 0.0 or R[k, 1] != 0.0:
+            apply_impulse(C, V, k, ci[k], cj[k] if cj[k] >= 0 else n - 1 - cj[k], R[k, 0],
+                          R[k, 1])
     for kk in range(m):
         perm[kk] = kk if mode != ORDER_REVERSED else m - 1 - kk
     Q = np.empty((m, 8))
