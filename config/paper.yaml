@@ -6,6 +6,10 @@
 #              N in {25, 40, 50, 75, 100, 200, 500}; N_t >= 500 (N <= 200), 300 (N = 500)
 #   d = 12 mm: D = 24, 25.2, 26.4, 27.6, 28.8, 30, 30.6, 31.2, 31.8, 32.76, 33, 34.2, 33.6,
 #              34.8, 35.4, 36 mm; mu = 0.4; N = 40; N_t >= 500
+# Chunks of 250 trials: every simulation job costs ~2 core-s besides its trials (interpreter,
+# imports, kernel cache, file; `pipeclog bench`), so 576 jobs cost 0.3 core-hours of start-up
+# where chunks of 50 (2812 jobs) cost 1.7; the longest job (250 trials of N = 500, paper
+# preset) takes ~40 min. Results do not depend on the chunking.
 # Engine settings: the paper preset (Methods: dt = 5e-4 s, N_s = 2000 discharge steps, clog
 # below 1e-6 m/s). Run: snakemake -c<cores> --configfile config/paper.yaml simulations
 seed: 20250101
@@ -22,7 +26,7 @@ sweeps:
     mu: [0.4]
     N: [25, 40, 50, 75, 100, 200, 500]
     trials: {default: 500, 500: 300}
-    chunk: 50
+    chunk: 250
     observables: [core, arch, bulk]
     accuracy: paper
   mu_scan:
@@ -32,7 +36,7 @@ sweeps:
     mu: [0.1, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9]
     N: [50]
     trials: 500
-    chunk: 50
+    chunk: 250
     observables: [core, arch, bulk]
     accuracy: paper
   n40_d10:
@@ -42,7 +46,7 @@ sweeps:
     mu: [0.4]
     N: [40]
     trials: 500
-    chunk: 50
+    chunk: 250
     observables: [core, arch, bulk]
     accuracy: paper
   n40_d12:
@@ -53,6 +57,6 @@ sweeps:
     mu: [0.4]
     N: [40]
     trials: 500
-    chunk: 50
+    chunk: 250
     observables: [core, arch, bulk]
     accuracy: paper

@@ -22,14 +22,16 @@ import os
 import platform
 import resource
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
 import numba
 import numpy as np
-import yaml
 
-from . import engine
+from . import engine, grid
 from .engine import core
 from .engine.core import WARM_SLOTS, step
 from .protocol import PipePoint, pipe_height, prepare, run_trials
@@ -183,18 +185,38 @@ def parallel_efficiency(point, settings, trials_per_core=6):
 
 
 def sweep_points(cfg):
-    """(N, D_over_d, mu, trials) of every grid point of a config's sweeps."""
+    """(N, D_over_d, mu, trials, jobs) of every grid point of a config's sweeps (a config as
+    `grid.load_config` gives it, defaults filled in)."""
     out = []
     for sweep in (cfg.get("sweeps") or {}).values():
-        trials = sweep.get("trials", 0)
         for N in sweep["N"]:
-            t = trials
-            if isinstance(trials, dict):
-                t = trials.get(N, trials.get(str(N), trials.get("default", 0)))
+            t = grid.trials_for(sweep, N)
+            jobs = len(grid.chunk_ranges(sweep, N))
             for Dd in sweep["D_over_d"]:
                 for mu in sweep["mu"]:
-                    out.append((int(N), float(Dd), float(mu), int(t)))
+                    out.append((int(N), float(Dd), float(mu), t, jobs))
     return out
+
+
+def job_overhead(samples=3):
+    """Core-seconds of one simulation job of the workflow besides its trials: a
+    ``simulate-chunk`` process of one trial of N = 10 (interpreter, imports, loading the
+    compiled kernels, observables, writing the chunk file); median of `samples` after a
+    warm-up."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "pipeclog.workflow_cli", "simulate-chunk", "--d", "0.01",
+               "--D-over-d", "2.6", "--mu", "0.4", "--N", "10", "--trials", "0:1",
+               "--accuracy", "fast", "--observables", "core", "arch", "bulk", "--threads", "1",
+               "--output", str(Path(tmp) / "chunk.nc")]
+        env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+        out = []
+        for k in range(samples + 1):
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            subprocess.run(cmd, check=True, capture_output=True, env=env)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            if k:  # the first may compile
+                out.append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
+    return statistics.median(out)
 
 
 def _cost(cost_per_N, N):
@@ -209,21 +231,23 @@ def _cost(cost_per_N, N):
 
 
 def presets_of(cfg_path):
-    cfg = yaml.safe_load(Path(cfg_path).read_text())
+    cfg = grid.load_config(cfg_path)
     return {sw.get("accuracy", "paper") for sw in (cfg.get("sweeps") or {}).values()}
 
 
 def project(cfg_path, costs, accuracy=None):
-    """Core-seconds of a config's sweeps' trials from per-N costs of each sweep's preset
-    (``costs[preset][N]``), or of the preset ``accuracy`` for every sweep; job start-up and
-    plotting are not included."""
-    cfg = yaml.safe_load(Path(cfg_path).read_text())
+    """(core-seconds of a config's trials, number of simulation jobs) from per-N costs of
+    each sweep's preset (``costs[preset][N]``), or of the preset ``accuracy`` for every
+    sweep. Job start-up (`job_overhead`) comes on top per job; plotting is not included."""
+    cfg = grid.load_config(cfg_path)
     total = 0.0
+    jobs = 0
     for sweep in (cfg.get("sweeps") or {}).values():
         cost = costs[accuracy or sweep.get("accuracy", "paper")]
-        for N, _Dd, _mu, t in sweep_points({"sweeps": {"s": sweep}}):
+        for N, _Dd, _mu, t, nj in sweep_points({"sweeps": {"s": sweep}}):
             total += _cost(cost, N) * t
-    return total
+            jobs += nj
+    return total, jobs
 
 
 def per_N_costs(settings, quick, known=None):
@@ -261,8 +285,9 @@ def run(quick=False, accuracy="paper"):
         if name not in costs:
             costs[name] = per_N_costs(preset(name), quick)
     par = parallel_efficiency(PipePoint(0.01, 2.6, 0.4, 50), s, 6 if quick else 20)
-    paper = project(paper_cfg, costs)
-    default = project(default_cfg, costs)
+    job_s = job_overhead(2 if quick else 5)
+    paper, paper_jobs = project(paper_cfg, costs)
+    default, default_jobs = project(default_cfg, costs)
     cost = costs[accuracy]
     cores = par["cores"]
     return dict(
@@ -272,11 +297,17 @@ def run(quick=False, accuracy="paper"):
         cost_per_trial_by_N_and_preset=costs,
         parallel_efficiency=par["efficiency"],
         parallel_speedup=par["speedup"],
-        paper_core_hours=paper / 3600.0,
-        paper_core_hours_by_preset={k: project(paper_cfg, costs, k) / 3600.0 for k in costs},
+        job_overhead_seconds=job_s,
+        paper_core_hours=(paper + paper_jobs * job_s) / 3600.0,
+        paper_trial_core_hours=paper / 3600.0,
+        paper_jobs=paper_jobs,
+        paper_core_hours_by_preset={
+            k: (project(paper_cfg, costs, k)[0] + paper_jobs * job_s) / 3600.0 for k in costs},
         peak_memory_after_compile_mb=peak_compiled,
-        default_minutes=default / 60.0 / (cores * par["efficiency"]),
-        default_core_minutes=default / 60.0,
+        default_minutes=(default + default_jobs * job_s) / 60.0 / (cores * par["efficiency"]),
+        default_core_minutes=(default + default_jobs * job_s) / 60.0,
+        default_trial_core_minutes=default / 60.0,
+        default_jobs=default_jobs,
         machine=dict(cores=os.cpu_count(), numba_threads=cores, processor=_cpu_model(),
                      python=platform.python_version(), numba=numba.__version__),
         settings=s.as_dict(),
@@ -339,10 +370,14 @@ def main(argv=None):
     for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items()):
         print(f"seconds per trial by N (one core, {name}): " + ", ".join(
             f"N={k}: {v:.3f}" for k, v in sorted(cost.items())))
-    print(f"config/paper.yaml: {out['paper_core_hours']:.1f} core-hours projected (" + ", ".join(
-        f"{v:.1f} with {k} for every sweep"
-        for k, v in sorted(out["paper_core_hours_by_preset"].items())) + ")")
-    print(f"config/config.yaml: {out['default_minutes']:.1f} min on this machine "
-          f"({out['default_core_minutes']:.1f} core-minutes of trials; job start-up and plotting "
-          "come on top)")
+    print(f"a simulation job costs {out['job_overhead_seconds']:.1f} core-s besides its trials "
+          "(interpreter, imports, kernel cache, chunk file)")
+    print(f"config/paper.yaml: {out['paper_core_hours']:.1f} core-hours projected "
+          f"({out['paper_trial_core_hours']:.1f} of trials, {out['paper_jobs']} jobs; " + ", ".join(
+              f"{v:.1f} with {k} for every sweep"
+              for k, v in sorted(out["paper_core_hours_by_preset"].items())) + ")")
+    print(f"config/config.yaml: {out['default_minutes']:.1f} min of simulation jobs on this "
+          f"machine ({out['default_core_minutes']:.1f} core-minutes: "
+          f"{out['default_trial_core_minutes']:.1f} of trials, {out['default_jobs']} jobs; "
+          "aggregation and plotting come on top)")
     return 0

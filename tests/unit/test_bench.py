@@ -1,9 +1,8 @@
 """The benchmark's pieces on tiny workloads: the figures it prints exist and add up."""
 
 import numpy as np
-import yaml
 
-from pipeclog import bench
+from pipeclog import bench, grid
 from pipeclog.protocol import PipePoint
 from pipeclog.settings import preset
 
@@ -28,10 +27,16 @@ def test_solver_floor_and_static_column():
     assert st["iterations_per_step"] >= 1 and st["steps_per_second"] > 0
 
 
-def test_projection_counts_every_trial_of_a_config():
+def test_projection_counts_every_trial_and_job_of_a_config():
     costs = {"paper": {25: 1.0, 50: 2.0}, "fast": {25: 0.5, 50: 1.0}}
-    cfg = bench.REPO / "config" / "ci.yaml"
-    points = bench.sweep_points(yaml.safe_load(cfg.read_text()))
-    expected = sum(t * bench._cost(costs["fast"], N) for N, _, _, t in points)
-    assert np.isclose(bench.project(cfg, costs, "fast"), expected)
-    assert np.isclose(bench.project(cfg, costs, "paper"), 2 * bench.project(cfg, costs, "fast"))
+    cfg_path = bench.REPO / "config" / "ci.yaml"
+    cfg = grid.load_config(cfg_path)
+    points = bench.sweep_points(cfg)
+    expected = sum(t * bench._cost(costs["fast"], N) for N, _, _, t, _ in points)
+    trials, jobs = bench.project(cfg_path, costs, "fast")
+    assert np.isclose(trials, expected)
+    assert np.isclose(bench.project(cfg_path, costs, "paper")[0], 2 * trials)
+    # one job per chunk of each point
+    assert jobs == sum(len(grid.chunk_ranges(sw, N)) * len(sw["D_over_d"]) * len(sw["mu"])
+                       for sw in cfg["sweeps"].values() for N in sw["N"])
+    assert jobs >= len(points)
