@@ -43,8 +43,8 @@
 # Job sizes. One `simulate` job runs `chunk` trials of one grid point (config key
 # sweeps.<sweep>.chunk, default 50). A job should last minutes, not seconds: thousands of
 # short jobs hurt the scheduler and drown in queueing and start-up (~5-10 s per job for
-# Snakemake and numba). With config/paper.yaml (chunk 50, ~1 core-s per N = 50 trial,
-# scaling as (N/50)^2) an N = 50 chunk takes ~1 min, N = 25 ~15 s, N = 500 ~1.5 h. Two ways
+# Snakemake and numba). With config/paper.yaml (chunk 250, ~0.13 core-s per N = 50 trial,
+# ~10 at N = 500) an N = 50 chunk takes ~35 s, N = 500 ~40 min. Two ways
 # to make jobs longer, neither changes any result (seeds depend on the trial index only):
 #   1. (recommended) a larger chunk for the sweep, in a copy of the config, e.g.
 #      `chunk: 500` (one job per grid point, as long as trials <= 500); the sweep's chunks
