@@ -20,6 +20,7 @@ import argparse
 import json
 import os
 import platform
+import re
 import resource
 import statistics
 import subprocess
@@ -250,6 +251,72 @@ def project(cfg_path, costs, accuracy=None):
     return total, jobs
 
 
+_CHUNK_NAME = re.compile(
+    r"d(?P<d>[0-9.e+-]+)_Dd(?P<Dd>[0-9.e+-]+)_mu(?P<mu>[0-9.e+-]+)_N(?P<N>\d+)"
+    r"_t(?P<a>\d+)-(?P<b>\d+)\.tsv$")
+
+
+def run_point_costs(results, run_cfg_path, job_s):
+    """Measured core-seconds per trial of every grid point of a finished workflow run: the
+    cpu_time of each simulate job's Snakemake benchmark file
+    (``results/benchmarks/simulate/<sweep>/<hash>/d.._Dd.._mu.._N.._t<a>-<b>.tsv``), less the
+    job start-up `job_s`, over its trials. Returns ({(d, D/d, mu, N): (seconds per trial,
+    preset)}, total core-seconds of the jobs, jobs)."""
+    root = Path(results) / "benchmarks" / "simulate"
+    if not root.is_dir():
+        raise FileNotFoundError(f"--from-run {results}: no {root} (run the workflow first)")
+    presets = {name: sw.get("accuracy", "paper")
+               for name, sw in grid.load_config(run_cfg_path)["sweeps"].items()}
+    sums = {}
+    total = 0.0
+    jobs = 0
+    for f in sorted(root.glob("*/*/*.tsv")):
+        m = _CHUNK_NAME.search(f.name)
+        sweep = f.parent.parent.name
+        if not m or sweep not in presets:
+            continue
+        lines = f.read_text().splitlines()
+        header, values = lines[0].split("\t"), lines[-1].split("\t")
+        cpu = float(values[header.index("cpu_time")])
+        trials = int(m["b"]) - int(m["a"])
+        # a point simulated by sweeps of different presets keeps the first preset read
+        key = (float(m["d"]), float(m["Dd"]), float(m["mu"]), int(m["N"]))
+        c, t, pre = sums.get(key, (0.0, 0, presets[sweep]))
+        if pre == presets[sweep]:
+            sums[key] = (c + max(cpu - job_s, 0.0), t + trials, pre)
+        total += cpu
+        jobs += 1
+    if not jobs:
+        raise ValueError(f"--from-run {results}: no simulate benchmark files of the sweeps of "
+                         f"{run_cfg_path} under {root}")
+    per_point = {k: (c / t, pre) for k, (c, t, pre) in sums.items() if t}
+    return per_point, total, jobs
+
+
+def project_from_run(cfg_path, costs, per_point, accuracy=None):
+    """Core-seconds of a config's trials priced point by point from a run's measured costs
+    (`run_point_costs`), converted to each sweep's preset by the per-N ratio of the presets'
+    costs (``costs``), or to the preset ``accuracy`` for every sweep; points the run did not
+    simulate are priced per N. Returns (core-seconds, share of the trials priced from the
+    run)."""
+    cfg = grid.load_config(cfg_path)
+    total = 0.0
+    measured = 0
+    trials = 0
+    for sweep in (cfg.get("sweeps") or {}).values():
+        target = accuracy or sweep.get("accuracy", "paper")
+        d = float(sweep["d"])
+        for N, Dd, mu, t, _ in sweep_points({"sweeps": {"s": sweep}}):
+            hit = per_point.get((d, Dd, mu, N))
+            if hit and hit[1] in costs and target in costs:
+                total += t * hit[0] * _cost(costs[target], N) / _cost(costs[hit[1]], N)
+                measured += t
+            else:
+                total += t * _cost(costs[target], N)
+            trials += t
+    return total, measured / max(trials, 1)
+
+
 def per_N_costs(settings, quick, known=None):
     cost = dict(known or {})
     for N in (25, 40, 50, 100, 200, 500):
@@ -260,7 +327,7 @@ def per_N_costs(settings, quick, known=None):
     return cost
 
 
-def run(quick=False, accuracy="paper"):
+def run(quick=False, accuracy="paper", from_run=None, run_config=None):
     s = preset(accuracy)
     t0 = time.perf_counter()
     run_trials(PipePoint(0.01, 2.6, 0.4, 10), 1, s, threads=1)  # compile (or load the cache)
@@ -290,7 +357,21 @@ def run(quick=False, accuracy="paper"):
     default, default_jobs = project(default_cfg, costs)
     cost = costs[accuracy]
     cores = par["cores"]
+    from_run_out = None
+    if from_run is not None:
+        run_cfg = run_config or default_cfg
+        per_point, run_total, run_jobs = run_point_costs(from_run, run_cfg, job_s)
+        paper_run, share = project_from_run(paper_cfg, costs, per_point)
+        from_run_out = dict(
+            results=str(from_run), config=str(run_cfg), jobs=run_jobs,
+            measured_core_minutes=run_total / 60.0, points=len(per_point),
+            paper_core_hours=(paper_run + paper_jobs * job_s) / 3600.0,
+            paper_core_hours_by_preset={
+                k: (project_from_run(paper_cfg, costs, per_point, k)[0] + paper_jobs * job_s)
+                / 3600.0 for k in costs},
+            paper_trials_priced_from_run=share)
     return dict(
+        from_run=from_run_out,
         workloads=workloads,
         compile_seconds=compile_s,
         cost_per_trial_by_N=cost,
@@ -330,8 +411,18 @@ def main(argv=None):
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (noisier)")
     ap.add_argument("--accuracy", default="paper", help="engine preset: fast, paper, fine")
+    ap.add_argument("--from-run", metavar="RESULTS",
+                    help="also price config/paper.yaml point by point from a finished workflow "
+                         "run: the Snakemake benchmark files of its simulate jobs under "
+                         "RESULTS/benchmarks/simulate (e.g. results)")
+    ap.add_argument("--run-config", metavar="FILE",
+                    help="the config of that run (default config/config.yaml): gives each "
+                         "sweep's preset")
     a = ap.parse_args(argv)
-    out = run(a.quick, a.accuracy)
+    if a.from_run is not None and not (Path(a.from_run) / "benchmarks" / "simulate").is_dir():
+        ap.error(f"--from-run {a.from_run}: no {Path(a.from_run) / 'benchmarks' / 'simulate'} "
+                 "(run the workflow first)")
+    out = run(a.quick, a.accuracy, a.from_run, a.run_config)
     if a.json:
         print(json.dumps(out))
         return 0
@@ -376,6 +467,15 @@ def main(argv=None):
           f"({out['paper_trial_core_hours']:.1f} of trials, {out['paper_jobs']} jobs; " + ", ".join(
               f"{v:.1f} with {k} for every sweep"
               for k, v in sorted(out["paper_core_hours_by_preset"].items())) + ")")
+    fr = out["from_run"]
+    if fr:
+        print(f"from the run in {fr['results']} ({fr['jobs']} simulate jobs of {fr['config']}, "
+              f"{fr['points']} points, {fr['measured_core_minutes']:.1f} core-minutes measured): "
+              f"config/paper.yaml {fr['paper_core_hours']:.1f} core-hours (" + ", ".join(
+                  f"{v:.1f} with {k} for every sweep"
+                  for k, v in sorted(fr["paper_core_hours_by_preset"].items()))
+              + f"), {100 * fr['paper_trials_priced_from_run']:.0f}% of its trials priced point "
+              "by point")
     print(f"config/config.yaml: {out['default_minutes']:.1f} min of simulation jobs on this "
           f"machine ({out['default_core_minutes']:.1f} core-minutes: "
           f"{out['default_trial_core_minutes']:.1f} of trials, {out['default_jobs']} jobs; "

@@ -1,6 +1,7 @@
 """The benchmark's pieces on tiny workloads: the figures it prints exist and add up."""
 
 import numpy as np
+import pytest
 
 from pipeclog import bench, grid
 from pipeclog.protocol import PipePoint
@@ -40,3 +41,32 @@ def test_projection_counts_every_trial_and_job_of_a_config():
     assert jobs == sum(len(grid.chunk_ranges(sw, N)) * len(sw["D_over_d"]) * len(sw["mu"])
                        for sw in cfg["sweeps"].values() for N in sw["N"])
     assert jobs >= len(points)
+
+
+def test_a_runs_benchmark_files_price_the_campaign_point_by_point(tmp_path):
+    # two simulate jobs of one point of the ci config's first sweep, as Snakemake writes them
+    cfg_path = bench.REPO / "config" / "ci.yaml"
+    cfg = grid.load_config(cfg_path)
+    name, sweep = next(iter(cfg["sweeps"].items()))
+    d, Dd, mu, N = sweep["d"], sweep["D_over_d"][0], sweep["mu"][0], sweep["N"][0]
+    folder = tmp_path / "benchmarks" / "simulate" / name / "h"
+    folder.mkdir(parents=True)
+    for a, b, cpu in ((0, 4, 3.0), (4, 8, 5.0)):
+        (folder / f"d{d}_Dd{Dd}_mu{mu}_N{N}_t{a}-{b}.tsv").write_text(
+            "s\th:m:s\tmax_rss\tcpu_time\n9.0\t0:00:09\t100.0\t" + f"{cpu}\n")
+    per_point, total, jobs = bench.run_point_costs(tmp_path, cfg_path, job_s=1.0)
+    assert jobs == 2 and total == 8.0
+    preset_name = sweep.get("accuracy", "paper")
+    assert per_point == {(float(d), float(Dd), float(mu), int(N)): ((2.0 + 4.0) / 8, preset_name)}
+    costs = {"paper": {N: 1.0, 2 * N: 2.0}, "fast": {N: 0.5, 2 * N: 1.0}}
+    priced, share = bench.project_from_run(cfg_path, costs, per_point)
+    plain, _ = bench.project(cfg_path, costs)
+    t = grid.trials_for(sweep, N)
+    # that one point costs its measured 0.75 s per trial instead of the per-N figure
+    assert np.isclose(priced, plain - t * costs[preset_name][N] + t * 0.75)
+    assert 0 < share < 1
+
+
+def test_a_missing_run_is_a_clear_error(tmp_path):
+    with pytest.raises(FileNotFoundError, match="--from-run"):
+        bench.run_point_costs(tmp_path / "nowhere", bench.REPO / "config" / "ci.yaml", 1.0)
