@@ -317,7 +317,7 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
     last = np.full(m, -1.0)  # visit of the row's last solve that changed nothing, or -1
     # the sweep visits rows sweep[0..m-1]: in turn forward, or backward (symmetric), or in
     # a fresh random order (shuffled)
-    sweep = np.arange(m).astype(np.uint64)
+    sweep = np.arange(m, dtype=np.uint64)
     lazy = skip != 0
     # a fixed point ends the solve, except in shuffled order (its random stream would change)
     stop_at_fixed_point = lazy and mode != ORDER_SHUFFLED

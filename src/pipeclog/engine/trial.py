@@ -30,13 +30,15 @@ TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SE
 FINAL_CONVERGED, RELEASE_SPEED, CONTACT_SOLVES = 22, 23, 24
 # then a profile of the work, counted rather than timed: the steps and the contact visits of
 # each phase, by the number of sweeps the step took (bins: 1, 2-50, 51-100, 101-1000, more);
-# stats[PROFILE + 10 * kind + 5 * phase + bin], kind 0 steps, 1 visits, phase 0 deposition,
-# 1 discharge
+# stats[PROFILE + _PROFILE_VISITS * kind + _NBINS * phase + bin], kind 0 steps, 1 visits,
+# phase 0 deposition, 1 discharge
 PROFILE = 25
 SWEEP_BIN_EDGES = (1, 50, 100, 1000)
 PROFILE_BINS = ("1", "2-50", "51-100", "101-1000", "over-1000")
 PROFILE_PHASES = ("deposition", "discharge")
-NSTATS = PROFILE + 20
+_NBINS = len(PROFILE_BINS)
+_PROFILE_VISITS = _NBINS * len(PROFILE_PHASES)  # offset of the visit counts after the steps
+NSTATS = PROFILE + 2 * _PROFILE_VISITS
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
@@ -124,9 +126,9 @@ def _account(stats, cap_slot, m, it, solves, err, pen, overflow, max_iter):
     b = 0
     while b < len(SWEEP_BIN_EDGES) and it > SWEEP_BIN_EDGES[b]:
         b += 1
-    slot = PROFILE + (0 if cap_slot == CAP_HITS_SETTLE else 5) + b
+    slot = PROFILE + (0 if cap_slot == CAP_HITS_SETTLE else _NBINS) + b
     stats[slot] += 1.0
-    stats[slot + 10] += it * m
+    stats[slot + _PROFILE_VISITS] += it * m
     stats[MAX_PEN] = max(stats[MAX_PEN], pen)
     stats[MAX_RES] = max(stats[MAX_RES], err)
     stats[ITER_MAX] = max(stats[ITER_MAX], it)
