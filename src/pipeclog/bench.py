@@ -11,7 +11,8 @@ change, so ns per visit = core time / (sweeps x contacts) is given too), the dep
 share of the work, the solver alone on one step of the static column against its floor (the
 same solves with none of the solver's bookkeeping), the speedup of a batch from one core to
 all, peak memory, and the projected cost of config/paper.yaml and config/config.yaml from
-measured per-N costs of the preset each of their sweeps uses (trials only).
+measured per-N costs of the preset each of their sweeps uses, plus the measured start-up of
+each simulation job (imports, loading the compiled kernels, writing the chunk file).
 """
 
 from __future__ import annotations
