@@ -15,6 +15,7 @@ dependencies:
   - pandas=3.1.2
   - netcdf4=1.7.5
   - cftime=1.6.6
+  - scipy=1.17.1
   - matplotlib-base=3.11.2
   - pyyaml=6.0.4
   - jsonschema=4.26.0

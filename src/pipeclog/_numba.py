@@ -10,13 +10,34 @@ in another file does; a stale cache would silently run old physics. So the cache
 folder named by a hash of every engine source file (``PIPECLOG_CACHE_DIR`` or
 ``~/.cache/pipeclog``): any edit of the engine starts a fresh cache.
 Setting ``NUMBA_DISABLE_JIT=1`` runs every kernel as plain Python (used by a few tests).
+
+Start-up: the first kernel a process loads makes numba import ``numba.np.arraymath``, which
+probes for a BLAS by importing ``scipy.linalg`` (0.2-0.35 s of CPU time, a fifth of a
+simulation job's start-up). No kernel here does linear algebra, and the probe's answer only
+picks how ``np.convolve``/``np.correlate`` are compiled, which no kernel calls; so that
+module is imported here with ``scipy.linalg`` hidden for the moment of the probe, and then
+unhidden: scipy stays importable and works as usual in the same process.
 """
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 import numba
+
+
+def _import_arraymath_without_blas_probe():
+    if "numba.np.arraymath" in sys.modules or "scipy.linalg" in sys.modules:
+        return  # already decided, or scipy.linalg is loaded and the probe is free
+    sys.modules["scipy.linalg"] = None  # makes `import scipy.linalg...` raise ImportError
+    try:
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        del sys.modules["scipy.linalg"]
+
+
+_import_arraymath_without_blas_probe()
 
 _ENGINE = Path(__file__).parent / "engine"
 

@@ -26,7 +26,6 @@ import copy
 import math
 from pathlib import Path
 
-import jsonschema
 import numpy as np
 import yaml
 
@@ -79,6 +78,8 @@ def prepare(config: dict, schema=SCHEMA) -> dict:
 
 def validate_schema(config: dict, schema: dict) -> dict:
     """jsonschema validation naming the offending key; fills the schema's defaults."""
+    import jsonschema  # here, not at the top: a simulation job never validates (0.1 s less)
+
     errors = sorted(
         jsonschema.Draft202012Validator(schema).iter_errors(config),
         key=lambda e: list(map(str, e.absolute_path)),
