@@ -28,6 +28,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 
 import numba
@@ -36,7 +37,7 @@ import numpy as np
 from . import engine, grid
 from .engine import core
 from .engine.core import WARM_SLOTS, step
-from .protocol import PipePoint, pipe_height, prepare, run_trials
+from .protocol import ConvergenceWarning, PipePoint, pipe_height, prepare, run_trials
 from .settings import EngineSettings, preset
 
 REPO = Path(__file__).resolve().parents[2]
@@ -329,6 +330,24 @@ def per_N_costs(settings, quick, known=None):
 
 
 def run(quick=False, accuracy="paper", from_run=None, run_config=None):
+    """Every measurement, as one dict. The engine's convergence warnings about timed trials
+    (a step that hit the sweep cap, as some do in production too) are collected into
+    ``convergence_warnings`` instead of interleaving with the report; other warnings pass."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ConvergenceWarning)
+        out = _measure(quick, accuracy, from_run, run_config)
+    seen = []
+    for w in caught:
+        if issubclass(w.category, ConvergenceWarning):
+            if str(w.message) not in seen:
+                seen.append(str(w.message))
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    out["convergence_warnings"] = seen
+    return out
+
+
+def _measure(quick, accuracy, from_run, run_config):
     s = preset(accuracy)
     t0 = time.perf_counter()
     run_trials(PipePoint(0.01, 2.6, 0.4, 10), 1, s, threads=1)  # compile (or load the cache)
@@ -481,4 +500,10 @@ def main(argv=None):
           f"machine ({out['default_core_minutes']:.1f} core-minutes: "
           f"{out['default_trial_core_minutes']:.1f} of trials, {out['default_jobs']} jobs; "
           "aggregation and plotting come on top)")
+    if out["convergence_warnings"]:
+        print(f"{len(out['convergence_warnings'])} batches of timed trials had trials whose "
+              "Gauss-Seidel hit the sweep cap (timed as they ran; the workflow flags such "
+              "trials in cap_hits):")
+        for msg in out["convergence_warnings"]:
+            print(f"  {msg}")
     return 0

@@ -1,10 +1,12 @@
 """The benchmark's pieces on tiny workloads: the figures it prints exist and add up."""
 
+import warnings
+
 import numpy as np
 import pytest
 
 from pipeclog import bench, grid
-from pipeclog.protocol import PipePoint
+from pipeclog.protocol import ConvergenceWarning, PipePoint
 from pipeclog.settings import preset
 
 FIELDS = ("seconds_per_trial", "steps_per_second", "contacts_per_step", "iterations_per_step",
@@ -70,3 +72,16 @@ def test_a_runs_benchmark_files_price_the_campaign_point_by_point(tmp_path):
 def test_a_missing_run_is_a_clear_error(tmp_path):
     with pytest.raises(FileNotFoundError, match="--from-run"):
         bench.run_point_costs(tmp_path / "nowhere", bench.REPO / "config" / "ci.yaml", 1.0)
+
+
+def test_convergence_warnings_are_collected_once_and_other_warnings_pass(monkeypatch):
+    def fake_measure(quick, accuracy, from_run, run_config):
+        for _ in range(2):
+            warnings.warn("1 of 1 trials hit the cap", ConvergenceWarning, stacklevel=1)
+        warnings.warn("something else", UserWarning, stacklevel=1)
+        return {}
+
+    monkeypatch.setattr(bench, "_measure", fake_measure)
+    with pytest.warns(UserWarning, match="something else"):
+        out = bench.run()
+    assert out["convergence_warnings"] == ["1 of 1 trials hit the cap"]
