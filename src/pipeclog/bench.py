@@ -336,14 +336,11 @@ def run(quick=False, accuracy="paper", from_run=None, run_config=None):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ConvergenceWarning)
         out = _measure(quick, accuracy, from_run, run_config)
-    seen = []
     for w in caught:
-        if issubclass(w.category, ConvergenceWarning):
-            if str(w.message) not in seen:
-                seen.append(str(w.message))
-        else:
+        if not issubclass(w.category, ConvergenceWarning):
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    out["convergence_warnings"] = seen
+    out["convergence_warnings"] = list(dict.fromkeys(
+        str(w.message) for w in caught if issubclass(w.category, ConvergenceWarning)))
     return out
 
 
