@@ -1,6 +1,6 @@
 """Physics only: numba kernels over plain arrays (no files, no xarray, no seeds policy)."""
 
-from .core import BASE, WALL_LEFT, WALL_RIGHT
+from .core import BASE, WALL_LEFT, WALL_RIGHT, inverse_mass_and_inertia
 from .trial import (
     CLOGGED,
     FLOWED,
@@ -19,5 +19,6 @@ from .trial import (
 __all__ = [
     "BASE", "WALL_LEFT", "WALL_RIGHT", "CLOGGED", "FLOWED", "UNDECIDED", "NSTATS",
     "OUTCOME_NAMES", "PROFILE_BINS", "PROFILE_PHASES", "STAT_NAMES", "contact_capacity",
+    "inverse_mass_and_inertia",
     "run_batch", "run_steps", "run_trial",
 ]

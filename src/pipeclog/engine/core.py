@@ -44,6 +44,16 @@ ORDER_SHUFFLED = 2
 ORDER_SYMMETRIC = 3  # forward and backward sweeps in turn
 
 
+@jit
+def inverse_mass_and_inertia(rad, rho):
+    """Inverse mass ``im[n]`` (1/kg) and inverse moment of inertia ``iI[n]`` (1/(kg m^2)) of
+    disks of radius ``rad[n]`` (m) and density ``rho[n]`` (kg/m^3). As in LMGC90's 2D models a
+    disk is a cylinder of unit thickness (1 m): m = rho pi R^2 (1 m), and its moment about its
+    axis is that of a uniform disk, I = m R^2 / 2."""
+    mass = rho * np.pi * rad * rad
+    return 1.0 / mass, 2.0 / (mass * rad * rad)
+
+
 @jit_inline
 def splitmix64(state):
     """Tiny counter-based generator: returns (new_state, uniform in [0, 1))."""

@@ -18,7 +18,7 @@ snapshots during the discharge.
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from .core import WARM_SLOTS, step
+from .core import WARM_SLOTS, inverse_mass_and_inertia, step
 
 # stats[] layout (CAP_HITS: discharge steps that hit the sweep cap; the deposition's impacts
 # are counted apart in CAP_HITS_SETTLE: they do not touch the clog decision)
@@ -170,9 +170,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     vx = np.zeros(n)
     vy = np.zeros(n)
     w = np.zeros(n)
-    mass = rho * np.pi * rad * rad
-    im = 1.0 / mass
-    iI = 2.0 / (mass * rad * rad)
+    im, iI = inverse_mass_and_inertia(rad, rho)
     S = (x, y, vx, vy, w, rad, im, iI, np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     cap = contact_capacity(n)
     ci = np.empty(cap, np.int64)
