@@ -2,9 +2,10 @@
 
 Preparation (paper, Methods and supplement): the N disks are placed at once with a prescribed
 gap inside the closed pipe, with random lateral positions, then fall and settle on the base
-plate. Here they are laid out in rows of two (one for D/d <= 2, where two do not fit side by
-side with room to spare), row pitch d + gap, each row's disks at random non-overlapping lateral
-positions. The wall height H is the top of that initial column plus one diameter.
+plate. Here they are laid out one disk per row, row pitch d (1 + gap) (so no two overlap
+whatever their lateral positions), the lowest gap d above the plate, each disk at a uniformly
+random lateral position between the walls. The wall height H is the top of that initial column
+plus two diameters.
 
 A trial's random numbers come only from its coordinates and index (numpy SeedSequence with
 spawn key (d in um, D/d in 1e-6, mu in 1e-6, N, trial)), never from the job that ran it, so a
