@@ -27,6 +27,10 @@ WIDE = 0.1  # m, a pipe wide enough that a lone disk in its middle never meets a
 # Machine precision of a position near 1 m after a few hundred steps: each step rounds a
 # handful of times at ulp(1 m) = 2.2e-16 m, so the accumulated error stays below 1e-12 m.
 ATOL_Y = 1e-12  # m
+# A lone contact is solved exactly by one single-contact solve (its Delassus matrix is
+# diagonal); the second sweep confirms the fixed point. A cap of 20 sweeps is ample, and keeps
+# a broken solve that never converges from running 20000 sweeps a step.
+LONE_SWEEPS = 20
 
 
 # ---------------------------------------------------------------- the theta scheme
@@ -61,7 +65,7 @@ def test_disk_above_the_plate_falls_freely_until_the_gap_closes_and_never_reboun
     gap0 = 1e-4  # m, inside the alert distance (1e-3 m) from the start
     y0 = R_DISK + gap0
     b = Bodies([0.5 * WIDE], [y0], R_DISK, RHO)
-    p = EngineSettings().kernel(WIDE, 1.0, 0.4, 0.4, base_y=0.0)
+    p = EngineSettings(max_iter=LONE_SWEEPS).kernel(WIDE, 1.0, 0.4, 0.4, base_y=0.0)
     h, g, th = p.dt, p.g, p.theta
     free = True
     ys = [y0]
@@ -100,7 +104,8 @@ def test_sliding_disk_ends_rolling_at_two_thirds_of_its_speed(v0):
     # sticks. The wall and disk-disk frictions are set apart from the plate's: using either
     # at the plate changes the time by a third or more.
     b = Bodies([0.5 * WIDE - np.sign(v0) * 0.02], [R_DISK], R_DISK, RHO, vx=[v0])
-    p = EngineSettings().kernel(WIDE, 1.0, MU_P, MU_W, mu_b=MU_B, base_y=0.0)
+    p = EngineSettings(max_iter=LONE_SWEEPS).kernel(WIDE, 1.0, MU_P, MU_W, mu_b=MU_B,
+                                                    base_y=0.0)
     h, g = p.dt, p.g
     t_roll = abs(v0) / (3 * MU_B * g)
     n_roll = None
@@ -180,7 +185,7 @@ def test_impact_of_two_disks_matches_rigid_body_mechanics(regime, a_first):
     for i, (v, w) in ((A, (vA, wA)), (B, (vB, wB))):
         b.vx[i], b.vy[i], b.w[i] = v[0], v[1], w
     other = 4 * mu + 1.0  # wall and plate friction, far from mu
-    p = EngineSettings(g=0.0).kernel(0.2, 1.0, mu, other, mu_b=other)
+    p = EngineSettings(g=0.0, max_iter=LONE_SWEEPS).kernel(0.2, 1.0, mu, other, mu_b=other)
     m, _ = b.step(p, has_base=False)
     assert m == 1
     np.testing.assert_allclose([b.vx[A], b.vy[A]], vA2, rtol=1e-12, atol=1e-14)
@@ -299,8 +304,10 @@ def test_energy_rises_at_most_by_the_midpoint_work_of_the_obstacles():
     D = 0.026
     x, y, r = loose_disks(rng, 12, D, 0.0, 0.2, 0.004, 0.006)
     b = Bodies(x, y, r, RHO)
-    s = EngineSettings(tol=1e-12, check_every=1)
-    p = s.kernel(D, 0.3, 0.5, 0.3, mu_b=0.4, base_y=0.0)
+    # the engine's own solver settings: each single-contact solve is exact and the bound
+    # holds for the state Gauss-Seidel stops at (measured: to 2e-15 J/m at tol = 1e-4, as at
+    # 1e-12)
+    p = EngineSettings().kernel(D, 0.3, 0.5, 0.3, mu_b=0.4, base_y=0.0)
     h, g = p.dt, p.g
     mass = b.mass()
     e0 = e = b.energy(g)
