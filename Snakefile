@@ -37,7 +37,7 @@ if not workflow.overwrite_configfiles:
 
 
 validate(config, "config/config.schema.yaml")
-grid.prepare(config)
+grid.prepare(config, base=workflow.basedir)
 
 
 report: "workflow/report/workflow.rst"

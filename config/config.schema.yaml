@@ -54,6 +54,40 @@ properties:
       pattern: "^[A-Za-z][A-Za-z0-9_]*$"
     additionalProperties:
       $ref: "#/$defs/sweep"
+  decide:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "the decide loop (pipeclog.decide, `pipeclog decide`): adds trials where a paper claim is undecided, at a fixed number of looks with the error level split between them"
+    properties:
+      trials_file:
+        type: string
+        default: paper_checks/decided.yaml
+        description: "file (relative to the repository root) holding the trials the loop added; read by every run of this config"
+      looks:
+        type: integer
+        minimum: 1
+        maximum: 20
+        default: 3
+        description: "reports the loop may decide on, the first included (1); every interval of the checks is at level 1 - alpha/looks (Bonferroni over the looks)"
+      alpha:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.05
+        description: "error level of the checks over all looks together (1)"
+      budget_core_seconds:
+        type: number
+        minimum: 0
+        maximum: 1.0e+9
+        default: 600
+        description: "core-seconds of added trials at most, estimated before each look from the points' measured cost per trial (s)"
+      max_trials_per_point:
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 2048
+        description: "a point gets no trials beyond this total (1)"
   probes:
     type: object
     additionalProperties: true
@@ -192,6 +226,19 @@ $defs:
         maximum: 100000000
         default: 50
         description: trials per simulate job (1); chunk k holds trials [k*chunk, (k+1)*chunk)
+      extra_trials:
+        type: array
+        default: []
+        description: "more trials at single grid points (written by the decide loop into decide.trials_file and merged here; trials = the point's total, >= the sweep's count)"
+        items:
+          type: object
+          additionalProperties: false
+          required: [D_over_d, mu, N, trials]
+          properties:
+            D_over_d: {type: number, exclusiveMinimum: 1.0, maximum: 100.0, description: "grid point's D/d (1)"}
+            mu: {type: number, minimum: 0.0, maximum: 100.0, description: "grid point's mu (1)"}
+            N: {type: integer, minimum: 1, maximum: 1000000, description: "grid point's N (1)"}
+            trials: {type: integer, minimum: 1, maximum: 100000000, description: "total trials at the point (1)"}
       observables:
         type: array
         uniqueItems: true

@@ -57,6 +57,69 @@ sweeps:
     chunk: 128
     observables: [core]
     accuracy: fast
+  # ---- refinement near the published edges, for paper_checks only (`snakemake figures` does
+  # not run them): points 0.02 apart within 0.1 of (D/d)_c = 2.45 at mu = 0.4 for every N
+  # of Fig. 2(a) up to 200, and of Eq. 8's edge at each mu whose edge lies in 2 < D/d < 3.
+  # 128 trials a point tell a J of a few percent from zero (0 of 128: J < 0.03 at 95%).
+  # Measured cost: ~300 core-s for onset_N, ~40 core-s for each onset_mu sweep (fast preset).
+  onset_N:
+    description: "paper_checks: the onset of clogging near (D/d)_c = 2.45 at mu = 0.4, N = 25 ... 200"
+    d: 0.01
+    D_over_d: [2.35, 2.37, 2.39, 2.41, 2.43, 2.45, 2.47, 2.49, 2.51, 2.53, 2.55]
+    mu: [0.4]
+    N: [25, 40, 50, 75, 100, 200]
+    trials: {default: 128, 100: 96, 200: 64}
+    chunk: 128
+    observables: [core]
+    accuracy: fast
+  onset_mu01:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.960 at mu = 0.1, N = 50"
+    d: 0.01
+    D_over_d: [2.86, 2.88, 2.90, 2.92, 2.94, 2.96, 2.98, 3.00]
+    mu: [0.1]
+    N: [50]
+    trials: 128
+    chunk: 128
+    observables: [core]
+    accuracy: fast
+  onset_mu025:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.765 at mu = 0.25, N = 50"
+    d: 0.01
+    D_over_d: [2.67, 2.69, 2.71, 2.73, 2.75, 2.77, 2.79, 2.81, 2.83, 2.85, 2.87]
+    mu: [0.25]
+    N: [50]
+    trials: 128
+    chunk: 128
+    observables: [core]
+    accuracy: fast
+  onset_mu03:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.670 at mu = 0.3, N = 50"
+    d: 0.01
+    D_over_d: [2.57, 2.59, 2.61, 2.63, 2.65, 2.67, 2.69, 2.71, 2.73, 2.75, 2.77]
+    mu: [0.3]
+    N: [50]
+    trials: 128
+    chunk: 128
+    observables: [core]
+    accuracy: fast
+  onset_mu05:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.200 at mu = 0.5, N = 50"
+    d: 0.01
+    D_over_d: [2.10, 2.12, 2.14, 2.16, 2.18, 2.20, 2.22, 2.24, 2.26, 2.28, 2.30]
+    mu: [0.5]
+    N: [50]
+    trials: 128
+    chunk: 128
+    observables: [core]
+    accuracy: fast
+# The decide loop (`pipeclog decide`, paper_checks/README.md): more trials where a claim is
+# undecided, at most 3 looks (every interval of the checks at 1 - 0.05/3 = 98.3%).
+decide:
+  trials_file: paper_checks/decided.yaml
+  looks: 3
+  alpha: 0.05
+  budget_core_seconds: 900
+  max_trials_per_point: 2048
 # Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob
 # alone from the paper preset on five N = 50 scenes, against the reference (dt = 1.25e-4 s,
 # tol = 1e-6), plus two combinations and the shipped fast/fine presets: 24 settings x 5 scenes

@@ -10,6 +10,9 @@
 
 CHECKS = ["paper_checks/report.md", "paper_checks/report.json"]
 _STRICT = str(config.get("strict", False)).lower() in ("true", "1", "yes")
+_DECIDE = config.get("decide", {})
+# every interval at 1 - alpha / looks: the decide loop may look at the report `looks` times
+_LEVEL = 1.0 - float(_DECIDE.get("alpha", 0.05)) / int(_DECIDE.get("looks", 1))
 
 
 rule paper_checks_report:
@@ -23,6 +26,10 @@ rule paper_checks_report:
         "results/logs/paper_checks/report.log",
     params:
         strict="--strict" if _STRICT else "",
+        level=_LEVEL,
+        decided=lambda w: (
+            "--decided " + _DECIDE["trials_file"] if _DECIDE.get("trials_file") else ""
+        ),
         out=lambda wildcards, output: os.path.dirname(output.report),
     threads: 1
     resources:
@@ -32,4 +39,5 @@ rule paper_checks_report:
         "../envs/environment.yaml"
     shell:
         "python -m pipeclog.checks --claims {input.claims} --sweeps {input.sweeps}"
-        " --out {params.out} {params.strict} > {log} 2>&1"
+        " --out {params.out} --level {params.level} {params.decided} {params.strict}"
+        " > {log} 2>&1"

@@ -69,10 +69,14 @@ def load_config(path, schema=SCHEMA) -> dict:
     return check_config(validate_schema(config, load_schema(schema)))
 
 
-def prepare(config: dict, schema=SCHEMA) -> dict:
+def prepare(config: dict, schema=SCHEMA, base=None) -> dict:
     """For the Snakefile, after ``snakemake.utils.validate``: fill the defaults the
-    validator does not reach (inside each sweep) and run :func:`check_config`, in place."""
+    validator does not reach (inside each sweep), merge the decide loop's trials file
+    (``decide.trials_file``, relative to ``base``) and run :func:`check_config`, in place."""
     config.update(with_defaults(config, load_schema(schema)))
+    trials_file = (config.get("decide") or {}).get("trials_file")
+    if trials_file:
+        apply_decided(config, Path(base or ".") / trials_file)
     return check_config(config)
 
 
@@ -152,6 +156,13 @@ def check_config(config: dict) -> dict:
                     f"config key {where}.trials: no trial count for N={missing} "
                     "(give each N or a 'default')"
                 )
+        grid_keys = {(_seed_key(x), _seed_key(m), int(n)) for x, m, n in points(sweep)}
+        for e in sweep.get("extra_trials", []):
+            if (_seed_key(e["D_over_d"]), _seed_key(e["mu"]), int(e["N"])) not in grid_keys:
+                raise ConfigError(
+                    f"config key {where}.extra_trials: point D_over_d={e['D_over_d']}, "
+                    f"mu={e['mu']}, N={e['N']} is not a grid point of the sweep"
+                )
         try:
             engine_settings(sweep)
             for D_over_d in sweep["D_over_d"]:
@@ -175,9 +186,38 @@ def trials_for(sweep: dict, N: int) -> int:
     return int(trials)
 
 
-def chunk_ranges(sweep: dict, N: int) -> list[tuple[int, int]]:
-    total, size = trials_for(sweep, N), int(sweep["chunk"])
+def trials_at(sweep: dict, D_over_d: float, mu: float, N: int) -> int:
+    """Trials at one grid point: the sweep's count for N, or more where ``extra_trials``
+    (written by the decide loop, ``pipeclog.decide``) raises it."""
+    total = trials_for(sweep, N)
+    key = (_seed_key(D_over_d), _seed_key(mu), int(N))
+    for e in sweep.get("extra_trials", []):
+        if (_seed_key(e["D_over_d"]), _seed_key(e["mu"]), int(e["N"])) == key:
+            total = max(total, int(e["trials"]))
+    return total
+
+
+def chunk_ranges(sweep: dict, N: int, D_over_d=None, mu=None) -> list[tuple[int, int]]:
+    """Trial ranges of the chunks of a point (of any point with this N if D_over_d is None)."""
+    total = trials_for(sweep, N) if D_over_d is None else trials_at(sweep, D_over_d, mu, N)
+    size = int(sweep["chunk"])
     return [(a, min(a + size, total)) for a in range(0, total, size)]
+
+
+def apply_decided(config: dict, path) -> dict:
+    """Merge the trials added by the decide loop (a YAML file {sweep: [{D_over_d, mu, N,
+    trials}]}, see ``pipeclog.decide``) into the sweeps' ``extra_trials``, in place. A
+    missing file adds nothing; a sweep of the file that the config lacks is skipped (the
+    file may serve a larger config)."""
+    path = Path(path)
+    if not path.exists():
+        return config
+    doc = yaml.safe_load(path.read_text()) or {}
+    for name, rows in (doc.get("trials") or {}).items():
+        if name in config["sweeps"]:
+            sweep = config["sweeps"][name]
+            sweep["extra_trials"] = [*sweep.get("extra_trials", []), *rows]
+    return config
 
 
 def observables(sweep: dict) -> list[str]:
@@ -210,7 +250,7 @@ def chunk_paths(config: dict, name: str) -> list[str]:
     h = settings_hash(sweep, config.get("seed", DEFAULT_SEED))
     out = []
     for D_over_d, mu, N in points(sweep):
-        for a, b in chunk_ranges(sweep, N):
+        for a, b in chunk_ranges(sweep, N, D_over_d, mu):
             out.append(
                 CHUNK.format(
                     sweep=name,

@@ -39,6 +39,13 @@ THRESHOLD_METHODS = ("interpolation", "half_max", "sigmoid")
 MIN_WIDTH = 0.005  # D/d, smallest logistic width: a perfect step fits its bracket's midpoint
 
 
+def z_of(level):
+    """Two-sided normal quantile of a confidence level (1.96 for 0.95)."""
+    from scipy.stats import norm
+
+    return float(norm.ppf(0.5 + level / 2.0))
+
+
 def wilson(k, n, z=Z95):
     """Wilson score interval (low, high) for k successes in n trials; (nan, nan) if n == 0."""
     k = np.asarray(k, dtype=float)
@@ -228,7 +235,8 @@ def ols_slope(x, y):
     return float(np.sum(xc * (y - y.mean())) / np.sum(xc * xc))
 
 
-def threshold(x, k, n, method="interpolation", level=0.5, clip=None, n_boot=N_BOOT, rng=None):
+def threshold(x, k, n, method="interpolation", level=0.5, clip=None, n_boot=N_BOOT, rng=None,
+              conf=0.95):
     """A threshold with its bootstrap interval over trials.
 
     method "interpolation": ``crossing`` of J = level; "half_max": ``crossing`` of J = max(J)/2;
@@ -262,7 +270,7 @@ def threshold(x, k, n, method="interpolation", level=0.5, clip=None, n_boot=N_BO
         return out
     reps = np.array([estimate(kk)[1] for kk in bootstrap_counts(k, n, n_boot, rng)])
     reps = np.where(np.isnan(reps), np.inf, reps)
-    out["low"], out["high"] = percentile_interval(reps)
+    out["low"], out["high"] = percentile_interval(reps, conf)
     out["boot_failed"] = float(np.mean(~np.isfinite(reps)))
     out["replicates"] = reps
     return out

@@ -24,7 +24,7 @@ def paper_like_J(x, mu, N):
     """A J(D/d) shaped like Fig. 2: 0 below Eq. 8, high up to 2.73, lower after, ~0 at 3."""
     if x < eq8(mu) - 1e-9:
         return 0.0
-    if x < 2.73:
+    if x < 2.73 + 1e-9:  # the drop lies between 2.73 and the next point, 2.75
         return 0.9
     if x < 2.9:
         return 0.55
@@ -81,12 +81,15 @@ def make_sweep(x=D_GRID_10, mus=(0.4,), Ns=(50,), trials=100, J=paper_like_J, se
     for name, v in (("arch_fn", fn), ("arch_ft", ft), ("arch_kind", kind),
                     ("arch_angle", angle)):
         ds[name] = (("arch_contact",), np.asarray(v, dtype=float))
-    ds.attrs.update(title="synthetic sweep", config="tests", config_hash="synthetic")
+    # one engine setting for every synthetic sweep: a point in two sweeps is the same trials
+    ds.attrs.update(title="synthetic sweep", config="tests", config_hash="synthetic",
+                    engine_settings='{"synthetic": true}')
     return ds
 
 
-def write_paper_like(folder, trials=100, seed=0, **kw):
-    """All four sweeps of the default config, written as folder/{sweep}.nc."""
+def write_paper_like(folder, trials=100, seed=0, onset=True, **kw):
+    """The sweeps of the default config (the onset_* refinement sweeps too, unless
+    ``onset`` is false), written as folder/{sweep}.nc."""
     sweeps = {
         "n_scan": make_sweep(mus=(0.4,), Ns=(25, 40, 50, 75, 100, 200, 500), trials=trials,
                              seed=seed, **kw),
@@ -95,6 +98,20 @@ def write_paper_like(folder, trials=100, seed=0, **kw):
         "n40_d10": make_sweep(Ns=(40,), trials=trials, seed=seed + 2, **kw),
         "n40_d12": make_sweep(Ns=(40,), trials=trials, seed=seed + 3, d=0.012, **kw),
     }
+    if onset:
+        # the refinement sweeps of config/config.yaml, 0.02 apart near each published edge
+        def near(a, b):
+            return list(np.round(np.arange(a, b + 1e-9, 0.02), 2))
+
+        sweeps["onset_N"] = make_sweep(near(2.35, 2.55), mus=(0.4,),
+                                       Ns=(25, 40, 50, 75, 100, 200), trials=2 * trials,
+                                       seed=seed + 4, **kw)
+        for i, (name, mu, a, b) in enumerate((("onset_mu01", 0.1, 2.86, 3.0),
+                                              ("onset_mu025", 0.25, 2.67, 2.87),
+                                              ("onset_mu03", 0.3, 2.57, 2.77),
+                                              ("onset_mu05", 0.5, 2.10, 2.30))):
+            sweeps[name] = make_sweep(near(a, b), mus=(mu,), Ns=(50,), trials=2 * trials,
+                                      seed=seed + 5 + i, **kw)
     for name, ds in sweeps.items():
         ds.to_netcdf(f"{folder}/{name}.nc")
     return sweeps

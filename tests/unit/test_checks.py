@@ -59,7 +59,8 @@ def test_published_yaml_has_every_claim_of_the_issue():
 
 def test_paper_like_data_pass_what_it_was_built_to_pass(paper_like):
     for cid in ("transition_mu04", "transition_mu04_N40", "transition_independent_of_N",
-                "eq8_mu0.3", "eq8_mu0.4", "eq8_mu0.5", "eq8_mu0.6", "drop_at_2.73",
+                "eq8_mu0.3", "eq8_mu0.4", "eq8_mu0.5", "eq8_mu0.6", "eq8_mu0.75",
+                "eq8_mu0.9", "drop_at_2.73",
                 "transition_decreases_with_mu", "theta_eq1", "theta_independent_of_mu",
                 "three_disk_arches", "ft_eq7_near_transition", "Nf_pp_rises_at_2.73",
                 "Nf_pw_falls_at_2.73", "J_near_zero_at_3"):
@@ -72,9 +73,9 @@ def test_paper_like_data_pass_what_it_was_built_to_pass(paper_like):
 def test_paper_like_data_fail_and_lack_what_they_lack(paper_like):
     # built with J(2.9) = 0.55 < J(2.5) = 0.9: the supplement's order fails
     assert paper_like["J_order_2.7_2.9_2.5"]["verdict"] == "fail"
-    # J never reaches 1/2 at mu = 0.1: the grid does not bracket the boundary
-    r = paper_like["eq8_mu0.1"]
-    assert r["verdict"] == "not enough data" and "bracket" in r["reason"]
+    # built with J = 0 up to Eq. 8 at every mu: the one-sided edge claims cannot fail
+    for cid in ("eq8_mu0.1", "eq8_mu0.25"):
+        assert paper_like[cid]["verdict"] != "fail", paper_like[cid]
     # built without any N dependence or peak at D/d = 2: never a pass
     for cid in ("J_increases_with_N", "second_peak_mu0.6"):
         assert paper_like[cid]["verdict"] != "pass"
@@ -155,6 +156,15 @@ def test_ragged_instance_and_count_layouts_agree():
         ({"rule": "at_most", "limit": 0.1}, None, (0.3, 0.2, 0.4), "fail"),
         ({"rule": "at_most", "limit": 0.1}, None, (0.08, 0.0, 0.2), "not enough data"),
         ({"rule": "within", "tolerance": 0.05}, 2.45, (float("nan"),) * 3, "not enough data"),
+        # equivalence: an estimate inside the band with an interval across its edge decides
+        # nothing, and so does one outside whose interval reaches back in
+        ({"rule": "within", "tolerance": 0.05}, 2.45, (2.44, 2.38, 2.47), "not enough data"),
+        ({"rule": "within", "tolerance": 0.05}, 0.0, (0.058, 0.033, 0.112), "not enough data"),
+        ({"rule": "within", "tolerance": 0.05}, 0.0, (0.03, -0.05, 0.05), "pass"),
+        ({"rule": "at_least", "limit": 2.91}, None, (3.0, 2.93, float("inf")), "pass"),
+        ({"rule": "at_least", "limit": 2.91}, None, (2.8, 2.7, 2.85), "fail"),
+        ({"rule": "at_least", "limit": 2.91}, None, (3.0, 2.85, float("inf")), "not enough data"),
+        ({"rule": "at_most", "limit": 2.05}, None, (2.0, 2.0, 2.0), "pass"),
     ],
 )
 def test_verdict_rules(rule, published, interval, expected):

@@ -22,15 +22,16 @@ def verdict(rule, published, measured, low, high):
     if measured is None or not np.isfinite(measured) or math.isnan(low) or math.isnan(high):
         return NED, None, "no finite estimate or interval"
     if kind == "within":
+        # equivalence: the whole interval inside the band shows the claim; the whole interval
+        # outside it refutes it; an interval across an edge of the band decides nothing
         tol = float(rule["tolerance"])
         p = float(published)
-        width = float(rule.get("max_width", 2 * tol))
         if high < p - tol or low > p + tol:
             return "fail", measured - p, ""
-        if high - low > width:
-            return NED, measured - p, (f"the interval is {high - low:.3g} wide, more than the "
-                                       f"{width:.3g} the tolerance can decide")
-        return "pass", measured - p, ""
+        if low >= p - tol and high <= p + tol:
+            return "pass", measured - p, ""
+        return NED, measured - p, (f"the interval [{low:.4g}, {high:.4g}] crosses an edge of "
+                                   f"the band [{p - tol:.4g}, {p + tol:.4g}]")
     if kind == "sign":
         m = float(rule.get("min_effect", 0.0))
         s = 1.0 if rule["direction"] == "positive" else -1.0
@@ -40,14 +41,15 @@ def verdict(rule, published, measured, low, high):
         if b < m:
             return "fail", s * measured - m, ""
         return NED, s * measured - m, f"the interval contains {s * m:g}: the sign is unresolved"
-    if kind == "at_most":
+    if kind in ("at_most", "at_least"):
         L = float(rule["limit"])
-        if high <= L:
+        shown, refuted = ((high <= L, low > L) if kind == "at_most" else (low >= L, high < L))
+        if shown:
             return "pass", measured - L, ""
-        if low > L:
+        if refuted:
             return "fail", measured - L, ""
         return NED, measured - L, f"the interval contains the limit {L:g}"
-    raise ValueError(f"verdict rule {kind!r}: allowed within, sign, at_most")
+    raise ValueError(f"verdict rule {kind!r}: allowed within, sign, at_most, at_least")
 
 
 # ----------------------------------------------------------------------------------- running
@@ -84,7 +86,7 @@ def open_sweeps(files):
 
 def check_claim(claim, sweeps, defaults):
     opts = {**{"min_trials": 10, "min_events": 10, "max_unhealthy_share": 0.05,
-               "max_undecided_share": 0.05, "n_boot": stats.N_BOOT,
+               "max_undecided_share": 0.05, "n_boot": stats.N_BOOT, "level": 0.95,
                "seed": stats.DEFAULT_SEED}, **defaults, **claim.get("options", {})}
     st = claim["statistic"]
     fn, needs = STATISTICS[st["kind"]]
@@ -99,21 +101,56 @@ def check_claim(claim, sweeps, defaults):
     v, diff, why = verdict(claim["verdict"], claim.get("published"), res["measured"],
                            res["low"], res["high"])
     entry.update(measured=res["measured"], low=res["low"], high=res["high"], verdict=v,
-                 difference=diff, reason=why, data=res.get("data"), detail=res.get("detail"))
+                 difference=diff, reason=why, data=res.get("data"), detail=res.get("detail"),
+                 points=res.get("points"), focus=res.get("focus"))
+    if res.get("points"):
+        entry["trials_used"] = int(sum(p["n"] or 0 for p in res["points"]))
     if v == "fail":
         entry["explain"] = claim.get("explain", "")
+        entry["disagreement"] = claim.get("disagreement", "")
         entry["diagnostics"] = res.get("diagnostics")
     return entry
 
 
-def run_checks(claims_path, sweep_paths):
+def added_trials(decided):
+    """{(sweep, D/d, mu, N): trials the decide loop added} from its trials file."""
+    if not decided or not Path(decided).exists():
+        return {}
+    doc = yaml.safe_load(Path(decided).read_text()) or {}
+    return {(name, round(float(r["D_over_d"]), 6), round(float(r["mu"]), 6), int(r["N"])):
+            int(r["trials"]) - int(r.get("base", r["trials"]))
+            for name, rows in (doc.get("trials") or {}).items() for r in rows}
+
+
+def _relative(path):
+    """A path relative to the working directory when it lies below it (no machine's absolute
+    path in a committed report)."""
+    p = Path(path).resolve()
+    try:
+        return str(p.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+def run_checks(claims_path, sweep_paths, level=0.95, decided=None):
     defaults, claims = load_claims(claims_path)
+    defaults = {**defaults, "level": level}
     files = sweep_files(sweep_paths)
     sweeps = open_sweeps(files)
-    meta = {"claims": str(claims_path), "sweeps": {}}
+    meta = {"claims": _relative(claims_path), "sweeps": {}, "level": level}
+    added = added_trials(decided)
+    if decided and Path(decided).exists():
+        meta["decided"] = {"file": _relative(decided),
+                           **{k: v for k, v in (yaml.safe_load(Path(decided).read_text())
+                                                or {}).items() if k != "trials"}}
     keys = ("title", "source", "config", "config_hash", "settings_hash", "engine_settings",
             "history")
     for name, ds in sweeps.items():
-        meta["sweeps"][name] = {"path": str(files[name]),
+        meta["sweeps"][name] = {"path": _relative(files[name]),
                                 **{k: str(ds.attrs[k]) for k in keys if k in ds.attrs}}
-    return meta, {c["id"]: check_claim(c, sweeps, defaults) for c in claims}
+    results = {c["id"]: check_claim(c, sweeps, defaults) for c in claims}
+    for r in results.values():
+        keys = {(p["sweep"], p["D_over_d"], round(p["mu"], 6), p["N"])
+                for p in r.get("points") or []}
+        r["trials_added"] = int(sum(added.get(k, 0) for k in keys))
+    return meta, results

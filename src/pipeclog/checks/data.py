@@ -220,3 +220,26 @@ def diagnose(src, points=None):
         if key in src.ds.attrs:
             out[key] = str(src.ds.attrs[key])
     return out
+
+
+def point_rows(src, xs, P=None, **extra):
+    """The grid points a statistic used, as rows {sweep, D_over_d, mu, N, n} (n: decided
+    healthy trials): what the report counts and where the decide loop adds trials."""
+    idx = {**src.fixed, **extra}
+    coord = {c: float(np.atleast_1d(src.ds[c].values)[idx.get(c, 0)]) for c in ("mu", "N")}
+    rows = []
+    for x in np.atleast_1d(np.asarray(xs, dtype=float)):
+        n = None
+        if P is not None:
+            hit = np.flatnonzero(np.isclose(P["x"], x, rtol=0, atol=1e-6))
+            n = int(P["n"][hit[0]]) if hit.size else None
+        cost = None
+        if "core_seconds_per_trial" in src.ds.variables:
+            hit = np.flatnonzero(np.isclose(src.x, x, rtol=0, atol=1e-6))
+            if hit.size:
+                c = canonical(src.ds, src.ds["core_seconds_per_trial"].expand_dims("trial"))
+                v = c[(hit[0], idx.get("mu", 0), idx.get("N", 0), 0)]
+                cost = float(v) if np.isfinite(v) else None
+        rows.append({"sweep": src.name, "D_over_d": round(float(x), 6), "mu": coord["mu"],
+                     "N": int(coord["N"]), "n": n, "core_seconds_per_trial": cost})
+    return rows

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import stats
+from .curves import stat_J_drop, stat_onset, stat_onset_slope  # noqa: E402
 from .data import (
     ARCH_VARS,
     CONTACT_VARS,
@@ -20,6 +21,7 @@ from .data import (
     index_of,
     j_points,
     point_index,
+    point_rows,
     resolve,
 )
 
@@ -49,7 +51,8 @@ def _threshold_at(src, st, opts, rng, **extra):
                             f"{_unusable(P, inr & ~P['usable'])}")
     method, level = st.get("method", "interpolation"), st.get("level", 0.5)
     x, k, n = P["x"][use], P["k"][use], P["n"][use]
-    r = stats.threshold(x, k, n, method, level, st.get("clip"), opts["n_boot"], rng)
+    r = stats.threshold(x, k, n, method, level, st.get("clip"), opts["n_boot"], rng,
+                        conf=opts["level"])
     if r["status"] == "not_bracketed":
         what = (f"J does not rise to {level}" if method == "interpolation"
                 else "the rise of J spans fewer than 3 points")
@@ -84,14 +87,14 @@ def _transform(st, values):
     return np.log10(v) if st.get("transform") == "log10" else v
 
 
-def _slope_interval(tx, est, reps):
+def _slope_interval(tx, est, reps, level):
     """OLS slope of est on tx and its percentile interval from replicate rows reps[B, V]."""
     slope = stats.ols_slope(tx, est)
     ok = np.isfinite(reps).all(axis=1)
     xc = tx - tx.mean()
     r = reps[ok]
     s = (r - r.mean(axis=1, keepdims=True)) @ xc / (xc @ xc)
-    lo, hi = stats.percentile_interval(s)
+    lo, hi = stats.percentile_interval(s, level)
     return slope, lo, hi, float(1 - ok.mean())
 
 
@@ -118,7 +121,8 @@ def stat_threshold_slope(claim, st, sweeps, opts, rng, needs):
         raise NotEnoughData(f"{src}: thresholds at fewer than 3 {over} values; "
                             + "; ".join(skipped.values()))
     tx = _transform(st, used)
-    slope, lo, hi, failed = _slope_interval(tx, np.array(est), np.column_stack(reps))
+    slope, lo, hi, failed = _slope_interval(tx, np.array(est), np.column_stack(reps),
+                                             opts["level"])
     if failed > MAX_BOOT_FAILED:
         raise NotEnoughData(f"{src}: {failed:.0%} of bootstrap replicates lose a threshold")
     detail["boot_failed"] = failed
@@ -149,11 +153,14 @@ def stat_J_window_slope(claim, st, sweeps, opts, rng, needs):
         est.append(np.mean(k / n))
         reps.append((stats.bootstrap_counts(k, n, opts["n_boot"], rng) / n).mean(axis=1))
     tx = _transform(st, list(curves))
-    slope, lo, hi, _ = _slope_interval(tx, np.array(est), np.column_stack(reps))
+    slope, lo, hi, _ = _slope_interval(tx, np.array(est), np.column_stack(reps),
+                                             opts["level"])
     detail = {"window_points": x[common].tolist(),
               "mean_J": {str(v): e for v, e in zip(curves, est, strict=True)}}
+    pts = [r for v, P in curves.items()
+           for r in point_rows(src, x[common], P, **{over: index_of(src.ds, over, v)})]
     return {"measured": slope, "low": lo, "high": hi, "data": repr(src), "detail": detail,
-            "diagnostics": diagnose(src, x[common])}
+            "diagnostics": diagnose(src, x[common]), "points": pts}
 
 
 def stat_J_difference(claim, st, sweeps, opts, rng, needs):
@@ -163,7 +170,8 @@ def stat_J_difference(claim, st, sweeps, opts, rng, needs):
     if "b" in st:
         ib = [point_index(P, x) for x in st["b"]]
         d, lo, hi = stats.newcombe_difference(P["k"][ia].sum(), P["n"][ia].sum(),
-                                              P["k"][ib].sum(), P["n"][ib].sum())
+                                              P["k"][ib].sum(), P["n"][ib].sum(),
+                                              z=stats.z_of(opts["level"]))
         method = "Newcombe hybrid score interval"
     else:
         inr = _in(P["x"], st["b_min_over"])
@@ -181,10 +189,11 @@ def stat_J_difference(claim, st, sweeps, opts, rng, needs):
 
         d = float(diff(k))
         lo, hi = stats.percentile_interval(diff(stats.bootstrap_counts(k, n, opts["n_boot"],
-                                                                       rng)))
+                                                                       rng)), opts["level"])
         method = "bootstrap over trials (minimum recomputed per replicate)"
     used = sorted(set(ia) | set(ib))
     return {"measured": d, "low": lo, "high": hi, "data": repr(src),
+            "points": point_rows(src, P["x"][used], P),
             "detail": {"interval": method, "curve": curve_table(P, np.isin(range(len(P["x"])),
                                                                           used))},
             "diagnostics": diagnose(src, P["x"][used])}
@@ -200,8 +209,10 @@ def stat_J_chain(claim, st, sweeps, opts, rng, needs):
         J = kk / n
         return np.diff(-J, axis=-1).min(axis=-1)
 
-    lo, hi = stats.percentile_interval(chain(stats.bootstrap_counts(k, n, opts["n_boot"], rng)))
+    reps = chain(stats.bootstrap_counts(k, n, opts["n_boot"], rng))
+    lo, hi = stats.percentile_interval(reps, opts["level"])
     return {"measured": float(chain(k)), "low": lo, "high": hi, "data": repr(src),
+            "points": point_rows(src, st["points"], P),
             "detail": {"curve": curve_table(P, np.isin(range(len(P["x"])), idx))},
             "diagnostics": diagnose(src, st["points"])}
 
@@ -210,8 +221,9 @@ def stat_J_value(claim, st, sweeps, opts, rng, needs):
     src = resolve(claim["data"], sweeps, needs)
     P = j_points(src, opts)
     i = point_index(P, st["at"])
-    lo, hi = stats.wilson(P["k"][i], P["n"][i])
+    lo, hi = stats.wilson(P["k"][i], P["n"][i], z=stats.z_of(opts["level"]))
     return {"measured": float(P["k"][i] / P["n"][i]), "low": lo, "high": hi, "data": repr(src),
+            "points": point_rows(src, [st["at"]], P),
             "detail": {"k": int(P["k"][i]), "n": int(P["n"][i]), "interval": "Wilson"},
             "diagnostics": diagnose(src, [st["at"]])}
 
@@ -256,10 +268,12 @@ def stat_theta_deviation(claim, st, sweeps, opts, rng, needs):
     def dev(gs):
         return float(np.max(np.abs(_means(gs) - eq)))
 
-    lo, hi = stats.percentile_interval(stats.bootstrap_groups(groups, dev, opts["n_boot"], rng))
+    reps = stats.bootstrap_groups(groups, dev, opts["n_boot"], rng)
+    lo, hi = stats.percentile_interval(reps, opts["level"])
     per = [{"D_over_d": float(x), "mean_theta": float(m), "eq1": float(e), "events": len(g)}
            for x, m, e, g in zip(pts, _means(groups), eq, groups, strict=True)]
     return {"measured": dev(groups), "low": lo, "high": hi, "data": repr(src),
+            "points": point_rows(src, pts, P),
             "detail": {"per_point": per, "skipped": skipped}, "diagnostics": diagnose(src, pts)}
 
 
@@ -282,13 +296,24 @@ def stat_theta_range(claim, st, sweeps, opts, rng, needs):
     if len(groups) < 3:
         raise NotEnoughData(f"{src}: mean theta at fewer than 3 {over} values; {skipped}")
 
-    def spread(gs):
-        return float(np.ptp(_means(gs)))
+    if st.get("measure", "range") == "change":
+        # the change of the mean angle across the mu values by a least-squares line: unlike
+        # the range (max - min), it is not pulled above zero by the scatter of the means
+        span = float(np.ptp(used))
+
+        def spread(gs):
+            return stats.ols_slope(np.asarray(used, float), _means(gs)) * span
+    else:
+
+        def spread(gs):
+            return float(np.ptp(_means(gs)))
 
     lo, hi = stats.percentile_interval(stats.bootstrap_groups(groups, spread, opts["n_boot"],
-                                                              rng))
+                                                              rng), opts["level"])
     per = {str(v): float(m) for v, m in zip(used, _means(groups), strict=True)}
-    return {"measured": spread(groups), "low": lo, "high": hi, "data": repr(src),
+    pts = [r for v in used
+           for r in point_rows(src, [st["at"]], **{over: index_of(src.ds, over, v)})]
+    return {"measured": spread(groups), "low": lo, "high": hi, "data": repr(src), "points": pts,
             "detail": {"mean_theta": per, "skipped": skipped}, "diagnostics": diagnose(src)}
 
 
@@ -319,12 +344,13 @@ def stat_contact_ratio(claim, st, sweeps, opts, rng, needs):
         return float(np.median(np.concatenate(list(gs[0]))))
 
     lo, hi = stats.percentile_interval(stats.bootstrap_groups(groups, median, opts["n_boot"],
-                                                              rng))
+                                                              rng), opts["level"])
     allr = np.concatenate(per_trial)
     detail = {"events": int(trials.size), "contacts": int(allr.size), "mu": mu,
               "quartiles": np.percentile(allr, [25, 50, 75]).tolist(),
               "share_above_1": float(np.mean(allr > 1 + 1e-6))}
     return {"measured": median(groups), "low": lo, "high": hi, "data": repr(src),
+            "points": point_rows(src, [st["at"]], P),
             "detail": detail, "diagnostics": diagnose(src, [st["at"]])}
 
 
@@ -355,8 +381,10 @@ def stat_mean_difference(claim, st, sweeps, opts, rng, needs):
         return float(np.mean(np.concatenate(gs[nb:])) - np.mean(np.concatenate(gs[:nb])))
 
     groups = sides["before"] + sides["after"]
-    lo, hi = stats.percentile_interval(stats.bootstrap_groups(groups, diff, opts["n_boot"], rng))
+    reps = stats.bootstrap_groups(groups, diff, opts["n_boot"], rng)
+    lo, hi = stats.percentile_interval(reps, opts["level"])
     return {"measured": diff(groups), "low": lo, "high": hi, "data": repr(src),
+            "points": point_rows(src, st["before"] + st["after"], P),
             "detail": {"per_point": detail},
             "diagnostics": diagnose(src, st["before"] + st["after"])}
 
@@ -394,7 +422,7 @@ def stat_arch_share(claim, st, sweeps, opts, rng, needs):
                     used[src.name] = used.get(src.name, 0) + 1
     if n == 0:
         raise NotEnoughData(f"no clogged trial with an identified arch; {notes}")
-    lo, hi = stats.wilson(k, n)
+    lo, hi = stats.wilson(k, n, z=stats.z_of(opts["level"]))
     detail = {"clogs_with_arch": n, "arch_sizes": sizes, "clogs_without_arch": no_arch,
               "points_per_sweep": used, "skipped": notes}
     return {"measured": k / n, "low": lo, "high": hi, "data": ", ".join(used),
@@ -413,5 +441,8 @@ STATISTICS = {
     "contact_ratio": (stat_contact_ratio, CONTACT_VARS),
     "mean_difference": (stat_mean_difference, J_VARS),
     "arch_share": (stat_arch_share, ARCH_VARS),
+    "onset": (stat_onset, J_VARS),
+    "onset_slope": (stat_onset_slope, J_VARS),
+    "J_drop": (stat_J_drop, J_VARS),
 }
 
