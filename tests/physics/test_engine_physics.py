@@ -142,9 +142,15 @@ def test_large_column_ends_sanely():
     assert np.isfinite(finite).all() and np.isfinite(res.disks).all()
     assert res.outcome[0] in (engine.FLOWED, engine.CLOGGED)
     assert res.stat("settled")[0] == 1
-    assert res.stat("max_penetration")[0] < 0.01 * D_DISK
+    # overlap is the stopped solve's error (test_extremes.pen_bound): at most about 100 steps
+    # of tol times the landing speed from the column's top
+    s = res.settings
+    assert res.stat("max_penetration")[0] < 100 * s.tol * np.sqrt(2 * s.g * res.H) * s.dt
     # the bed of 500 disks is a few metres tall and below the initial column
     h = res.stat("h_p_i")[0]
     phi = N * np.pi * D_DISK**2 / (4 * h * 2.3 * D_DISK)
     assert 0.5 < phi < 0.91, phi
-    assert st[engine.STAT_NAMES.index("remaining")] <= N
+    # flowed: nobody is left; clogged: an arch across D = 2.3 d takes at least three disks
+    # (two span at most 2 d), and the disks above it stay
+    remaining = st[engine.STAT_NAMES.index("remaining")]
+    assert remaining == 0 if res.outcome[0] == engine.FLOWED else remaining >= 3
