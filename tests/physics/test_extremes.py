@@ -176,7 +176,8 @@ def test_columns_at_the_pair_fit_all_flow(D_over_d):
     # three-disk arch has theta = 60 degrees and needs mu >= tan(theta / 2) = 0.577 under a
     # heavy load (Eq. 7; Eq. 8: at mu = 0.4 arches hold only for D/d > 2.45), and the pair
     # that spans the pipe has horizontal normals only: at mu = 0.4 nothing can carry the
-    # column, every trial flows out.
+    # column, every trial flows out (supplement: "At mu = 0.4, clogging is observed for
+    # D/d > 2.45"; the clogs at D/d = 2 need mu >= 0.6, Fig. 2(b)).
     res = column(D_over_d, 0.4, 20, 4)
     assert (res.outcome == FLOWED).all(), res.outcome
 

@@ -119,3 +119,40 @@ def test_arch_below_threshold_falls_and_has_no_arch(D_over_d):
     assert np.isnan(obs["theta_left"][0]) and np.isnan(obs["N_f_pp"][0])
     assert obs["arch_contact_count"][0] == 0 and len(obs["arch_fn"]) == 0
     assert obs["bulk_contact_count"][0] == 0 and len(obs["bulk_fn"]) == 0
+
+
+def test_t_f_on_a_real_run_is_the_last_time_a_disk_moved_faster_than_flow_speed():
+    # t_f of a disk: the last time after the plate's removal at which it moved faster than
+    # flow_speed. flow_speed only reads the motion, so runs at two values of it are the same
+    # run (bitwise). With flow_speed = stop_speed, t_f and the clog criterion (the largest
+    # speed below stop_speed) read the same speeds: the step before the clog was declared some
+    # disk still in the pipe was faster than stop_speed, so the latest t_f of all disks is
+    # t_clog - dt (that disk may leave the pipe with the last step: the disks that stay may
+    # have stopped long before). A disk faster than a larger flow_speed is faster
+    # than a smaller one: each disk's t_f can only be earlier at the larger flow_speed.
+    from pipeclog.engine.trial import DALIVE, DTF
+    from pipeclog.protocol import run_trials
+
+    point = PipePoint(D_DISK, 2.6, 0.9, 20)  # deep in the clogging regime (Fig. 2(b))
+    base = EngineSettings()
+    low = run_trials(point, 3, base.replace(flow_speed=base.stop_speed), keep_state=True,
+                     threads=1)
+    high = run_trials(point, 3, base.replace(flow_speed=1e-2), keep_state=True, threads=1)
+    np.testing.assert_array_equal(low.stats, high.stats)
+    same = [k for k in range(low.disks.shape[2]) if k != DTF]
+    np.testing.assert_array_equal(low.disks[:, :, same], high.disks[:, :, same])
+    clogged = low.outcome == engine.CLOGGED
+    assert clogged.any()
+    dt = base.dt
+    for t in np.flatnonzero(clogged):
+        alive = low.disks[t, :, DALIVE] > 0
+        t_clog = low.stat("t_clog")[t]
+        assert low.disks[t, :, DTF].max() == pytest.approx(t_clog - dt, abs=1e-12)
+        assert (high.disks[t, :, DTF] <= low.disks[t, :, DTF]).all()
+        # the released column falls at g: three steps give 3 g dt = 1.5e-2 m/s > 1e-2, so a
+        # disk that fell with it for three steps has t_f >= 3 dt at the larger flow_speed too
+        assert (high.disks[t, ~alive, DTF] >= 3 * dt - 1e-12).all()
+        # the observable t_f is that of one of the remaining disks (the arch's leftmost)
+        obs = compute_observables(low, ["arch"])
+        if obs["arch_found"][t] == 1:
+            assert obs["t_f"][t] in set(low.disks[t, alive, DTF].tolist())
