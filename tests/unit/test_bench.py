@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from pipeclog import bench, grid
+from pipeclog import bench
 from pipeclog.protocol import ConvergenceWarning, PipePoint
 from pipeclog.settings import preset
 
@@ -30,43 +30,71 @@ def test_solver_floor_and_static_column():
     assert st["iterations_per_step"] >= 1 and st["steps_per_second"] > 0
 
 
-def test_projection_counts_every_trial_and_job_of_a_config():
-    costs = {"paper": {25: 1.0, 50: 2.0}, "fast": {25: 0.5, 50: 1.0}}
-    cfg_path = bench.REPO / "config" / "ci.yaml"
-    cfg = grid.load_config(cfg_path)
-    points = bench.sweep_points(cfg)
-    expected = sum(t * bench._cost(costs["fast"], N) for N, _, _, t, _ in points)
-    trials, jobs = bench.project(cfg_path, costs, "fast")
-    assert np.isclose(trials, expected)
-    assert np.isclose(bench.project(cfg_path, costs, "paper")[0], 2 * trials)
-    # one job per chunk of each point
-    assert jobs == sum(len(grid.chunk_ranges(sw, N)) * len(sw["D_over_d"]) * len(sw["mu"])
-                       for sw in cfg["sweeps"].values() for N in sw["N"])
-    assert jobs >= len(points)
+# Two sweeps whose trials and jobs are counted here by hand (not by bench or grid): a sweep of
+# fast trials at N = 10 (4 trials in chunks of 3: 2 jobs a point) and N = 20 (3 trials: 1 job),
+# two widths each, and a sweep of paper trials at N = 40 (5 trials in chunks of 2: 3 jobs a
+# point), two frictions.
+HAND_CONFIG = """
+sweeps:
+  a:
+    d: 0.01
+    D_over_d: [2.5, 2.8]
+    mu: [0.4]
+    N: [10, 20]
+    trials: {10: 4, 20: 3}
+    chunk: 3
+    accuracy: fast
+  b:
+    d: 0.01
+    D_over_d: [2.6]
+    mu: [0.25, 0.75]
+    N: [40]
+    trials: 5
+    chunk: 2
+    accuracy: paper
+"""
+
+
+def test_projection_counts_every_trial_and_job_of_a_config(tmp_path):
+    cfg_path = tmp_path / "hand.yaml"
+    cfg_path.write_text(HAND_CONFIG)
+    # seconds per trial measured at N = 10 and 20 only: N = 40 is extrapolated on the log-log
+    # line through them, slope log(c20 / c10) / log 2 (fast: log 3 / log 2, so x3 per doubling
+    # of N; paper: x2)
+    costs = {"paper": {10: 1.0, 20: 2.0}, "fast": {10: 0.5, 20: 1.5}}
+    # sweep a (fast): 2 points x (4 x 0.5 + 3 x 1.5) = 13; sweep b (paper, N = 40: 2 x 2.0 =
+    # 4.0 s a trial): 2 points x 5 x 4.0 = 40
+    trials, jobs = bench.project(cfg_path, costs)
+    assert trials == pytest.approx(13.0 + 40.0, rel=1e-12)
+    # jobs: sweep a 2 x (2 + 1) = 6, sweep b 2 x 3 = 6
+    assert jobs == 12
+    # every sweep priced as fast: sweep b at 1.5 x 3 = 4.5 s a trial, 2 x 5 x 4.5 = 45
+    assert bench.project(cfg_path, costs, "fast") == (pytest.approx(13.0 + 45.0, rel=1e-12), 12)
+    # between measured sizes the cost is interpolated on the log-log line: at the geometric
+    # mean of 10 and 20 it is the geometric mean of the costs
+    assert bench._cost(costs["fast"], np.sqrt(200.0)) == pytest.approx(np.sqrt(0.75), rel=1e-12)
 
 
 def test_a_runs_benchmark_files_price_the_campaign_point_by_point(tmp_path):
-    # two simulate jobs of one point of the ci config's first sweep, as Snakemake writes them
-    cfg_path = bench.REPO / "config" / "ci.yaml"
-    cfg = grid.load_config(cfg_path)
-    name, sweep = next(iter(cfg["sweeps"].items()))
-    d, Dd, mu, N = sweep["d"], sweep["D_over_d"][0], sweep["mu"][0], sweep["N"][0]
-    folder = tmp_path / "benchmarks" / "simulate" / name / "h"
+    # the two simulate jobs of one point of the hand config's sweep a (N = 10: trials 0-3 and
+    # 3-4), as Snakemake writes their benchmark files
+    cfg_path = tmp_path / "hand.yaml"
+    cfg_path.write_text(HAND_CONFIG)
+    folder = tmp_path / "benchmarks" / "simulate" / "a" / "h"
     folder.mkdir(parents=True)
-    for a, b, cpu in ((0, 4, 3.0), (4, 8, 5.0)):
-        (folder / f"d{d}_Dd{Dd}_mu{mu}_N{N}_t{a}-{b}.tsv").write_text(
+    for a, b, cpu in ((0, 3, 3.0), (3, 4, 2.0)):
+        (folder / f"d0.01_Dd2.5_mu0.4_N10_t{a}-{b}.tsv").write_text(
             "s\th:m:s\tmax_rss\tcpu_time\n9.0\t0:00:09\t100.0\t" + f"{cpu}\n")
     per_point, total, jobs = bench.run_point_costs(tmp_path, cfg_path, job_s=1.0)
-    assert jobs == 2 and total == 8.0
-    preset_name = sweep.get("accuracy", "paper")
-    assert per_point == {(float(d), float(Dd), float(mu), int(N)): ((2.0 + 4.0) / 8, preset_name)}
-    costs = {"paper": {N: 1.0, 2 * N: 2.0}, "fast": {N: 0.5, 2 * N: 1.0}}
+    assert jobs == 2 and total == 5.0
+    # less a second of start-up per job: (2 + 1) core-seconds over 4 trials
+    assert per_point == {(0.01, 2.5, 0.4, 10): (0.75, "fast")}
+    costs = {"paper": {10: 1.0, 20: 2.0}, "fast": {10: 0.5, 20: 1.5}}
     priced, share = bench.project_from_run(cfg_path, costs, per_point)
-    plain, _ = bench.project(cfg_path, costs)
-    t = grid.trials_for(sweep, N)
-    # that one point costs its measured 0.75 s per trial instead of the per-N figure
-    assert np.isclose(priced, plain - t * costs[preset_name][N] + t * 0.75)
-    assert 0 < share < 1
+    # the per-N price (53 s, test above) with that point's 4 trials at 0.75 s instead of 0.5
+    assert priced == pytest.approx(53.0 - 4 * 0.5 + 4 * 0.75, rel=1e-12)
+    # 4 of the config's 2 x (4 + 3) + 2 x 5 = 24 trials were priced from the run
+    assert share == pytest.approx(4 / 24, rel=1e-12)
 
 
 def test_a_missing_run_is_a_clear_error(tmp_path):

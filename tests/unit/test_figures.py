@@ -246,6 +246,8 @@ def test_ragged_selection_follows_instances():
 def test_fraction_curve_counts_only_clogs():
     ds = make_sweep("mu_scan")
     tau = data.free_flow_threshold(ds)
+    # the synthetic sweep's disks are 1 cm at g = 9.81 m/s^2: 0.0903047 s (test below)
+    assert tau == pytest.approx(0.0903047, rel=1e-6)
     x, P, lo, hi, n = data.fraction_curve(ds, "t_f", lambda t: t > tau, mu=0.4, N=50)
     for xi, Pi, ni in zip(x, P, n, strict=True):
         sub = ds.sel(D_over_d=xi, mu=0.4, N=50)
@@ -261,7 +263,10 @@ def test_reference_curves():
     assert float(theory.D_over_d_eq8(0.9)) == 2.0
     th = theory.theta_eq1(theory.D_over_d_eq8(0.3))
     assert theory.mu_eq7(th) == pytest.approx(0.3)  # Eq. 7 + Eq. 1 = Eq. 8
-    assert theory.free_flow_time(0.01, 9.81) == pytest.approx(2 * np.sqrt(0.02 / 9.81))
+    # 2 sqrt(2 d / g) (supplement, Fig. S1) is the time a disk falling from rest takes to fall
+    # 4 d: for d = 1 cm at 9.81 m/s^2, sqrt(2 x 0.04 m / 9.81 m/s^2) = 0.0903047 s (by hand)
+    assert theory.free_flow_time(0.01, 9.81) == pytest.approx(0.0903047, rel=1e-6)
+    assert theory.free_flow_time(0.04, 9.81) == pytest.approx(2 * 0.0903047, rel=1e-6)
 
 
 def test_probe_config_defaults_and_errors():
