@@ -37,7 +37,7 @@ if not workflow.overwrite_configfiles:
 
 
 validate(config, "config/config.schema.yaml")
-grid.prepare(config, base=workflow.basedir)
+grid.prepare(config)  # merges decide.trials_file (relative to the working directory)
 
 
 report: "workflow/report/workflow.rst"

@@ -61,3 +61,9 @@ probes:
   N: 10
   search_trials: 2
   accuracy: fast
+# the decide loop, tiny: 2 looks, a point doubled from 3 trials to at most 12
+decide:
+  trials_file: results/decided.yaml
+  looks: 2
+  budget_core_seconds: 20
+  max_trials_per_point: 12

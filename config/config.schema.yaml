@@ -54,6 +54,10 @@ properties:
       pattern: "^[A-Za-z][A-Za-z0-9_]*$"
     additionalProperties:
       $ref: "#/$defs/sweep"
+  claims:
+    type: string
+    default: paper_checks/published.yaml
+    description: "the published claims that paper_checks measures (relative to the repository root)"
   decide:
     type: object
     additionalProperties: false
@@ -63,7 +67,7 @@ properties:
       trials_file:
         type: string
         default: paper_checks/decided.yaml
-        description: "file (relative to the repository root) holding the trials the loop added; read by every run of this config"
+        description: "file (relative to the working directory, the repository root when run from there) holding the trials the loop added; read by every run of this config"
       looks:
         type: integer
         minimum: 1

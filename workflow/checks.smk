@@ -17,8 +17,12 @@ _LEVEL = 1.0 - float(_DECIDE.get("alpha", 0.05)) / int(_DECIDE.get("looks", 1))
 
 rule paper_checks_report:
     input:
-        claims=os.path.join(workflow.basedir, "paper_checks", "published.yaml"),
+        claims=os.path.join(workflow.basedir, config["claims"]),
         sweeps=grid.sweep_paths(config),
+        # the decide loop's trials file: its looks and stop reason are in the report header
+        decided=[_DECIDE["trials_file"]]
+        if _DECIDE.get("trials_file") and os.path.exists(_DECIDE["trials_file"])
+        else [],
     output:
         report="paper_checks/report.md",
         json="paper_checks/report.json",

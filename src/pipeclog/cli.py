@@ -3,6 +3,7 @@
     pipeclog simulate   trials at one point: J with its Wilson 95% interval
     pipeclog scene      one hand-built scene (JSON)
     pipeclog bench      reference workloads: cost per trial, per step, per contact update
+    pipeclog decide     more trials where a paper claim is undecided, then the report again
     pipeclog simulate-chunk / aggregate / provenance / check   the workflow's steps
 """
 
@@ -28,6 +29,7 @@ DELEGATED = {
     "check": ("pipeclog.checks", "main"),
     "bench": ("pipeclog.bench", "main"),
     "probe": ("pipeclog.probes", "main"),
+    "decide": ("pipeclog.decide", "main"),
 }
 
 

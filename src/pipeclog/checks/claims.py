@@ -96,7 +96,8 @@ def check_claim(claim, sweeps, defaults):
     try:
         res = fn(claim, st, sweeps, opts, rng, needs)
     except NotEnoughData as e:
-        entry.update(measured=None, low=None, high=None, verdict=NED, reason=str(e))
+        entry.update(measured=None, low=None, high=None, verdict=NED, reason=str(e),
+                     points=e.points)
         return entry
     v, diff, why = verdict(claim["verdict"], claim.get("published"), res["measured"],
                            res["low"], res["high"])

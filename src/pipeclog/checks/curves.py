@@ -62,7 +62,7 @@ def _same_trials(a, b):
 
 def pooled_points(sources, opts, bounds, **extra):
     """(x, k, n, table, used sources, skipped) over the usable points in ``bounds``."""
-    best, skipped = {}, {}
+    best, skipped, lacking = {}, {}, []
     for src in sources:
         P = j_points(src, opts, **extra)
         for i in np.flatnonzero(_in(P["x"], bounds)):
@@ -70,6 +70,7 @@ def pooled_points(sources, opts, bounds, **extra):
             if not P["usable"][i]:
                 if P["n_total"][i] > 0:
                     skipped[f"{src}@{key:g}"] = P["reason"][i]
+                    lacking += point_rows(src, [P["x"][i]], P, **extra)
                 continue
             row = (src, int(P["k"][i]), int(P["n"][i]),
                    curve_table(P, np.arange(len(P["x"])) == i),
@@ -82,7 +83,8 @@ def pooled_points(sources, opts, bounds, **extra):
             if key not in best or row[2] > best[key][2]:
                 best[key] = row
     if len(best) < 2:
-        raise NotEnoughData(f"fewer than 2 usable points in {bounds}; skipped: {skipped}")
+        raise NotEnoughData(f"fewer than 2 usable points in {bounds}; skipped: {skipped}",
+                            points=lacking)
     xs = sorted(best)
     k = np.array([best[x][1] for x in xs], dtype=float)
     n = np.array([best[x][2] for x in xs], dtype=float)
@@ -123,7 +125,7 @@ def stat_onset_slope(claim, st, sweeps, opts, rng, needs):
         specs = [(c["value"], c["data"], None, c.get("range")) for c in st["curves"]]
     else:
         specs = [(v, claim["data"], over, None) for v in st["values"]]
-    curves, t, per, skipped, points, focus = [], [], {}, {}, [], []
+    curves, t, per, skipped, points, focus, lacking = [], [], {}, {}, [], [], []
     for v, cands, sel, bounds in specs:
         try:
             sources = _sources(cands, sweeps, needs, claim.get("pool", False))
@@ -136,6 +138,7 @@ def stat_onset_slope(claim, st, sweeps, opts, rng, needs):
                                                 bounds or st.get("range", [2.0, 3.0]), **extra)
         except NotEnoughData as e:
             skipped[str(v)] = str(e)
+            lacking += e.points or []
             continue
         r = onset.onset(x, k, n, level=opts["level"])
         per[str(v)] = {"onset": r["value"], "low": r["low"], "high": r["high"],
@@ -147,7 +150,7 @@ def stat_onset_slope(claim, st, sweeps, opts, rng, needs):
         focus += [p for p in pts if lo_f <= p["D_over_d"] <= hi_f]
         t.append(np.log10(v) if st.get("transform") == "log10" else float(v))
     if len(curves) < 3:
-        raise NotEnoughData(f"onsets at fewer than 3 {over} values; {skipped}")
+        raise NotEnoughData(f"onsets at fewer than 3 {over} values; {skipped}", points=lacking)
     r = onset.onset_slope(curves, t, level=opts["level"], b_max=st.get("b_max", 1.0))
     return {"measured": r["value"], "low": r["low"], "high": r["high"],
             "data": f"onsets over {over}",
@@ -166,7 +169,7 @@ def stat_J_drop(claim, st, sweeps, opts, rng, needs):
     a, b = st["a"], st["b"]
     sat_x, sat_J = st.get("saturated_at", a), st.get("saturation", 0.95)
     floor = st.get("floor", 0.0)
-    ks, ns, rows, seen, left_out, points = [], [], [], set(), {}, []
+    ks, ns, rows, seen, left_out, points, lacking = [], [], [], set(), {}, [], []
     for group in st["curves"]:
         try:
             src = resolve([group], sweeps, needs)
@@ -185,6 +188,7 @@ def stat_J_drop(claim, st, sweeps, opts, rng, needs):
                 i = [_index(P, x) for x in (sat_x, a, b)]
             except NotEnoughData as e:
                 left_out[name] = str(e)
+                lacking += e.points or []
                 continue
             seen.add(key)
             Js = P["k"][i[0]] / P["n"][i[0]]
@@ -199,7 +203,8 @@ def stat_J_drop(claim, st, sweeps, opts, rng, needs):
                          f"J({b:g})": P["k"][i[2]] / P["n"][i[2]], "n_a": int(P["n"][i[1]]),
                          "n_b": int(P["n"][i[2]])})
     if not ks:
-        raise NotEnoughData(f"no unsaturated curve with data at {a:g} and {b:g}: {left_out}")
+        raise NotEnoughData(f"no unsaturated curve with data at {a:g} and {b:g}: {left_out}",
+                            points=lacking)
     k, n = np.array(ks, dtype=float), np.array(ns, dtype=float)  # [C, 2]
     d = float(np.mean(k[:, 0] / n[:, 0] - k[:, 1] / n[:, 1]))
     reps = stats.bootstrap_counts(k.ravel(), n.ravel(), opts["n_boot"], rng).reshape(-1, *k.shape)
@@ -215,5 +220,6 @@ def _index(P, x):
     if hit.size == 0:
         raise NotEnoughData(f"D/d = {x} not in the grid")
     if not P["usable"][hit[0]]:
-        raise NotEnoughData(f"D/d = {x}: {P['reason'][hit[0]]}")
+        raise NotEnoughData(f"D/d = {x}: {P['reason'][hit[0]]}",
+                            points=point_rows(P["src"], [x], P, **P["extra"]))
     return int(hit[0])

@@ -20,7 +20,12 @@ CONTACT_VARS = ARCH_VARS + ("arch_contact_count", "arch_fn", "arch_ft", "arch_ki
 
 
 class NotEnoughData(Exception):
-    """The data cannot resolve a claim; the message says why."""
+    """The data cannot resolve a claim; the message says why. ``points``: the grid points
+    whose lack of trials is the reason, where known (the decide loop adds trials there)."""
+
+    def __init__(self, message, points=None):
+        super().__init__(message)
+        self.points = points
 
 
 def eq1_theta(D_over_d):
@@ -164,7 +169,7 @@ def j_points(src, opts, **extra):
     reason[n_total == 0] = "no trials"
     return {"x": src.x, "k": k, "n": n, "n_total": n_total, "unhealthy": unhealthy,
             "undecided": undecided, "usable": reason == "", "reason": reason,
-            "clogged": decided & (out == 1)}
+            "clogged": decided & (out == 1), "src": src, "extra": extra}
 
 
 def point_index(P, x, need_usable=True):
@@ -173,7 +178,8 @@ def point_index(P, x, need_usable=True):
         raise NotEnoughData(f"D/d = {x} not in the grid")
     i = int(hit[0])
     if need_usable and not P["usable"][i]:
-        raise NotEnoughData(f"D/d = {x}: {P['reason'][i]} (n = {P['n'][i]})")
+        raise NotEnoughData(f"D/d = {x}: {P['reason'][i]} (n = {P['n'][i]})",
+                            points=point_rows(P["src"], [P["x"][i]], P, **P["extra"]))
     return i
 
 

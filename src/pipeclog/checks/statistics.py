@@ -146,7 +146,10 @@ def stat_J_window_slope(claim, st, sweeps, opts, rng, needs):
     for P in curves.values():
         common &= P["usable"]
     if not common.any():
-        raise NotEnoughData(f"{src}: no D/d in {st['window']} usable at every {over}")
+        lack = [r for v, P in curves.items() for r in point_rows(
+            src, x[_in(x, st["window"]) & ~P["usable"]], P, **{over: index_of(src.ds, over, v)})]
+        raise NotEnoughData(f"{src}: no D/d in {st['window']} usable at every {over}",
+                            points=lack)
     est, reps = [], []
     for P in curves.values():
         k, n = P["k"][common], P["n"][common]
@@ -323,7 +326,8 @@ def stat_contact_ratio(claim, st, sweeps, opts, rng, needs):
     i = point_index(P, st["at"])
     trials = np.flatnonzero(_events(src, P)[i])
     if trials.size < opts["min_events"]:
-        raise NotEnoughData(f"{src}: {trials.size} three-disk clogs at D/d = {st['at']} "
+        raise NotEnoughData(points=point_rows(src, [st["at"]], P), message=
+                            f"{src}: {trials.size} three-disk clogs at D/d = {st['at']} "
                             f"< {opts['min_events']}")
     mu = float(np.atleast_1d(src.ds["mu"].values)[src.fixed.get("mu", 0)])
     kinds = st.get("kinds", [0])
@@ -372,7 +376,8 @@ def stat_mean_difference(claim, st, sweeps, opts, rng, needs):
             groups.append(v)
             detail[f"{x:g}"] = {"mean": float(np.mean(v)) if v.size else None, "clogs": v.size}
         if sum(len(g) for g in groups) < opts["min_events"]:
-            raise NotEnoughData(f"{src}: fewer than {opts['min_events']} clogs with {var} at "
+            raise NotEnoughData(points=point_rows(src, st[side], P), message=
+                                f"{src}: fewer than {opts['min_events']} clogs with {var} at "
                                 f"D/d in {st[side]}: {detail}")
         sides[side] = groups
     nb = len(sides["before"])

@@ -1,0 +1,213 @@
+"""The decide loop: more trials exactly where a paper claim is undecided, until every claim is
+decided, the looks are used up or the budget is spent.
+
+    pipeclog decide [--configfile config/config.yaml] [--cores 2] [--restart]
+
+One look is one run of ``snakemake paper_checks`` (simulations that are missing, then the
+report). After a look, each claim whose verdict is "not enough data" names the grid points
+its statistic used (``points`` in report.json; for an onset, ``focus``: the points within
+0.05 of its interval); each such point's trials are doubled (in whole chunks, at most
+``decide.max_trials_per_point``), as long as the estimated cost of the added trials
+(``core_seconds_per_trial`` measured at the point, times the trials added) keeps the loop's
+total within ``decide.budget_core_seconds``. The added trials are written to
+``decide.trials_file`` ({sweep: [{D_over_d, mu, N, trials, base}]}); every run of the config
+reads that file (``pipeclog.grid.apply_decided``), so a fresh clone reproduces the report.
+Added trials have the indices after the existing ones and seeds from their index, so a point
+refined later equals one run with all its trials at once.
+
+Sequential rule: at most ``decide.looks`` looks, every interval of every look at level
+1 - alpha / looks (Bonferroni over the looks), so the chance that any look's interval misses
+its true value is at most alpha however the loop stops. The level is fixed by the config, not
+by how many looks the loop ends up taking.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+from . import grid
+
+
+def _read(path):
+    p = Path(path)
+    return (yaml.safe_load(p.read_text()) or {}) if p.exists() else {}
+
+
+def _write(path, doc):
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_name(p.name + ".tmp")
+    header = ("# Trials added by the decide loop (pipeclog decide; pipeclog.decide explains it).\n"
+              "# Read by every run of the config that names this file (decide.trials_file).\n")
+    tmp.write_text(header + yaml.safe_dump(doc, sort_keys=False))
+    os.replace(tmp, p)
+
+
+def plan(report, config, spent, budget):
+    """The trials to add after a look: (rows {sweep: [row]}, cost, per-claim notes).
+
+    ``report``: report.json's claims; ``config``: the prepared config (trials file merged).
+    Points come claim by claim in report order; a point shared by two claims is added once.
+    """
+    dec = config["decide"]
+    cap = int(dec["max_trials_per_point"])
+    wanted, notes = {}, {}
+    for cid, r in report.items():
+        if r["verdict"] != "not enough data":
+            continue
+        pts = r.get("focus") or r.get("points") or []
+        if not pts:
+            notes[cid] = f"cannot be decided by more trials: {r.get('reason')}"
+            continue
+        for p in pts:
+            key = (p["sweep"], round(float(p["D_over_d"]), 6), round(float(p["mu"]), 6),
+                   int(p["N"]))
+            wanted.setdefault(key, (cid, p.get("core_seconds_per_trial")))
+    known = [c for _, c in wanted.values() if c]
+    fallback = sum(known) / len(known) if known else None
+    rows, cost = {}, 0.0
+    for (name, x, mu, N), (cid, c) in wanted.items():
+        sweep = config["sweeps"].get(name)
+        if sweep is None:
+            continue
+        now = grid.trials_at(sweep, x, mu, N)
+        chunk = int(sweep["chunk"])
+        new = min(cap, max(now + chunk, int(math.ceil(2 * now / chunk)) * chunk))
+        if new <= now:
+            notes.setdefault(cid, f"D/d = {x:g} ({name}) is at the cap of {cap} trials")
+            continue
+        c = c or fallback
+        if c is None:
+            notes.setdefault(cid, "no measured cost per trial at its points")
+            continue
+        add = (new - now) * c
+        if spent + cost + add > budget:
+            notes.setdefault(cid, "budget")
+            continue
+        cost += add
+        rows.setdefault(name, []).append({"D_over_d": x, "mu": mu, "N": N, "trials": new,
+                                          "base": grid.trials_for(sweep, N)})
+    return rows, cost, notes
+
+
+def merge(old, new):
+    """Trials file rows: ``new`` totals replace those of the same point in ``old``."""
+    out = {k: list(v) for k, v in (old or {}).items()}
+    for name, rows in new.items():
+        keep = {(r["D_over_d"], r["mu"], r["N"]): r for r in out.get(name, [])}
+        for r in rows:
+            keep[(r["D_over_d"], r["mu"], r["N"])] = r
+        out[name] = sorted(keep.values(), key=lambda r: (r["mu"], r["N"], r["D_over_d"]))
+    return out
+
+
+def _config(files):
+    """The config as snakemake sees it: the files merged in order, validated, defaults."""
+    doc = {}
+    for f in files:
+        doc = _merge_dicts(doc, yaml.safe_load(Path(f).read_text()) or {})
+    schema = grid.load_schema()
+    return grid.check_config(grid.validate_schema(doc, schema))
+
+
+def _merge_dicts(a, b):
+    out = dict(a)
+    for k, v in b.items():
+        out[k] = _merge_dicts(out[k], v) if isinstance(v, dict) and isinstance(out.get(k),
+                                                                               dict) else v
+    return out
+
+
+def run_snakemake(configfiles, cores, extra):
+    exe = shutil.which("snakemake", path=str(Path(sys.executable).parent)) or "snakemake"
+    cmd = [exe, "paper_checks", "--cores", str(cores), *extra]
+    if configfiles:
+        cmd += ["--configfile", *configfiles]
+    print("+", " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        prog="pipeclog decide",
+        description="Add trials where a paper claim is undecided, look again, and stop when "
+        "every claim is decided, after decide.looks looks, or at decide.budget_core_seconds "
+        "(core-seconds, estimated from each point's measured cost per trial).")
+    ap.add_argument("--configfile", nargs="*", default=None,
+                    help="config file(s), as for snakemake (default: config/config.yaml)")
+    ap.add_argument("--cores", type=int, default=2, help="cores for snakemake (default 2)")
+    ap.add_argument("--report", default="paper_checks/report.json",
+                    help="the report the checks rule writes (relative to the working directory)")
+    ap.add_argument("--restart", action="store_true",
+                    help="forget the trials file and start again from the first look")
+    ap.add_argument("snakemake_args", nargs=argparse.REMAINDER,
+                    help="after --: more snakemake arguments")
+    a = ap.parse_args(argv)
+    files = a.configfile or ["config/config.yaml"]
+    config = _config(files)
+    dec = config["decide"]
+    path = Path(dec["trials_file"])
+    state = {} if a.restart else _read(path)
+    looks, budget = int(dec["looks"]), float(dec["budget_core_seconds"])
+    extra = [x for x in a.snakemake_args if x != "--"]
+    look = int(state.get("looks_taken", 0))
+    spent = float(state.get("core_seconds_estimated", 0.0))
+    doc = {"looks": looks, "alpha": dec["alpha"], "budget_core_seconds": budget,
+           "looks_taken": look, "trials_added": state.get("trials_added", 0),
+           "core_seconds_estimated": spent, "stopped": None, "notes": {},
+           "history": state.get("history", []),
+           "trials": state.get("trials", {})}
+    _write(path, doc)
+    while True:
+        run_snakemake(a.configfile, a.cores, extra)
+        look += 1
+        doc["looks_taken"] = look
+        text = Path(a.report).read_text()
+        # each look's report kept apart (results/decide/look<k>.json): what each decision saw
+        keep = Path("results/decide") / f"look{look}.json"
+        keep.parent.mkdir(parents=True, exist_ok=True)
+        keep.write_text(text)
+        report = json.loads(text)["claims"]
+        undecided = [c for c, r in report.items() if r["verdict"] == "not enough data"]
+        print(f"look {look} of {looks}: {len(undecided)} undecided {undecided}", flush=True)
+        if not undecided:
+            doc["stopped"] = "every claim decided"
+            break
+        if look >= looks:
+            doc["stopped"] = f"after the last of {looks} looks"
+            break
+        cfg = grid.apply_decided(_config(files), path)
+        rows, cost, notes = plan(report, cfg, spent, budget)
+        doc["notes"] = notes
+        if not rows:
+            doc["stopped"] = "budget spent" if "budget" in notes.values() else "nothing to add"
+            break
+        spent += cost
+        doc["history"] = [*doc.get("history", []),
+                          {"look": look, "undecided": undecided, "core_seconds": round(cost, 1),
+                           "points": sum(map(len, rows.values()))}]
+        doc["trials"] = merge(doc["trials"], rows)
+        doc["trials_added"] = sum(r["trials"] - r["base"] for rs in doc["trials"].values()
+                                  for r in rs)
+        doc["core_seconds_estimated"] = round(spent, 1)
+        _write(path, doc)
+        print(f"  adding trials at {sum(map(len, rows.values()))} points, ~{cost:.0f} core-s "
+              f"(total {spent:.0f} of {budget:.0f})", flush=True)
+    _write(path, doc)
+    run_snakemake(a.configfile, a.cores, extra)  # the report again, with the final state
+    print(f"decide: stopped ({doc['stopped']}) after {look} looks; {doc['trials_added']} "
+          f"trials added, ~{spent:.0f} core-s", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
