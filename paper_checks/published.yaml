@@ -279,6 +279,8 @@ claims:
     explain: The paper links the drop to the bottom wall disk touching two disks above 2.73;
       the N_f claims below test that mechanism.
 
+  # decision: "a second significant decrease in J occurs at around D/d = 2.9" at mu = 0.4,
+  # N = 50 (Fig. 2(a)): J just below against just above 2.9, the grid's 2.85 and 2.95. Kept.
   - id: second_decrease_2.9
     claim: A second decrease of J occurs around D/d = 2.9 (mu = 0.4).
     source: Conclusion; Fig. 2(a)
@@ -288,6 +290,8 @@ claims:
     data: *mu04_N50
     verdict: {rule: sign, direction: positive, min_effect: 0.0}
 
+  # decision: "it becomes very unlikely to form a three-particle arch" at D/d = 3: J at 3.0
+  # at most 0.1 ("very unlikely" read as one clog in ten at most). Kept.
   - id: J_near_zero_at_3
     claim: At D/d = 3 a three-disk arch, hence a clog, becomes very unlikely (J near 0).
     source: Results (after Eq. 1); Fig. 2(a)
@@ -297,6 +301,8 @@ claims:
     data: *mu04_N50
     verdict: {rule: at_most, limit: 0.1}
 
+  # decision: the supplement's "J(2.7) > J(2.9) > J(2.5)", at mu = 0.4: the smaller of the
+  # two differences, positive. Kept.
   - id: J_order_2.7_2.9_2.5
     claim: At mu = 0.4, J(2.7) > J(2.9) > J(2.5).
     source: Supplement, Sec. III (discussion of Fig. S6)
@@ -337,6 +343,9 @@ claims:
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
 
   # -------------------------------------------------------------------------- arch geometry
+  # decision: Fig. 4(c) draws the mean angle against Eq. 1 over the whole range: the largest
+  # deviation of the per-point mean (both angles of each three-disk arch) from Eq. 1, within
+  # 0.05 rad. A maximum over points leans high with scatter, which can only make a pass harder.
   - id: theta_eq1
     claim: The mean arch angle follows Eq. 1, theta = arccos(D/(2d) - 1/2).
     source: Eq. 1; Fig. 4(b,c) (d = 10 mm, N = 40, mu = 0.4)
@@ -360,6 +369,8 @@ claims:
     data: [{sweep: mu_scan, select: {N: 50}}]
     verdict: {rule: within, tolerance: 0.05}
 
+  # decision: "clogging is mediated by a three-particle arch" for 2 < D/d < 3: the share of
+  # clogs with an identified arch whose arch has three disks, within 0.05 of 1. Kept.
   - id: three_disk_arches
     claim: Every clog for 2 < D/d < 3 is mediated by a three-disk arch.
     source: Results (discussion of Fig. 3); Fig. 3(c)
@@ -374,6 +385,8 @@ claims:
     verdict: {rule: within, tolerance: 0.05}
 
   # ------------------------------------------------------------------------ arch contact forces
+  # decision: Fig. 5(a) at the transition (D/d = 2.5, mu = 0.4): the median over disk-disk
+  # arch contacts of f_t / ((1 - cos theta) f_n / sin theta), within 0.15 of 1. Kept.
   - id: ft_eq7_near_transition
     claim: In arches near the transition f_t is close to (1 - cos theta) f_n / sin theta.
     source: Results, Fig. 5(a); Eq. 7
@@ -383,6 +396,8 @@ claims:
     data: *arches_mu04
     verdict: {rule: within, tolerance: 0.15}
 
+  # decision: "f_t becomes very nearly equal to but marginally less than mu f_n" near the
+  # transition: the median of f_t / (mu f_n) over arch contacts within 0.1 of 1. Kept.
   - id: mobilized_friction_D2.5_mu0.4
     claim: Near the transition (D/d = 2.5, mu = 0.4) arch contacts nearly reach f_t = mu f_n.
     source: Results (Fig. 5(a)); Supplement Fig. S5(a)
@@ -404,6 +419,9 @@ claims:
     verdict: {rule: within, tolerance: 0.1}
 
   # -------------------------------------------------------------------------- bulk contacts
+  # decision: Fig. 5(b): N_f "starts to increase (decrease) for D/d ~ 2.73": the mean over
+  # clogs at the two points after 2.73 minus the two before, with the claimed sign. The paper
+  # gives no size, so any shown change of the claimed sign passes (min_effect 0). Kept.
   - id: Nf_pp_rises_at_2.73
     claim: Disk-disk contacts per disk N_f start to increase at D/d ~ 2.73 (mu = 0.4).
     source: Results, Fig. 5(b)

@@ -53,7 +53,9 @@ def check(config):
 @pytest.mark.parametrize("name", ["config", "paper", "ci"])
 def test_shipped_configs_load(name):
     config = grid.load_config(CONFIGS / f"{name}.yaml")
-    assert set(config["sweeps"]) == SWEEPS
+    # the figures' sweeps; the default config adds the onset_* refinement sweeps of the checks
+    assert SWEEPS <= set(config["sweeps"])
+    assert all(n in SWEEPS or n.startswith("onset_") for n in config["sweeps"])
     for sweep in config["sweeps"]:
         assert grid.chunk_paths(config, sweep)
 
@@ -140,6 +142,19 @@ BAD = [
         r"sweeps\.s\.trials: N=\['30'\] not in",
     ),
     ("bad sweep name", lambda c: c["sweeps"].update({"2x": c["sweeps"]["s"]}), r"2x"),
+    (
+        "extra trials off the grid",
+        lambda c: c["sweeps"]["s"].update(extra_trials=[{"D_over_d": 2.3, "mu": 0.4, "N": 20,
+                                                         "trials": 8}]),
+        r"sweeps\.s\.extra_trials: point D_over_d=2\.3, mu=0\.4, N=20 is not a grid point",
+    ),
+    (
+        "extra trials < 1",
+        lambda c: c["sweeps"]["s"].update(extra_trials=[{"D_over_d": 2.5, "mu": 0.4, "N": 20,
+                                                         "trials": 0}]),
+        r"sweeps\.s\.extra_trials\.0\.trials",
+    ),
+    ("decide looks < 1", lambda c: c.update(decide={"looks": 0}), r"decide\.looks"),
 ]
 
 
@@ -168,6 +183,27 @@ def test_chunks_keep_their_ranges_when_trials_grow():
     # trials 4 -> 9 with chunk 3: [0,3) stays, the partial [3,4) becomes [3,6), [6,9) is new
     assert {p for p in before if p.endswith("t0-3.nc")} <= after
     assert len(after) == 2 * 3 and len(before) == 2 * 2
+
+
+def test_extra_trials_add_chunks_at_their_point_only(tmp_path):
+    config = check(base())
+    config["sweeps"]["s"]["chunk"] = 4
+    before = set(grid.chunk_paths(config, "s"))
+    decided = tmp_path / "decided.yaml"
+    decided.write_text(yaml.safe_dump({"trials": {"s": [{"D_over_d": 2.5, "mu": 0.4, "N": 20,
+                                                           "trials": 10, "base": 4}],
+                                                  "absent": [{"D_over_d": 2.0, "mu": 0.1,
+                                                              "N": 5, "trials": 8}]}}))
+    grid.apply_decided(config, decided)
+    after = set(grid.chunk_paths(config, "s"))
+    # 4 -> 10 trials at D/d = 2.5 with chunk 4: [0,4) kept, [4,8) and [8,10) added; 2.0 as it was
+    assert before <= after
+    new = sorted(p.rsplit("/", 1)[1] for p in after - before)
+    assert new == ["d0.01_Dd2.5_mu0.4_N20_t4-8.nc", "d0.01_Dd2.5_mu0.4_N20_t8-10.nc"]
+    assert grid.trials_at(config["sweeps"]["s"], 2.0, 0.4, 20) == 4
+    assert grid.settings_hash(config["sweeps"]["s"], 1) == grid.settings_hash(base()["sweeps"]["s"]
+                                                                             | {"chunk": 4}, 1)
+    grid.apply_decided(config, tmp_path / "missing.yaml")  # no file: nothing added, no error
 
 
 def test_settings_hash_is_per_sweep():
