@@ -19,6 +19,7 @@ from conftest import (
 )
 
 from pipeclog import engine
+from pipeclog.engine.trial import DYREL
 from pipeclog.observables import compute_observables
 from pipeclog.protocol import ConvergenceWarning, PipePoint, run_trials
 from pipeclog.settings import EngineSettings
@@ -203,10 +204,18 @@ def test_one_disk_flows():
 
 def test_two_disks_flow():
     # Physics: a chain from wall to wall across D = 2.6 d needs at least three disks (two
-    # span at most 2d); two disks cannot clog.
-    res = column(2.6, 0.4, 2, 3)
+    # span at most 2d); two disks cannot clog. Released at rest, both fall together: the
+    # force-free fall is a rigid solution (no contact closes), so the upper disk leaves at the
+    # exact discrete free-fall step of its top, the first n with
+    # y_top - g h^2 (n (n - 1) / 2 + n theta) < 0 (test_dynamics).
+    res = column(2.6, 0.4, 2, 3, keep_state=True)
     assert (res.outcome == FLOWED).all()
-    assert (res.stat("t_end") < 0.2).all()
+    s = res.settings
+    n = np.arange(1, 2000)
+    for t in range(3):
+        y_top = res.disks[t, :, DYREL].max() + R_DISK
+        first = n[y_top - s.g * s.dt**2 * (n * (n - 1) / 2 + n * s.theta) < 0][0]
+        assert res.stat("discharge_steps")[t] == first
 
 
 def test_thousand_disks_one_trial():
