@@ -35,6 +35,15 @@ def run_disks(x, y, D, mu, base=True, rho=None, H=1.0, mu_w=None, mu_b=None, **s
     return st, disk, cont[: int(st["contacts_final"])]
 
 
+def assert_exit_within_a_step(t_end, drop, dt, g=G):
+    """A disk released at rest whose top is ``drop`` (m) above the open end leaves in free fall.
+    At theta = 1/2 the discrete free fall from rest is exact at the step times (y_n = y_0 -
+    g h^2 (n (n - 1) / 2 + n / 2) = y_0 - g (n h)^2 / 2), and the exit is seen at the end of the
+    first step past it: t_end - sqrt(2 drop / g) lies in [0, dt)."""
+    late = t_end - np.sqrt(2 * drop / g)
+    assert -1e-12 <= late < dt, (t_end, late, dt)
+
+
 def symmetric_arch(D_over_d):
     """Centres of the symmetric three-disk arch of Eq. 1 (wall disks resting at y = R)."""
     D = D_over_d * D_DISK

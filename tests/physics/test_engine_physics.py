@@ -9,6 +9,7 @@ from conftest import (
     RHO,
     WEIGHT,
     G,
+    assert_exit_within_a_step,
     bare_arch_threshold,
     loaded_arch_threshold,
     run_disks,
@@ -27,8 +28,7 @@ DT = 5e-4
 def test_free_fall_exit_time(y0):
     st, _, _ = run_disks([0.013], [y0], D=0.026, mu=0.4, base=False)
     assert st["outcome"] == engine.FLOWED
-    expected = np.sqrt(2 * (y0 + R_DISK) / G)
-    assert abs(st["t_end"] - expected) <= DT
+    assert_exit_within_a_step(st["t_end"], y0 + R_DISK, DT)
 
 
 @pytest.mark.parametrize("mu", [0.0, 0.4, 2.0])
@@ -37,7 +37,7 @@ def test_disk_against_one_wall_slides_down(mu):
     y0 = 0.05
     st, _, _ = run_disks([R_DISK], [y0], D=0.026, mu=mu, base=False)
     assert st["outcome"] == engine.FLOWED
-    assert abs(st["t_end"] - np.sqrt(2 * (y0 + R_DISK) / G)) <= DT
+    assert_exit_within_a_step(st["t_end"], y0 + R_DISK, DT)
 
 
 def test_disk_at_rest_on_plate_carries_its_weight():

@@ -12,7 +12,7 @@ from conftest import (
     D_DISK,
     R_DISK,
     WEIGHT,
-    G,
+    assert_exit_within_a_step,
     bare_arch_threshold,
     run_disks,
     symmetric_arch,
@@ -48,7 +48,6 @@ def check_overlap(pen, settings, height, capped):
     bound = pen_bound(settings, height)
     assert (capped | (pen < bound)).all(), (pen, bound)
 
-EXIT_FROM_PLATE = np.sqrt(2 * D_DISK / G)  # s: a disk resting on the plate falls d to leave
 
 
 def column(D_over_d, mu, N, trials, keep_state=False, **settings):
@@ -139,7 +138,7 @@ def test_exactly_fitting_pair_falls_out(D_over_d, on_plate):
     y0 = R_DISK if on_plate else 0.05
     st, _, _ = scene([R_DISK, D - R_DISK], [y0, y0], D, 0.9, base=on_plate)
     assert st["outcome"] == FLOWED and st["remaining"] == 0
-    assert abs(st["t_end"] - np.sqrt(2 * (y0 + R_DISK) / G)) <= 2 * 5e-4
+    assert_exit_within_a_step(st["t_end"], y0 + R_DISK, 5e-4)
 
 
 @pytest.mark.parametrize("D_over_d", [3.0, 3.0 - 1e-9])
@@ -150,7 +149,7 @@ def test_exactly_fitting_row_of_three_falls_out(D_over_d):
     y0 = 0.05
     st, _, _ = scene([R_DISK, 0.5 * D, D - R_DISK], [y0] * 3, D, 0.9, base=False)
     assert st["outcome"] == FLOWED and st["remaining"] == 0
-    assert abs(st["t_end"] - np.sqrt(2 * (y0 + R_DISK) / G)) <= 5e-4
+    assert_exit_within_a_step(st["t_end"], y0 + R_DISK, 5e-4)
 
 
 def test_nearly_flat_arch_holds_or_flags_non_convergence():
@@ -197,9 +196,10 @@ def test_columns_at_the_row_fit_end_decided(D_over_d):
 def test_one_disk_flows():
     # Physics: a lone disk touches at most one wall at D/d = 2.6 and has nothing to wedge
     # against: after the plate is removed it falls d and leaves at sqrt(2 d / g).
-    res = column(2.6, 0.4, 1, 2)
+    res = column(2.6, 0.4, 1, 2, keep_state=True)
     assert (res.outcome == FLOWED).all()
-    np.testing.assert_allclose(res.stat("t_end"), EXIT_FROM_PLATE, atol=2 * 5e-4)
+    for t in range(2):
+        assert_exit_within_a_step(res.stat("t_end")[t], res.disks[t, 0, DYREL] + R_DISK, 5e-4)
 
 
 def test_two_disks_flow():
@@ -237,7 +237,7 @@ def test_free_fall_exit_time_at_extreme_steps(dt):
     y0 = 0.1
     st, _, _ = scene([0.013], [y0], 0.026, 0.4, base=False, dt=dt, max_discharge_steps=40000)
     assert st["outcome"] == FLOWED
-    assert abs(st["t_end"] - np.sqrt(2 * (y0 + R_DISK) / G)) <= dt
+    assert_exit_within_a_step(st["t_end"], y0 + R_DISK, dt)
 
 
 @pytest.mark.parametrize("dt", [1e-5, 5e-3])
