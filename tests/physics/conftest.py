@@ -12,6 +12,14 @@ G = 9.81  # m/s^2
 WEIGHT = RHO * np.pi * R_DISK**2 * G  # N per metre of thickness
 
 
+def force_rtol(tol):
+    """Relative accuracy of forces from a Gauss-Seidel solve stopped at ``tol``: the error of a
+    linearly converging iteration is its last change over (1 - rate); a wedged three-disk arch
+    converges at a rate below 0.99 a sweep, so the forces are within 100 tol of the balance
+    (measured: 4e-6 to 2e-5 at tol = 1e-6)."""
+    return 100 * tol
+
+
 def run_disks(x, y, D, mu, base=True, rho=None, H=1.0, mu_w=None, mu_b=None, **settings):
     """Run hand-placed disks through the protocol kernel; returns (stats dict, disk, contacts).
     ``mu`` is the disk-disk friction; the wall's (``mu_w``) and the plate's (``mu_b``) default

@@ -16,6 +16,7 @@ from conftest import (
     Bodies,
     bare_arch_threshold,
     bare_arch_wall_threshold,
+    force_rtol,
     run_disks,
     symmetric_arch,
 )
@@ -220,8 +221,8 @@ def test_bare_arch_threshold_of_the_contact_that_binds(D_over_d, binding, side):
     wall = cont[cont[:, 1] < 0]
     pair = cont[cont[:, 1] >= 0]
     assert len(wall) == 2 and len(pair) == 2
-    np.testing.assert_allclose(np.abs(wall[:, 5]) / wall[:, 4], wall_c, rtol=2e-3)
-    np.testing.assert_allclose(np.abs(pair[:, 5]) / pair[:, 4], disk_c, rtol=2e-3)
+    np.testing.assert_allclose(np.abs(wall[:, 5]) / wall[:, 4], wall_c, rtol=force_rtol(1e-6))
+    np.testing.assert_allclose(np.abs(pair[:, 5]) / pair[:, 4], disk_c, rtol=force_rtol(1e-6))
 
 
 # ---------------------------------------------------------------- force memory: warm, cold

@@ -11,6 +11,7 @@ from conftest import (
     G,
     assert_exit_within_a_step,
     bare_arch_threshold,
+    force_rtol,
     loaded_arch_threshold,
     run_disks,
     symmetric_arch,
@@ -78,9 +79,10 @@ def test_bare_arch_holds_exactly_above_its_friction_threshold(D_over_d, side):
         pp = cont[cont[:, 1] >= 0]
         pw = cont[cont[:, 1] < 0]
         assert len(pp) == 2 and len(pw) == 2
-        np.testing.assert_allclose(pp[:, 4], F2, rtol=2e-3)
-        np.testing.assert_allclose(pw[:, 4], F1, rtol=2e-3)
-        np.testing.assert_allclose(np.abs(pw[:, 5]), 1.5 * WEIGHT, rtol=2e-3)
+        rtol = force_rtol(1e-6)
+        np.testing.assert_allclose(pp[:, 4], F2, rtol=rtol)
+        np.testing.assert_allclose(pw[:, 4], F1, rtol=rtol)
+        np.testing.assert_allclose(np.abs(pw[:, 5]), 1.5 * WEIGHT, rtol=rtol)
     else:
         assert st["outcome"] == engine.FLOWED
 

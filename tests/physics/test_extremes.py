@@ -14,6 +14,7 @@ from conftest import (
     WEIGHT,
     assert_exit_within_a_step,
     bare_arch_threshold,
+    force_rtol,
     run_disks,
     symmetric_arch,
 )
@@ -115,7 +116,7 @@ def test_bare_arch_holds_at_very_high_friction():
     st, _, cont = scene(x, y, D, 2.0, tol=1e-6)
     assert st["outcome"] == CLOGGED and st["remaining"] == 3
     pp = cont[cont[:, 1] >= 0]
-    np.testing.assert_allclose(np.abs(pp[:, 5]) / pp[:, 4], mu_c, rtol=5e-3)
+    np.testing.assert_allclose(np.abs(pp[:, 5]) / pp[:, 4], mu_c, rtol=force_rtol(1e-6))
 
 
 # ---------------------------------------------------------------- pipe width

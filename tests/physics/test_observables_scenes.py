@@ -23,7 +23,9 @@ from pipeclog.settings import EngineSettings
 D_DISK = 0.01  # m
 RHO = 7800.0  # kg/m^3
 TOL_SOLVER = 1e-7  # Gauss-Seidel tolerance of these scenes
-RTOL_FORCE = 1e-3  # relative, forces against the static balance
+# relative, forces against the static balance: 100 tol (a linearly converging Gauss-Seidel
+# at a rate below 0.99 a sweep is within its last change / (1 - rate) of the solution)
+RTOL_FORCE = 100 * TOL_SOLVER
 ATOL_ANGLE = 1e-5  # rad, theta against Eq. 1 (the arch does not move once released)
 RATIOS = (2.2, 2.5, 2.8)
 
