@@ -118,7 +118,7 @@ decide:
   trials_file: paper_checks/decided.yaml
   looks: 3
   alpha: 0.05
-  budget_core_seconds: 900
+  budget_core_seconds: 1200
   max_trials_per_point: 2048
 # Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob
 # alone from the paper preset on five N = 50 scenes, against the reference (dt = 1.25e-4 s,

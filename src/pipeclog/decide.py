@@ -6,12 +6,14 @@ decided, the looks are used up or the budget is spent.
 One look is one run of ``snakemake paper_checks`` (simulations that are missing, then the
 report). After a look, each claim whose verdict is "not enough data" names the grid points
 its statistic used (``points`` in report.json; for an onset, ``focus``: the points within
-0.05 of its interval); each such point's trials are doubled (in whole chunks, at most
-``decide.max_trials_per_point``), as long as the estimated cost of the added trials
-(``core_seconds_per_trial`` measured at the point, times the trials added) keeps the loop's
-total within ``decide.budget_core_seconds``. The added trials are written to
-``decide.trials_file`` ({sweep: [{D_over_d, mu, N, trials, base}]}); every run of the config
-reads that file (``pipeclog.grid.apply_decided``), so a fresh clone reproduces the report.
+0.05 of its interval) and asks for their trials doubled (in whole chunks, at most
+``decide.max_trials_per_point``); the cost of an ask is ``core_seconds_per_trial`` measured at
+each point times the trials added. Claims are served cheapest first, whole or not at all, and
+a look spends at most an equal share of what is left of ``decide.budget_core_seconds`` over
+the looks left, so that one costly claim cannot take the budget of all the others. The
+added trials are written to ``decide.trials_file`` ({sweep: [{D_over_d, mu, N, trials,
+base}]}); every run of the config reads that file (``pipeclog.grid.apply_decided``), so a
+fresh clone reproduces the report.
 Added trials have the indices after the existing ones and seeds from their index, so a point
 refined later equals one run with all its trials at once.
 
@@ -52,15 +54,18 @@ def _write(path, doc):
     os.replace(tmp, p)
 
 
-def plan(report, config, spent, budget):
+def plan(report, config, spent, budget, looks_left=1):
     """The trials to add after a look: (rows {sweep: [row]}, cost, per-claim notes).
 
     ``report``: report.json's claims; ``config``: the prepared config (trials file merged).
-    Points come claim by claim in report order; a point shared by two claims is added once.
+    Each undecided claim asks for its points' trials doubled; claims are served cheapest
+    first, whole or not at all, so that one costly claim cannot starve the others, and one
+    look spends at most an equal share of what is left of the budget over the looks left.
+    A point shared by two claims is paid once.
     """
-    dec = config["decide"]
-    cap = int(dec["max_trials_per_point"])
-    wanted, notes = {}, {}
+    cap = int(config["decide"]["max_trials_per_point"])
+    share = (budget - spent) / max(1, looks_left)
+    asks, notes = {}, {}
     for cid, r in report.items():
         if r["verdict"] != "not enough data":
             continue
@@ -68,34 +73,47 @@ def plan(report, config, spent, budget):
         if not pts:
             notes[cid] = f"cannot be decided by more trials: {r.get('reason')}"
             continue
+        asks[cid] = {}
         for p in pts:
             key = (p["sweep"], round(float(p["D_over_d"]), 6), round(float(p["mu"]), 6),
                    int(p["N"]))
-            wanted.setdefault(key, (cid, p.get("core_seconds_per_trial")))
-    known = [c for _, c in wanted.values() if c]
+            asks[cid][key] = p.get("core_seconds_per_trial")
+    known = [c for a in asks.values() for c in a.values() if c]
     fallback = sum(known) / len(known) if known else None
-    rows, cost = {}, 0.0
-    for (name, x, mu, N), (cid, c) in wanted.items():
+
+    def addition(key, c):
+        name, x, mu, N = key
         sweep = config["sweeps"].get(name)
         if sweep is None:
-            continue
+            return None
         now = grid.trials_at(sweep, x, mu, N)
         chunk = int(sweep["chunk"])
         new = min(cap, max(now + chunk, int(math.ceil(2 * now / chunk)) * chunk))
-        if new <= now:
-            notes.setdefault(cid, f"D/d = {x:g} ({name}) is at the cap of {cap} trials")
-            continue
         c = c or fallback
-        if c is None:
-            notes.setdefault(cid, "no measured cost per trial at its points")
+        if new <= now or c is None:
+            return None
+        return {"D_over_d": x, "mu": mu, "N": N, "trials": new,
+                "base": grid.trials_for(sweep, N)}, (new - now) * c
+
+    wanted = {}
+    for cid, pts in asks.items():
+        adds = {k: addition(k, c) for k, c in pts.items()}
+        adds = {k: v for k, v in adds.items() if v is not None}
+        if not adds:
+            notes[cid] = f"its points are at the cap of {cap} trials or have no measured cost"
             continue
-        add = (new - now) * c
-        if spent + cost + add > budget:
-            notes.setdefault(cid, "budget")
+        wanted[cid] = adds
+    rows, cost, paid = {}, 0.0, set()
+    for cid in sorted(wanted, key=lambda c: sum(v[1] for v in wanted[c].values())):
+        extra = sum(v[1] for k, v in wanted[cid].items() if k not in paid)
+        if cost + extra > share:
+            notes[cid] = "budget"
             continue
-        cost += add
-        rows.setdefault(name, []).append({"D_over_d": x, "mu": mu, "N": N, "trials": new,
-                                          "base": grid.trials_for(sweep, N)})
+        cost += extra
+        for k, (row, _) in wanted[cid].items():
+            if k not in paid:
+                paid.add(k)
+                rows.setdefault(k[0], []).append(row)
     return rows, cost, notes
 
 
@@ -186,7 +204,7 @@ def main(argv=None):
             doc["stopped"] = f"after the last of {looks} looks"
             break
         cfg = grid.apply_decided(_config(files), path)
-        rows, cost, notes = plan(report, cfg, spent, budget)
+        rows, cost, notes = plan(report, cfg, spent, budget, looks_left=looks - look)
         doc["notes"] = notes
         if not rows:
             doc["stopped"] = "budget spent" if "budget" in notes.values() else "nothing to add"

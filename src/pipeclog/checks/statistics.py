@@ -314,8 +314,10 @@ def stat_theta_range(claim, st, sweeps, opts, rng, needs):
     lo, hi = stats.percentile_interval(stats.bootstrap_groups(groups, spread, opts["n_boot"],
                                                               rng), opts["level"])
     per = {str(v): float(m) for v, m in zip(used, _means(groups), strict=True)}
-    pts = [r for v in used
-           for r in point_rows(src, [st["at"]], **{over: index_of(src.ds, over, v)})]
+    pts = []
+    for v in used:
+        extra = {over: index_of(src.ds, over, v)}
+        pts += point_rows(src, [st["at"]], j_points(src, opts, **extra), **extra)
     return {"measured": spread(groups), "low": lo, "high": hi, "data": repr(src), "points": pts,
             "detail": {"mean_theta": per, "skipped": skipped}, "diagnostics": diagnose(src)}
 
