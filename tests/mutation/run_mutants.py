@@ -172,7 +172,7 @@ def main(argv=None) -> int:
                     help="compiled kernels (a compile per mutant; use it with --full, where a "
                     "mutant whose solve no longer converges is slow as plain Python)")
     ap.add_argument("--timeout", type=float, default=600.0,
-                    help="seconds per mutant's test run; past it the mutant counts as survived")
+                    help="seconds per mutant's test run; past it the mutant is not killed")
     args = ap.parse_args(argv)
     names = args.mutants or list(MUTANTS)
     unknown = set(names) - set(MUTANTS)
@@ -201,7 +201,9 @@ def main(argv=None) -> int:
                                               args.jit, tmp / name / "numba", args.timeout)
             killed_by = [k for k in kill if k in failed]
             killed = rc == 1 and len(killed_by) == len(kill)
-            verdict = "killed" if killed else "SURVIVED"
+            # a run past the timeout is not a kill (a hang is not a failing test): it needs a
+            # killer that fails fast, or a longer --timeout
+            verdict = "killed" if killed else "TIMEOUT" if rc is None else "SURVIVED"
             print(f"{name:26s} {verdict:8s} {sec:5.0f} s  {why}", flush=True)
             for k in kill:
                 print(f"    {'fails' if k in failed else 'PASSES'}: {k.split('::')[-1]}")
@@ -214,7 +216,7 @@ def main(argv=None) -> int:
                 survived.append(name)
             shutil.rmtree(tmp / name)
     print(f"{len(names) - len(survived)} of {len(names)} mutants killed"
-          f"{' (survived: ' + ', '.join(survived) + ')' if survived else ''}; "
+          f"{' (not killed: ' + ', '.join(survived) + ')' if survived else ''}; "
           f"{time.perf_counter() - t_all:.0f} s in all")
     return 1 if survived else 0
 
