@@ -325,6 +325,15 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.6, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
+    disagreement: We find no peak at D/d = 2 at mu = 0.6 (J(2.0) at or below J(2.1) in the
+      curve below) and at most a small excess at 0.75 and 0.9, where the paper's Fig. 2(b)
+      shows J(2.0) well above its neighbours. At D/d = 2 exactly two disks fit side by side
+      touching both walls, and the horizontal forces the paper invokes come from such pairs;
+      in our preparation (disks dropped one above the other at random lateral positions, gap
+      d/10) the column may hold fewer side-by-side pairs at release than the paper's, and a
+      perfectly rigid pair wedged between rigid walls carries forces the rigid solver leaves
+      undetermined (the warm start picks them). The preparation (phi_b in the diagnostics)
+      and a soft contact model (issue "A second contact model") are the candidates to test.
   - id: second_peak_mu0.75
     claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.75).
     source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
@@ -333,6 +342,15 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.75, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
+    disagreement: We find no peak at D/d = 2 at mu = 0.6 (J(2.0) at or below J(2.1) in the
+      curve below) and at most a small excess at 0.75 and 0.9, where the paper's Fig. 2(b)
+      shows J(2.0) well above its neighbours. At D/d = 2 exactly two disks fit side by side
+      touching both walls, and the horizontal forces the paper invokes come from such pairs;
+      in our preparation (disks dropped one above the other at random lateral positions, gap
+      d/10) the column may hold fewer side-by-side pairs at release than the paper's, and a
+      perfectly rigid pair wedged between rigid walls carries forces the rigid solver leaves
+      undetermined (the warm start picks them). The preparation (phi_b in the diagnostics)
+      and a soft contact model (issue "A second contact model") are the candidates to test.
   - id: second_peak_mu0.9
     claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.9).
     source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
@@ -341,6 +359,15 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.9, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
+    disagreement: We find no peak at D/d = 2 at mu = 0.6 (J(2.0) at or below J(2.1) in the
+      curve below) and at most a small excess at 0.75 and 0.9, where the paper's Fig. 2(b)
+      shows J(2.0) well above its neighbours. At D/d = 2 exactly two disks fit side by side
+      touching both walls, and the horizontal forces the paper invokes come from such pairs;
+      in our preparation (disks dropped one above the other at random lateral positions, gap
+      d/10) the column may hold fewer side-by-side pairs at release than the paper's, and a
+      perfectly rigid pair wedged between rigid walls carries forces the rigid solver leaves
+      undetermined (the warm start picks them). The preparation (phi_b in the diagnostics)
+      and a soft contact model (issue "A second contact model") are the candidates to test.
 
   # -------------------------------------------------------------------------- arch geometry
   # decision: Fig. 4(c) draws the mean angle against Eq. 1 over the whole range: the largest
@@ -368,6 +395,12 @@ claims:
     statistic: {kind: theta_range, at: 2.7, over: mu, measure: change}   # rad, see decision
     data: [{sweep: mu_scan, select: {N: 50}}]
     verdict: {rule: within, tolerance: 0.05}
+    disagreement: The mean angle at D/d = 2.7 stays within 0.02 rad of Eq. 1 (0.555 rad) for
+      mu <= 0.6 but falls by about 0.07 rad at mu = 0.75 and 0.9 (the values below); mu = 0.1
+      and 0.25 have no three-disk clog at 2.7 to measure. High friction lets asymmetric arches
+      hold, whose two angles are not both the symmetric arch's; their mean moves down. The
+      paper's Fig. S4(a) may pool fewer high-mu arches, or read "hardly" at a coarser scale than
+      our 0.05 rad; the per-mu means are the measurement to compare with its figure.
 
   # decision: "clogging is mediated by a three-particle arch" for 2 < D/d < 3: the share of
   # clogs with an identified arch whose arch has three disks, within 0.05 of 1. Kept.

@@ -116,7 +116,12 @@ def write_report(meta, results, out):
                      + "; ".join(f"{k} = {_fmt(v)}" for k, v in diag.items()))
             L.append("  (undecided share: the step cap; cap_hit_share and max_residual: the "
                      "solver tolerance; phi_b: the preparation)")
-        curve = (r.get("detail") or {}).get("curve")
+        detail = r.get("detail") or {}
+        if detail.get("mean_theta"):
+            L.append("- mean arch angle (rad) per value: " + "; ".join(
+                f"{k}: {_fmt(v)}" for k, v in detail["mean_theta"].items())
+                + (f" (left out: {detail['skipped']})" if detail.get("skipped") else ""))
+        curve = detail.get("curve")
         if curve:
             L.append("- J per point: " + "; ".join(
                 f"{c['D_over_d']:g}: {c['k']}/{c['n']} = {_fmt(c['J'])}" for c in curve))
