@@ -11,6 +11,11 @@
 CHECKS = ["paper_checks/report.md", "paper_checks/report.json"]
 _STRICT = str(config.get("strict", False)).lower() in ("true", "1", "yes")
 _DECIDE = config.get("decide", {})
+# the config files this run was given (the report names them), relative where possible
+_CONFIGS = [
+    os.path.relpath(str(f)) if os.path.isabs(str(f)) and str(f).startswith(os.getcwd()) else str(f)
+    for f in (workflow.overwrite_configfiles or ["config/config.yaml"])
+]
 # every interval at 1 - alpha / looks: the decide loop may look at the report `looks` times
 _LEVEL = 1.0 - float(_DECIDE.get("alpha", 0.05)) / int(_DECIDE.get("looks", 1))
 
@@ -31,6 +36,7 @@ rule paper_checks_report:
     params:
         strict="--strict" if _STRICT else "",
         level=_LEVEL,
+        configs=" ".join(_CONFIGS),
         decided=lambda w: (
             "--decided " + _DECIDE["trials_file"] if _DECIDE.get("trials_file") else ""
         ),
@@ -44,4 +50,5 @@ rule paper_checks_report:
     shell:
         "python -m pipeclog.checks --claims {input.claims} --sweeps {input.sweeps}"
         " --out {params.out} --level {params.level} {params.decided} {params.strict}"
+        " --configs {params.configs}"
         " > {log} 2>&1"
