@@ -37,9 +37,7 @@ rule paper_checks_report:
         strict="--strict" if _STRICT else "",
         level=_LEVEL,
         configs=" ".join(_CONFIGS),
-        decided=lambda w: (
-            "--decided " + _DECIDE["trials_file"] if _DECIDE.get("trials_file") else ""
-        ),
+        decided=f"--decided {_DECIDE['trials_file']}" if _DECIDE.get("trials_file") else "",
         out=lambda wildcards, output: os.path.dirname(output.report),
     threads: 1
     resources:
