@@ -148,10 +148,14 @@ def test_large_column_ends_sanely():
     # of tol times the landing speed from the column's top
     s = res.settings
     assert res.stat("max_penetration")[0] < 100 * s.tol * np.sqrt(2 * s.g * res.H) * s.dt
-    # the bed of 500 disks is a few metres tall and below the initial column
+    # the bed lies below the top of the initial column, N d (1 + gap): nothing rises above
+    # where it started without energy from outside, so phi_b >= pi / (4 (1 + gap) D/d); and no
+    # packing of equal disks is denser than the hexagonal one, pi / (2 sqrt 3) (walls only
+    # lower it)
     h = res.stat("h_p_i")[0]
     phi = N * np.pi * D_DISK**2 / (4 * h * 2.3 * D_DISK)
-    assert 0.5 < phi < 0.91, phi
+    assert h <= N * D_DISK * (1 + res.point.gap)
+    assert np.pi / (4 * (1 + res.point.gap) * 2.3) <= phi < np.pi / (2 * np.sqrt(3)), phi
     # flowed: nobody is left; clogged: an arch across D = 2.3 d takes at least three disks
     # (two span at most 2 d), and the disks above it stay
     remaining = st[engine.STAT_NAMES.index("remaining")]

@@ -220,13 +220,16 @@ def test_two_disks_flow():
 
 
 def test_thousand_disks_one_trial():
-    # Physics: 1000 disks settle into a bed ~3 m tall at a packing fraction between random
-    # loose and close-packed disks (0.5 < phi_b < 0.91); over a short discharge (50 steps,
+    # Physics: 1000 disks settle into a bed below the top of their initial column (nothing
+    # rises without energy from outside: phi_b >= pi / (4 (1 + gap) D/d)) and no denser than
+    # hexagonal packing (phi_b < pi / (2 sqrt 3), the densest packing of equal disks); over a
+    # short discharge (50 steps,
     # 25 ms) the column either clogs or is still moving (undecided at the cap), nothing else.
     # (How long it takes is the benchmark's business, not a test's.)
     res = column(2.6, 0.4, 1000, 1, max_discharge_steps=50)
     phi = 1000 * np.pi * D_DISK**2 / (4 * res.stat("h_p_i")[0] * 2.6 * D_DISK)
-    assert 0.5 < phi < 0.91, phi
+    gap = res.point.gap
+    assert np.pi / (4 * (1 + gap) * 2.6) <= phi < np.pi / (2 * np.sqrt(3)), phi
     assert res.outcome[0] in (CLOGGED, UNDECIDED)
     assert res.stat("overflow")[0] == 0  # contact capacity sufficed
 
