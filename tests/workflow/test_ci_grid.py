@@ -208,7 +208,9 @@ def test_interrupted_run_loses_nothing(run, tmp_path):
     while time.time() < deadline and not (chunks.exists() and any(chunks.rglob("*.nc"))):
         time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGTERM)
-    proc.wait(timeout=60)
+    # communicate, not wait: it drains the output pipe, which snakemake would otherwise block
+    # on once its shutdown messages fill it
+    proc.communicate(timeout=180)
     assert not (tmp_path / target).exists()
     snakemake(tmp_path, target, "-c2")
     a = io.open_dataset(tmp_path / target)
