@@ -66,8 +66,8 @@ properties:
     properties:
       trials_file:
         type: string
-        default: paper_checks/decided.yaml
-        description: "file (relative to the working directory, the repository root when run from there) holding the trials the loop added; read by every run of this config"
+        default: ""
+        description: "file (relative to the working directory, the repository root when run from there) holding the trials the loop added; read by every run of this config. Empty (the default): no file, the loop cannot run; each config names its own (config.yaml: paper_checks/decided.yaml)"
       looks:
         type: integer
         minimum: 1

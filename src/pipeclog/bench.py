@@ -193,12 +193,20 @@ def sweep_points(cfg):
     out = []
     for sweep in (cfg.get("sweeps") or {}).values():
         for N in sweep["N"]:
-            t = grid.trials_for(sweep, N)
-            jobs = len(grid.chunk_ranges(sweep, N))
             for Dd in sweep["D_over_d"]:
                 for mu in sweep["mu"]:
+                    t = grid.trials_at(sweep, Dd, mu, N)  # with any trials the decide loop added
+                    jobs = len(grid.chunk_ranges(sweep, N, Dd, mu))
                     out.append((int(N), float(Dd), float(mu), t, jobs))
     return out
+
+
+def load_config(path):
+    """A config as the workflow runs it: validated, defaults filled, and the decide loop's
+    trials file (``decide.trials_file``, relative to the working directory) merged."""
+    cfg = grid.load_config(path)
+    trials_file = (cfg.get("decide") or {}).get("trials_file")
+    return grid.apply_decided(cfg, trials_file) if trials_file else cfg
 
 
 def job_overhead(samples=3):
@@ -234,7 +242,7 @@ def _cost(cost_per_N, N):
 
 
 def presets_of(cfg_path):
-    cfg = grid.load_config(cfg_path)
+    cfg = load_config(cfg_path)
     return {sw.get("accuracy", "paper") for sw in (cfg.get("sweeps") or {}).values()}
 
 
@@ -242,7 +250,7 @@ def project(cfg_path, costs, accuracy=None):
     """(core-seconds of a config's trials, number of simulation jobs) from per-N costs of
     each sweep's preset (``costs[preset][N]``), or of the preset ``accuracy`` for every
     sweep. Job start-up (`job_overhead`) comes on top per job; plotting is not included."""
-    cfg = grid.load_config(cfg_path)
+    cfg = load_config(cfg_path)
     total = 0.0
     jobs = 0
     for sweep in (cfg.get("sweeps") or {}).values():
@@ -301,7 +309,7 @@ def project_from_run(cfg_path, costs, per_point, accuracy=None):
     costs (``costs``), or to the preset ``accuracy`` for every sweep; points the run did not
     simulate are priced per N. Returns (core-seconds, share of the trials priced from the
     run)."""
-    cfg = grid.load_config(cfg_path)
+    cfg = load_config(cfg_path)
     total = 0.0
     measured = 0
     trials = 0

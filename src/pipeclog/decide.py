@@ -173,6 +173,9 @@ def main(argv=None):
     files = a.configfile or ["config/config.yaml"]
     config = _config(files)
     dec = config["decide"]
+    if not dec.get("trials_file"):
+        ap.error("config key decide.trials_file: not set (the loop needs a file of its own "
+                 "to write the trials it adds to, e.g. paper_checks/decided.yaml)")
     path = Path(dec["trials_file"])
     state = {} if a.restart else _read(path)
     looks, budget = int(dec["looks"]), float(dec["budget_core_seconds"])
