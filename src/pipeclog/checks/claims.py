@@ -113,11 +113,8 @@ def check_claim(claim, sweeps, defaults):
     return entry
 
 
-def added_trials(decided):
-    """{(sweep, D/d, mu, N): trials the decide loop added} from its trials file."""
-    if not decided or not Path(decided).exists():
-        return {}
-    doc = yaml.safe_load(Path(decided).read_text()) or {}
+def added_trials(doc):
+    """{(sweep, D/d, mu, N): trials the decide loop added} from its trials file's content."""
     return {(name, round(float(r["D_over_d"]), 6), round(float(r["mu"]), 6), int(r["N"])):
             int(r["trials"]) - int(r.get("base", r["trials"]))
             for name, rows in (doc.get("trials") or {}).items() for r in rows}
@@ -139,11 +136,12 @@ def run_checks(claims_path, sweep_paths, level=0.95, decided=None):
     files = sweep_files(sweep_paths)
     sweeps = open_sweeps(files)
     meta = {"claims": _relative(claims_path), "sweeps": {}, "level": level}
-    added = added_trials(decided)
+    doc = {}
     if decided and Path(decided).exists():
+        doc = yaml.safe_load(Path(decided).read_text()) or {}
         meta["decided"] = {"file": _relative(decided),
-                           **{k: v for k, v in (yaml.safe_load(Path(decided).read_text())
-                                                or {}).items() if k != "trials"}}
+                           **{k: v for k, v in doc.items() if k != "trials"}}
+    added = added_trials(doc)
     keys = ("title", "source", "config", "config_hash", "settings_hash", "engine_settings",
             "history")
     for name, ds in sweeps.items():

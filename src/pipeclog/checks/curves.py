@@ -22,15 +22,13 @@ from .data import (
     NotEnoughData,
     curve_table,
     diagnose,
+    in_range,
     index_of,
     j_points,
+    point_index,
     point_rows,
     resolve,
 )
-
-
-def _in(x, bounds):
-    return (x >= bounds[0] - 1e-9) & (x <= bounds[1] + 1e-9)
 
 
 def _sources(candidates, sweeps, needs, pool):
@@ -65,7 +63,7 @@ def pooled_points(sources, opts, bounds, **extra):
     best, skipped, lacking = {}, {}, []
     for src in sources:
         P = j_points(src, opts, **extra)
-        for i in np.flatnonzero(_in(P["x"], bounds)):
+        for i in np.flatnonzero(in_range(P["x"], bounds)):
             key = round(float(P["x"][i]), 6)
             if not P["usable"][i]:
                 if P["n_total"][i] > 0:
@@ -185,7 +183,7 @@ def stat_J_drop(claim, st, sweeps, opts, rng, needs):
             if key in seen:
                 continue
             try:
-                i = [_index(P, x) for x in (sat_x, a, b)]
+                i = [point_index(P, x) for x in (sat_x, a, b)]
             except NotEnoughData as e:
                 left_out[name] = str(e)
                 lacking += e.points or []
@@ -213,13 +211,3 @@ def stat_J_drop(claim, st, sweeps, opts, rng, needs):
     return {"measured": d, "low": lo, "high": hi, "data": f"{len(ks)} curves",
             "detail": {"curves": rows, "left_out": left_out,
                        "interval": "bootstrap over trials"}, "points": points}
-
-
-def _index(P, x):
-    hit = np.flatnonzero(np.isclose(P["x"], x, rtol=0, atol=1e-6))
-    if hit.size == 0:
-        raise NotEnoughData(f"D/d = {x} not in the grid")
-    if not P["usable"][hit[0]]:
-        raise NotEnoughData(f"D/d = {x}: {P['reason'][hit[0]]}",
-                            points=point_rows(P["src"], [x], P, **P["extra"]))
-    return int(hit[0])

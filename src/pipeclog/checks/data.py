@@ -28,6 +28,11 @@ class NotEnoughData(Exception):
         self.points = points
 
 
+def in_range(x, bounds):
+    """Mask of the D/d values within [lo, hi] (1e-9 slack for values read from files)."""
+    return (x >= bounds[0] - 1e-9) & (x <= bounds[1] + 1e-9)
+
+
 def eq1_theta(D_over_d):
     """Eq. 1: angle (rad) of a symmetric three-disk arch, arccos(D/(2d) - 1/2)."""
     return np.arccos(0.5 * np.asarray(D_over_d, dtype=float) - 0.5)

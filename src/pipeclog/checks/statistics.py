@@ -18,6 +18,7 @@ from .data import (
     curve_table,
     diagnose,
     eq1_theta,
+    in_range,
     index_of,
     j_points,
     point_index,
@@ -31,10 +32,6 @@ MAX_BOOT_FAILED = 0.05  # share of bootstrap replicates without an estimate that
 # -------------------------------------------------------------------------- statistic kinds
 # Each kind: fn(claim, statistic, sweeps, opts, rng, needs) -> {measured, low, high, data,
 # detail, diagnostics}; it raises NotEnoughData when the data cannot resolve the claim.
-def _in(x, bounds):
-    return (x >= bounds[0] - 1e-9) & (x <= bounds[1] + 1e-9)
-
-
 def _unusable(P, mask):
     return ", ".join(f"{x:g} ({r})" for x, r in zip(P["x"][mask], P["reason"][mask],
                                                      strict=True))
@@ -44,7 +41,7 @@ def _threshold_at(src, st, opts, rng, **extra):
     """Threshold of one curve J(D/d) over the usable points of ``range``."""
     P = j_points(src, opts, **extra)
     bounds = st.get("range", [2.0, 3.0])
-    inr = _in(P["x"], bounds)
+    inr = in_range(P["x"], bounds)
     use = inr & P["usable"]
     if use.sum() < 2:
         raise NotEnoughData(f"{src}: fewer than 2 usable points in {bounds}: "
@@ -142,12 +139,13 @@ def stat_J_window_slope(claim, st, sweeps, opts, rng, needs):
     if len(curves) < 3:
         raise NotEnoughData(f"{src}: fewer than 3 {over} values present")
     x = next(iter(curves.values()))["x"]
-    common = _in(x, st["window"])
+    common = in_range(x, st["window"])
     for P in curves.values():
         common &= P["usable"]
     if not common.any():
+        window = in_range(x, st["window"])
         lack = [r for v, P in curves.items() for r in point_rows(
-            src, x[_in(x, st["window"]) & ~P["usable"]], P, **{over: index_of(src.ds, over, v)})]
+            src, x[window & ~P["usable"]], P, **{over: index_of(src.ds, over, v)})]
         raise NotEnoughData(f"{src}: no D/d in {st['window']} usable at every {over}",
                             points=lack)
     est, reps = [], []
@@ -177,7 +175,7 @@ def stat_J_difference(claim, st, sweeps, opts, rng, needs):
                                               z=stats.z_of(opts["level"]))
         method = "Newcombe hybrid score interval"
     else:
-        inr = _in(P["x"], st["b_min_over"])
+        inr = in_range(P["x"], st["b_min_over"])
         if (inr & ~P["usable"]).any():
             raise NotEnoughData(f"{src}: {_unusable(P, inr & ~P['usable'])}")
         ib = np.flatnonzero(inr).tolist()
@@ -256,7 +254,7 @@ def stat_theta_deviation(claim, st, sweeps, opts, rng, needs):
     src = resolve(claim["data"], sweeps, needs + ("theta_left", "theta_right"))
     P = j_points(src, opts)
     pts, groups, skipped = [], [], {}
-    for i in np.flatnonzero(_in(P["x"], st.get("range", [2.0, 3.0]))):
+    for i in np.flatnonzero(in_range(P["x"], st.get("range", [2.0, 3.0]))):
         g, why = _theta_group(src, P, i, opts)
         if g is None:
             skipped[f"{P['x'][i]:g}"] = why
