@@ -120,26 +120,52 @@ def cmd_simulate(argv):
 
 
 def cmd_scene(argv):
-    from .scene import SceneError, run_scene
+    from .scene import SceneError, run_scene, shipped_scenes
 
-    ap = argparse.ArgumentParser(prog="pipeclog scene",
-                                 description="Run one hand-built scene (JSON, SI units).")
-    ap.add_argument("scene", help="SCENE.json: D, H (m), mu, base, disks [[x, y, diameter]]")
+    ap = argparse.ArgumentParser(
+        prog="pipeclog scene",
+        description="Run one hand-built scene (JSON, SI units) through the trial protocol: "
+                    "settle on the plate if it has one, remove it, discharge.",
+        epilog="--json prints: outcome, remaining, steps, time (s), max_speed (m/s), "
+               "max_penetration (m); disks (indices of the disks left in the pipe), positions "
+               "[x, y] (m) and velocities [vx, vy, omega] (m/s, m/s, rad/s counter-clockwise) of "
+               "those disks; contacts at the end: i, j (a disk index, 'left wall', 'right wall' "
+               "or 'base'), normal [n_x, n_y] (from j to i), f_n and f_t (N per metre of "
+               "thickness, the mean over the last step).")
+    ap.add_argument("scene", nargs="?",
+                    help="SCENE.json (D, H (m), mu, base, disks [[x, y, diameter]]; see "
+                         "pipeclog.scene) or the name of a shipped scene (see --list)")
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    ap.add_argument("--list", action="store_true",
+                    help="list the shipped scenes with what each shows, and exit")
     a = ap.parse_args(argv)
+    if a.list:
+        import textwrap
+
+        for name, text in shipped_scenes().items():
+            print(name)
+            print(textwrap.fill(text, 88, initial_indent="    ", subsequent_indent="    "))
+        return 0
+    if a.scene is None:
+        ap.error("give a scene file or the name of a shipped scene (see --list)")
     try:
         res = run_scene(a.scene)
     except SceneError as e:
         print(f"pipeclog scene: error: {e}", file=sys.stderr)
         return 2
     out = {k: res[k] for k in ("outcome", "remaining", "steps", "time", "max_speed",
-                               "max_penetration", "positions")}
+                               "max_penetration", "disks", "positions", "velocities")}
+    out["contacts"] = res["contact_list"]
     if a.json:
         print(json.dumps(out))
     else:
         print(f"{out['outcome']}: {out['remaining']} disks left after {out['steps']} steps, "
               f"t = {out['time']:.4f} s, max speed {out['max_speed']:.3g} m/s, "
               f"max penetration {out['max_penetration']:.3g} m")
+        for c in out["contacts"]:
+            if c["f_n"] > 0:
+                print(f"  contact {c['i']}-{c['j']}: f_n = {c['f_n']:.6g} N/m, "
+                      f"f_t = {c['f_t']:.6g} N/m")
     return 0
 
 
