@@ -33,6 +33,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 DYN = "tests/physics/test_dynamics.py"
+SOLVER = "tests/physics/test_solver.py"
 CORE = "engine/core.py"
 TRIAL = "engine/trial.py"
 
@@ -98,6 +99,14 @@ MUTANTS = {
         "Delassus W_tt of a wall or plate contact without the rotational term R^2 / I",
         [(CORE, "wt_wall = im[i] + ri * ri * iI[i]", "wt_wall = im[i]")],
         [f"{DYN}::test_sliding_disk_ends_rolling_at_two_thirds_of_its_speed"],
+    ),
+    "force_free_exit_unchecked": (
+        "a sweep ending with every impulse zero is taken as converged although it changed "
+        "impulses (a stale warm start hid a closing contact)",
+        [(CORE, "        elif not loaded and not changed:\n", "        elif not loaded:\n"),
+         (CORE, "err = 1.0 if changed else 0.0", "err = 0.0")],
+        [f"{SOLVER}::test_stale_warm_impulse_that_opens_a_closing_contact_is_not_converged",
+         f"{SOLVER}::test_pyramid_step_with_a_stale_warm_impulse_matches_the_cold_start"],
     ),
     "warm_start_dropped": (
         "contacts found again start from zero impulse (no force memory)",

@@ -390,11 +390,18 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
             elif rn != 0.0 or rt != 0.0:
                 loaded = True
         it += 1
+        # a sweep that ends with every impulse zero is force-free only if it also changed
+        # nothing: contacts visited before a warm-started one was zeroed saw its stale impulse
+        # (one that opened them may have hidden a closing contact), so the next sweep, from
+        # all-zero impulses, decides
         if check:
-            err = np.sqrt(sum_dv / sum_v) if sum_v > 0.0 else 0.0
+            if sum_v > 0.0:
+                err = np.sqrt(sum_dv / sum_v)
+            else:
+                err = 1.0 if changed else 0.0  # the change is all of the impulse scale
             if err < tol:
                 break
-        elif not loaded:
+        elif not loaded and not changed:
             err = 0.0
             break
         if stop_at_fixed_point and not changed:
