@@ -6,7 +6,7 @@
 #
 # (the target first: --configfile, --default-resources, ... take several values)
 #
-# README.md ("Running on a cluster", text in profiles/slurm/README.md) has the whole story;
+# profiles/slurm/README.md has the whole story (README.md points to it);
 # .ci/slurm_test.sh runs this profile against a real single-node SLURM.
 #
 # Resources: every rule that runs as a SLURM job declares its own, and the plugin turns them
@@ -15,8 +15,11 @@
 #   resources.mem_mb -> --mem            (simulate: jobs.mem_mb; aggregate, figures,
 #                                         paper_checks_report: 2000; probe: 1000)
 #   resources.runtime (minutes) -> -t    (simulate: pipeclog.grid.runtime_minutes, i.e.
-#                                         3 x chunk x jobs.seconds_per_trial x (N/50)^2,
-#                                         at least 5 min; aggregate, figures 10; probe 30;
+#                                         3 x (start-up + chunk x the bench's measured
+#                                         seconds per trial at N for the sweep's preset),
+#                                         at least 5 min (src/pipeclog/costs.yaml;
+#                                         profiles/slurm/README.md, "Job runtimes");
+#                                         aggregate, figures 10; probe 30;
 #                                         paper_checks_report 15)
 # To change one for a cluster, override per rule, e.g. (note that a --set-resources on the
 # command line replaces this whole key):

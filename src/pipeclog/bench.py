@@ -232,13 +232,10 @@ def job_overhead(samples=3):
 
 def _cost(cost_per_N, N):
     """Seconds per trial at N from measured sizes (log-log interpolation, and extrapolation
-    with the slope of the last two sizes)."""
-    Ns = np.array(sorted(cost_per_N))
-    cs = np.array([cost_per_N[n] for n in Ns])
-    if N > Ns[-1]:
-        slope = np.log(cs[-1] / cs[-2]) / np.log(Ns[-1] / Ns[-2])
-        return float(cs[-1] * (N / Ns[-1]) ** slope)
-    return float(np.exp(np.interp(np.log(N), np.log(Ns), np.log(cs))))
+    with the slope of the last two sizes): the SLURM runtimes' rule,
+    ``grid.trial_cost_seconds``."""
+    return grid.trial_cost_seconds(N, "measured", {"seconds_per_trial": {"measured": cost_per_N},
+                                                   "ratio_to_paper": {}})
 
 
 def presets_of(cfg_path):
@@ -420,6 +417,29 @@ def _measure(quick, accuracy, from_run, run_config):
     )
 
 
+def cost_model(out, ratio_to_paper=None) -> dict:
+    """The measured per-trial costs of a bench run (``run``'s dict) as a cost model for the
+    SLURM runtimes (the format of src/pipeclog/costs.yaml, read by
+    ``pipeclog.grid.load_cost_model``; a config uses it through ``jobs.cost_file``). Presets
+    the run did not measure keep the shipped model's ratio to the paper preset."""
+    from datetime import date
+
+    from .io import git_commit
+
+    per = {name: {int(N): float(c) for N, c in sorted(cost.items())}
+           for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items())}
+    ratios = ratio_to_paper if ratio_to_paper is not None else grid.load_cost_model().get(
+        "ratio_to_paper", {})
+    m = out["machine"]
+    return dict(
+        source=f"pipeclog bench, {date.today().isoformat()}, commit {git_commit()}, "
+               f"{m['processor']}, {m['cores']} cores",
+        job_overhead_seconds=float(out["job_overhead_seconds"]),
+        seconds_per_trial=per,
+        ratio_to_paper={k: float(v) for k, v in ratios.items() if k not in per},
+    )
+
+
 def _cpu_model():
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -443,11 +463,22 @@ def main(argv=None):
     ap.add_argument("--run-config", metavar="FILE",
                     help="the config of that run (default config/config.yaml): gives each "
                          "sweep's preset")
+    ap.add_argument("--save-costs", metavar="FILE",
+                    help="also write the measured seconds per trial by preset and N and the "
+                         "job start-up to FILE (YAML), the cost model of the SLURM runtimes: "
+                         "set jobs.cost_file: FILE in the config (run it on a compute node; "
+                         "--accuracy fast measures the fast preset too when a config uses it)")
     a = ap.parse_args(argv)
     if a.from_run is not None and not (Path(a.from_run) / "benchmarks" / "simulate").is_dir():
         ap.error(f"--from-run {a.from_run}: no {Path(a.from_run) / 'benchmarks' / 'simulate'} "
                  "(run the workflow first)")
     out = run(a.quick, a.accuracy, a.from_run, a.run_config)
+    if a.save_costs:
+        import yaml
+
+        Path(a.save_costs).write_text(
+            "# pipeclog bench --save-costs: the cost model of the SLURM runtimes "
+            "(pipeclog.grid.runtime_minutes)\n" + yaml.safe_dump(cost_model(out), sort_keys=False))
     if a.json:
         print(json.dumps(out))
         return 0

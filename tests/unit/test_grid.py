@@ -246,4 +246,4 @@ def test_runtime_estimate_grows_with_N():
     config = grid.load_config(CONFIGS / "paper.yaml")
     small = grid.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=25))
     large = grid.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=500))
-    assert small == 5 and large > 60
+    assert small == 5 and large > 4 * small  # the measured model: tests/unit/test_runtime_model.py
