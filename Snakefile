@@ -2,23 +2,31 @@
 # a 2D vertical pipe", as a reproducible workflow (config/README.md explains the configs).
 #
 #   snakemake -c2 figures                                   every figure, default config
+#   snakemake -c2 publish                                   copy them to figures/, paper_checks/
 #   snakemake -c2 --configfile config/paper.yaml simulations    the full campaign (Table II)
 #   snakemake -c2 --configfile config/ci.yaml all              tiny grid, every rule
-#   snakemake --report report.html                         HTML report (figures, tables)
+#   snakemake -c2 --configfile config/config.yaml mine.yaml figures   your changes on top
+#   snakemake --report report.html                         HTML report (after a run)
 #
-# A --configfile replaces config/config.yaml (it is not merged into it).
+# A --configfile replaces config/config.yaml; several are merged in order (later keys win).
+# Every output goes under results/<name>/, <name> from the last config file (its `name` key,
+# else its file stem): runs of different configs never share or overwrite a file, and the
+# committed showcase (figures/, paper_checks/report.*) is written only by `publish`.
 #
-# results/                                   git-ignored
+# results/<name>/                            git-ignored
 # |-- chunks/<sweep>/<settings hash>/        rule simulate: one file per grid point and
 # |       d<d>_Dd<D/d>_mu<mu>_N<N>_t<start>-<stop>.nc    trial range (d in m)
 # |-- sweeps/<sweep>.nc                      rule aggregate: (D_over_d, mu, N, trial), J
 # |-- tables/<sweep>.tsv                     rule aggregate: J per point (in the report)
+# |-- probes/<probe>.nc                      rule probe: snapshot runs for Figs. 3, S3, movie
+# |-- figures/                               workflow/figures.smk (list FIGURES), sweep_<sweep>.png
+# |-- paper_checks/                          workflow/checks.smk (list CHECKS)
+# |-- convergence/                           workflow/convergence.smk
 # |-- logs/<rule>/...                        one log per job
 # `-- benchmarks/<rule>/...                  Snakemake benchmark: one tsv per job
-# figures/                                   workflow/figures.smk (list FIGURES)
-# paper_checks/                              workflow/checks.smk (list CHECKS)
 
 import os
+import re
 
 from snakemake.utils import min_version, validate
 
@@ -36,29 +44,28 @@ if not workflow.overwrite_configfiles:
     configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
+grid.require_sweeps(config, workflow.overwrite_configfiles)  # with a hint on layering
 validate(config, "config/config.schema.yaml")
-grid.prepare(config)  # merges decide.trials_file (relative to the working directory)
+# the run name (results/<name>/) and publish folders from the config files given; merges
+# decide.trials_file (relative to the working directory)
+grid.prepare(config, configfiles=workflow.overwrite_configfiles)
+RESULTS = grid.results_dir(config)
 
 
 report: "workflow/report/workflow.rst"
 
 
 wildcard_constraints:
-    **grid.WILDCARDS,
+    **{**grid.WILDCARDS, "cfg": re.escape(config["name"])},
 
 
 include: "workflow/simulate.smk"
 
 
-for _stage in ("figures", "checks", "convergence"):
-    if os.path.exists(os.path.join(workflow.basedir, "workflow", f"{_stage}.smk")):
-
-        include: f"workflow/{_stage}.smk"
-
-
-FIGURES = globals().get("FIGURES", [])
-CHECKS = globals().get("CHECKS", [])
-CONVERGENCE = globals().get("CONVERGENCE", [])
+include: "workflow/figures.smk"
+include: "workflow/checks.smk"
+include: "workflow/convergence.smk"
+include: "workflow/publish.smk"
 
 
 rule all:
@@ -87,3 +94,4 @@ rule paper_checks:
     localrule: True
     input:
         CHECKS,
+

@@ -1,6 +1,7 @@
 # CI grid: tiny, exercises every rule in a few minutes on 2 cores (tests/workflow runs it
 # end to end). The sweep names are the ones the figures and checks read; the "n40" sweeps
 # use N = 20 here to stay small. Uneven chunks (n_scan N = 10: trials 4, chunk 3) on purpose.
+name: ci  # outputs under results/ci/
 seed: 20250101
 jobs:
   threads: 1
@@ -63,7 +64,7 @@ probes:
   accuracy: fast
 # the decide loop, tiny: 2 looks, a point doubled from 3 trials to at most 12
 decide:
-  trials_file: results/decided.yaml
+  trials_file: results/ci/decided.yaml
   looks: 2
   budget_core_seconds: 20
   max_trials_per_point: 12

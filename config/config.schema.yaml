@@ -11,6 +11,29 @@ type: object
 additionalProperties: false
 required: [sweeps]
 properties:
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    maxLength: 64
+    description: "the run's name: every output goes under results/<name>/ (chunks, sweeps, tables, figures, checks, logs). Taken from the last --configfile given: its `name` key, else its file stem (mine.yaml -> mine); without --configfile, config/config.yaml's (default)"
+  publish:
+    type: object
+    additionalProperties: false
+    description: "where `snakemake publish` copies this run's figures and checks (folders relative to the repository root; config.yaml: figures, paper_checks). Honoured only when the last --configfile sets it, so a config layered on config.yaml never publishes over the showcase"
+    properties:
+      figures:
+        type: string
+        pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
+        description: "folder for the figures (e.g. figures, figures/paper)"
+      checks:
+        type: string
+        pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
+        description: "folder for paper_checks' report.md/json and speed_accuracy.md (e.g. paper_checks)"
+  allow_dirty:
+    description: "publish even when the run's datasets record a commit with uncommitted changes (set with --config allow_dirty=true; the manifest then names the -dirty commit)"
+    type: [boolean, string]
+    enum: [true, false, "true", "false", "True", "False", "1", "0", "yes", "no"]
+    default: false
   strict:
     description: "paper_checks fails the run when any published claim fails (set with --config strict=true)"
     type: [boolean, string]
@@ -148,6 +171,7 @@ properties:
           max_iter: {type: integer, minimum: 1, maximum: 10000000, description: "Gauss-Seidel sweeps per step at most (1)"}
           check_every: {type: integer, minimum: 1, maximum: 1000000, description: "sweeps between convergence tests (1)"}
           order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
+          stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: LMGC90's QuadDV alone, or its whole 'Quad' test (QuadDV, QuadDVR, |MeanDVoR| below tol)"}
           theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}
           cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       knobs:
@@ -208,8 +232,13 @@ $defs:
         type: array
         minItems: 1
         uniqueItems: true
-        description: friction coefficients, disk-disk = disk-wall (1), each >= 0
+        description: "friction coefficients (1), each >= 0: disk-disk = disk-wall, or disk-disk only (mu_p) when the sweep sets mu_w"
         items: {type: number, minimum: 0.0, maximum: 100.0}
+      mu_w:
+        type: number
+        minimum: 0.0
+        maximum: 100.0
+        description: "disk-wall friction (1), the same for every point of the sweep; the mu axis is then the disk-disk friction mu_p (absent: mu_w = mu_p = mu). Recorded as the datasets' mu_w attribute; to vary mu_w, one sweep per value"
       N:
         type: array
         minItems: 1
@@ -269,5 +298,6 @@ $defs:
       flow_speed: {type: number, minimum: 0.0, maximum: 10.0, description: "a disk faster than this is flowing, for t_f (m/s)"}
       cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
+      stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: quad_dv (LMGC90's QuadDV alone, the default) or quad (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)"}
       skip_unchanged: {type: boolean, description: "skip a contact whose last solve changed nothing while its disks stayed unchanged (bitwise the same results; off only to measure it)"}
       g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}

@@ -11,6 +11,10 @@
 # the ~290 jobs' start-up (~1.7 core-s each) and the figures come on top.
 # To re-size: change the trials, check `snakemake -n figures`, and read the measured cost in
 # results/tables/<sweep>.tsv (core_seconds_per_trial).
+name: default  # outputs under results/default/
+publish:
+  figures: figures
+  checks: paper_checks
 seed: 20250101
 jobs:
   threads: 1

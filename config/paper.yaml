@@ -12,6 +12,10 @@
 # preset) takes ~40 min. Results do not depend on the chunking.
 # Engine settings: the paper preset (Methods: dt = 5e-4 s, N_s = 2000 discharge steps, clog
 # below 1e-6 m/s). Run: snakemake -c<cores> --configfile config/paper.yaml simulations
+name: paper  # outputs under results/paper/
+publish:
+  figures: figures/paper
+  checks: paper_checks/paper
 seed: 20250101
 jobs:
   threads: 1

@@ -1,21 +1,20 @@
 # Paper checks: every claim of paper_checks/published.yaml measured from the sweep datasets
-# (pipeclog.checks), with a 95% interval and a verdict; writes paper_checks/report.{md,json}.
+# (pipeclog.checks), with a 95% interval and a verdict; writes
+# results/<name>/paper_checks/report.{md,json} (`snakemake publish` copies them to the
+# config's publish folder, paper_checks/ for config/config.yaml).
 # A sweep of the config that a claim needs and the config lacks gives "not enough data".
 #
 #   snakemake -c2 paper_checks                       report from the config's sweeps
 #   snakemake -c2 paper_checks --config strict=true  and fail when any claim fails
 #
 # With strict=true a failing claim makes the job fail; Snakemake then removes the outputs, so
-# the log (results/logs/paper_checks/report.log) lists each failing claim.
+# the log (results/<name>/logs/paper_checks/report.log) lists each failing claim.
 
-CHECKS = ["paper_checks/report.md", "paper_checks/report.json"]
+CHECKS = [f"{RESULTS}/paper_checks/report.md", f"{RESULTS}/paper_checks/report.json"]
 _STRICT = str(config.get("strict", False)).lower() in ("true", "1", "yes")
 _DECIDE = config.get("decide", {})
 # the config files this run was given (the report names them), relative where possible
-_CONFIGS = [
-    os.path.relpath(str(f)) if os.path.isabs(str(f)) and str(f).startswith(os.getcwd()) else str(f)
-    for f in (workflow.overwrite_configfiles or ["config/config.yaml"])
-]
+_CONFIGS = grid.config_names(workflow.overwrite_configfiles)
 # every interval at 1 - alpha / looks: the decide loop may look at the report `looks` times
 _LEVEL = 1.0 - float(_DECIDE.get("alpha", 0.05)) / int(_DECIDE.get("looks", 1))
 
@@ -29,10 +28,10 @@ rule paper_checks_report:
         if _DECIDE.get("trials_file") and os.path.exists(_DECIDE["trials_file"])
         else [],
     output:
-        report="paper_checks/report.md",
-        json="paper_checks/report.json",
+        report=CHECKS[0],
+        json=CHECKS[1],
     log:
-        "results/logs/paper_checks/report.log",
+        f"{RESULTS}/logs/paper_checks/report.log",
     params:
         strict="--strict" if _STRICT else "",
         level=_LEVEL,

@@ -6,8 +6,9 @@
 # its CPU time is its cost), then `convergence` writes the study dataset, the figure and
 # the table:
 #
-#   snakemake -c2 convergence     results/convergence/convergence.nc
-#                                 figures/speed_accuracy.png, paper_checks/speed_accuracy.md
+#   snakemake -c2 convergence     results/<name>/convergence/convergence.nc,
+#                                 results/<name>/figures/speed_accuracy.png,
+#                                 results/<name>/paper_checks/speed_accuracy.md
 #
 # A setting's job reruns only when what decides it changes (its engine settings, the scenes,
 # the trials, the seed: its `spec` param).
@@ -21,19 +22,19 @@ _CONV_BLOCK = _conv.block_with_defaults(config.get("convergence", {}))
 _CONV_IDS = [s.id for s in _conv.settings_of(_CONV_BLOCK)]
 # the study's outputs, for the Snakefile's `all` target
 CONVERGENCE = [
-    "results/convergence/convergence.nc",
-    "figures/speed_accuracy.png",
-    "paper_checks/speed_accuracy.md",
+    f"{RESULTS}/convergence/convergence.nc",
+    f"{RESULTS}/figures/speed_accuracy.png",
+    f"{RESULTS}/paper_checks/speed_accuracy.md",
 ]
 
 
 rule convergence_setting:
     output:
-        "results/convergence/settings/{setting}.nc",
+        "results/{cfg}/convergence/settings/{setting}.nc",
     log:
-        "results/logs/convergence/{setting}.log",
+        "results/{cfg}/logs/convergence/{setting}.log",
     benchmark:
-        "results/benchmarks/convergence/{setting}.tsv"
+        "results/{cfg}/benchmarks/convergence/{setting}.tsv"
     wildcard_constraints:
         setting="|".join(re.escape(i) for i in _CONV_IDS),
     params:
@@ -51,17 +52,17 @@ rule convergence_setting:
 
 rule convergence:
     input:
-        expand("results/convergence/settings/{setting}.nc", setting=_CONV_IDS),
+        expand(f"{RESULTS}/convergence/settings/{{setting}}.nc", setting=_CONV_IDS),
     output:
-        nc="results/convergence/convergence.nc",
+        nc=CONVERGENCE[0],
         figure=report(
-            "figures/speed_accuracy.png",
+            CONVERGENCE[1],
             caption="../src/pipeclog/figures/captions/speed_accuracy.rst",
             category="Speed and accuracy",
         ),
-        table="paper_checks/speed_accuracy.md",
+        table=CONVERGENCE[2],
     log:
-        "results/logs/convergence/report.log",
+        f"{RESULTS}/logs/convergence/report.log",
     params:
         block=json.dumps(_CONV_BLOCK),
     threads: 1

@@ -7,16 +7,17 @@
 
 rule simulate:
     output:
-        chunk="results/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.nc",
+        chunk="results/{cfg}/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.nc",
     log:
-        "results/logs/simulate/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.log",
+        "results/{cfg}/logs/simulate/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.log",
     benchmark:
-        "results/benchmarks/simulate/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.tsv"
+        "results/{cfg}/benchmarks/simulate/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.tsv"
     params:
         accuracy=lambda w: config["sweeps"][w.sweep]["accuracy"],
         engine=lambda w: grid.engine_json(config, w.sweep),
         observables=lambda w: " ".join(grid.observables(config["sweeps"][w.sweep])),
         seed=config["seed"],
+        mu_w=lambda w: grid.mu_w_option(config["sweeps"][w.sweep]),
     threads: config["jobs"]["threads"]
     resources:
         mem_mb=config["jobs"]["mem_mb"],
@@ -27,7 +28,7 @@ rule simulate:
         "NUMBA_NUM_THREADS={threads} python -m pipeclog.workflow_cli simulate-chunk"
         " --sweep {wildcards.sweep} --settings-hash {wildcards.hash}"
         " --d {wildcards.d} --D-over-d {wildcards.D_over_d} --mu {wildcards.mu}"
-        " --N {wildcards.N} --trials {wildcards.start}:{wildcards.stop}"
+        " --N {wildcards.N} {params.mu_w} --trials {wildcards.start}:{wildcards.stop}"
         " --accuracy {params.accuracy} --engine {params.engine:q}"
         " --observables {params.observables} --seed {params.seed} --threads {threads}"
         " --output {output.chunk} > {log} 2>&1"
@@ -37,17 +38,17 @@ rule aggregate:
     input:
         chunks=lambda w: grid.chunk_paths(config, w.sweep),
     output:
-        sweep="results/sweeps/{sweep}.nc",
+        sweep="results/{cfg}/sweeps/{sweep}.nc",
         table=report(
-            "results/tables/{sweep}.tsv",
+            "results/{cfg}/tables/{sweep}.tsv",
             caption="report/sweep_table.rst",
             category="Sweeps",
             labels={"sweep": "{sweep}"},
         ),
     log:
-        "results/logs/aggregate/{sweep}.log",
+        "results/{cfg}/logs/aggregate/{sweep}.log",
     benchmark:
-        "results/benchmarks/aggregate/{sweep}.tsv"
+        "results/{cfg}/benchmarks/aggregate/{sweep}.tsv"
     params:
         sweep_config=lambda w: grid.sweep_json(config, w.sweep),
     threads: 1

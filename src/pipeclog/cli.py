@@ -17,9 +17,10 @@ import time
 
 import numpy as np
 
+from .observables import healthy_trials
 from .protocol import DEFAULT_SEED, PipePoint, run_trials
 from .settings import PRESETS, preset
-from .stats import wilson
+from .stats import outcome_counts, wilson
 
 # subcommands implemented in other modules: name -> (module, function)
 DELEGATED = {
@@ -57,7 +58,8 @@ def cmd_simulate(argv):
     ap = argparse.ArgumentParser(
         prog="pipeclog simulate",
         description="Run trials of the paper's protocol at one point and print the clogging "
-        "probability J = clogs / decided trials with its Wilson 95%% interval.")
+        "probability J = clogged / (clogged + flowed) over the healthy trials, with its "
+        "Wilson 95%% interval; undecided and unhealthy trials are counted and left out.")
     ap.add_argument("--d", type=float, default=0.01, help="disk diameter in m (default 0.01)")
     ap.add_argument("--D-over-d", type=float, required=True, help="pipe width over d, > 1")
     ap.add_argument("--mu", type=float, required=True, help="friction coefficient, >= 0")
@@ -87,12 +89,13 @@ def cmd_simulate(argv):
 
     threads = a.threads or numba.config.NUMBA_NUM_THREADS
     step = max(8 * threads, 8)
-    outcomes = []
+    outcomes, healthy = [], []
     t0 = time.perf_counter()
     core_seconds = 0.0
     for k in range(0, len(trials), step):
         res = run_trials(point, trials[k: k + step], settings, seed=a.seed, threads=threads)
         outcomes.append(res.outcome)
+        healthy.append(healthy_trials(res))
         core_seconds += res.wall_seconds * min(threads, len(trials[k: k + step]))
         done = min(k + step, len(trials))
         print(f"\r{done}/{len(trials)} trials  {time.perf_counter() - t0:.1f} s",
@@ -100,12 +103,13 @@ def cmd_simulate(argv):
     print(file=sys.stderr)
     wall = time.perf_counter() - t0
     o = np.concatenate(outcomes)
-    clogged, flowed, undecided = int((o == 1).sum()), int((o == 0).sum()), int((o == 2).sum())
-    decided = clogged + flowed
-    lo, hi = wilson(clogged, decided)
-    J = clogged / decided if decided else float("nan")
+    c = {k: v.item() for k, v in outcome_counts(o, np.concatenate(healthy)).items()}
+    clogged, flowed, undecided, unhealthy = (
+        int(c[k]) for k in ("n_clogged", "n_flowed", "n_undecided", "n_unhealthy"))
+    lo, hi = (float(v) for v in wilson(clogged, clogged + flowed))
+    J = float(c["J"])
     out = dict(J=J, ci_low=lo, ci_high=hi, trials=len(o), clogged=clogged, flowed=flowed,
-               undecided=undecided, seconds_per_trial=wall / len(o),
+               undecided=undecided, unhealthy=unhealthy, seconds_per_trial=wall / len(o),
                core_seconds_per_trial=core_seconds / len(o), threads=threads,
                point=dict(d=a.d, D_over_d=a.D_over_d, mu=a.mu, mu_w=a.mu_w, N=a.N),
                seed=a.seed, settings=settings.as_dict())
@@ -114,7 +118,8 @@ def cmd_simulate(argv):
     else:
         print(f"D/d = {a.D_over_d}, mu = {a.mu}, N = {a.N}, d = {a.d} m: "
               f"J = {J:.3f}  (95% Wilson [{lo:.3f}, {hi:.3f}])")
-        print(f"clogged {clogged}, flowed {flowed}, undecided {undecided} of {len(o)} trials; "
+        print(f"clogged {clogged}, flowed {flowed}, undecided {undecided}, unhealthy "
+              f"{unhealthy} of {len(o)} trials (J leaves the last two out); "
               f"{wall / len(o):.3f} s per trial ({threads} cores)")
     return 0
 

@@ -134,7 +134,7 @@ def _config(files):
     for f in files:
         doc = _merge_dicts(doc, yaml.safe_load(Path(f).read_text()) or {})
     schema = grid.load_schema()
-    return grid.check_config(grid.validate_schema(doc, schema))
+    return grid.check_config(grid.settle_name(grid.validate_schema(doc, schema), files))
 
 
 def _merge_dicts(a, b):
@@ -163,8 +163,9 @@ def main(argv=None):
     ap.add_argument("--configfile", nargs="*", default=None,
                     help="config file(s), as for snakemake (default: config/config.yaml)")
     ap.add_argument("--cores", type=int, default=2, help="cores for snakemake (default 2)")
-    ap.add_argument("--report", default="paper_checks/report.json",
-                    help="the report the checks rule writes (relative to the working directory)")
+    ap.add_argument("--report", default=None,
+                    help="the report the checks rule writes (default: "
+                    "results/<name>/paper_checks/report.json of the config's run name)")
     ap.add_argument("--restart", action="store_true",
                     help="forget the trials file and start again from the first look")
     ap.add_argument("snakemake_args", nargs=argparse.REMAINDER,
@@ -177,6 +178,8 @@ def main(argv=None):
         ap.error("config key decide.trials_file: not set (the loop needs a file of its own "
                  "to write the trials it adds to, e.g. paper_checks/decided.yaml)")
     path = Path(dec["trials_file"])
+    results = Path(grid.results_dir(config))
+    report_path = Path(a.report) if a.report else results / "paper_checks" / "report.json"
     state = {} if a.restart else _read(path)
     looks, budget = int(dec["looks"]), float(dec["budget_core_seconds"])
     extra = [x for x in a.snakemake_args if x != "--"]
@@ -192,9 +195,9 @@ def main(argv=None):
         run_snakemake(a.configfile, a.cores, extra)
         look += 1
         doc["looks_taken"] = look
-        text = Path(a.report).read_text()
-        # each look's report kept apart (results/decide/look<k>.json): what each decision saw
-        keep = Path("results/decide") / f"look{look}.json"
+        text = report_path.read_text()
+        # each look's report kept apart (results/<name>/decide/look<k>.json): what it saw
+        keep = results / "decide" / f"look{look}.json"
         keep.parent.mkdir(parents=True, exist_ok=True)
         keep.write_text(text)
         report = json.loads(text)["claims"]

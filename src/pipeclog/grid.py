@@ -7,10 +7,10 @@ round to the same seed key, 1e-6, are the same point), a sweep with no points, a
 mapping that misses an N, engine overrides out of range. Errors are :class:`ConfigError`
 naming the key (``sweeps.<name>.<key>``), the value and what is allowed.
 
-File layout (relative to the working directory)::
+File layout (relative to the working directory), one folder per run name (:func:`run_name`)::
 
-    results/chunks/<sweep>/<settings hash>/d<d>_Dd<D/d>_mu<mu>_N<N>_t<start>-<stop>.nc
-    results/sweeps/<sweep>.nc           results/tables/<sweep>.tsv
+    results/<name>/chunks/<sweep>/<settings hash>/d<d>_Dd<D/d>_mu<mu>_N<N>_t<start>-<stop>.nc
+    results/<name>/sweeps/<sweep>.nc           results/<name>/tables/<sweep>.tsv
 
 ``d`` in m, numbers written positionally (``0.01``, ``2.73``). The settings hash covers
 what decides a trial's result besides its point and index (engine settings after the
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -34,9 +35,11 @@ from .protocol import DEFAULT_SEED, PipePoint
 from .settings import EngineSettings, preset
 
 SCHEMA = Path(__file__).resolve().parents[2] / "config" / "config.schema.yaml"
+DEFAULT_CONFIG = SCHEMA.with_name("config.yaml")
 ENGINE_KEYS = tuple(f.name for f in EngineSettings.__dataclass_fields__.values())
 NUMBER = r"[0-9]+(\.[0-9]+)?"
 WILDCARDS = {
+    "cfg": r"[A-Za-z0-9][A-Za-z0-9_.-]*",  # the run name (pinned to this run's by the Snakefile)
     "sweep": r"[A-Za-z][A-Za-z0-9_]*",
     "hash": r"[0-9a-f]{10}",
     "d": NUMBER,
@@ -46,8 +49,8 @@ WILDCARDS = {
     "start": r"[0-9]+",
     "stop": r"[0-9]+",
 }
-CHUNK = "results/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}"
-SWEEP = "results/sweeps/{sweep}"
+CHUNK = "results/{cfg}/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}"
+SWEEP = "results/{cfg}/sweeps/{sweep}"
 
 
 class ConfigError(ValueError):
@@ -64,16 +67,76 @@ def load_schema(path=SCHEMA) -> dict:
 
 
 def load_config(path, schema=SCHEMA) -> dict:
-    """Read, schema-validate (with defaults) and check a config file."""
+    """Read, schema-validate (with defaults) and check a config file; its run name and
+    publish folders as :func:`settle_name` gives them."""
     config = yaml.safe_load(Path(path).read_text()) or {}
-    return check_config(validate_schema(config, load_schema(schema)))
+    config = validate_schema(config, load_schema(schema))
+    return check_config(settle_name(config, [path]))
 
 
-def prepare(config: dict, schema=SCHEMA, base=None) -> dict:
+def settle_name(config: dict, configfiles) -> dict:
+    """Set ``name`` (the results folder, ``results/<name>/``) from the last config file of
+    ``configfiles`` (config/config.yaml when there are none): its own ``name`` key, else its
+    file stem. Drop ``publish`` unless that file sets it, so a config layered on
+    config.yaml (``--configfile config/config.yaml mine.yaml``) runs under its own name and
+    can never publish over the showcase. In place; returns the config."""
+    last = Path(list(configfiles)[-1]) if configfiles else DEFAULT_CONFIG
+    try:
+        own = yaml.safe_load(last.read_text()) or {}
+    except OSError as err:
+        raise ConfigError(f"config file {last}: cannot be read ({err.strerror})") from None
+    name = own.get("name") or last.stem
+    if not re.fullmatch(WILDCARDS["cfg"], str(name)):
+        raise ConfigError(
+            f"config key name: {name!r} is not a folder name (letters, digits, _ . -)"
+        )
+    config["name"] = str(name)
+    if "publish" not in own:
+        config.pop("publish", None)
+    return config
+
+
+def config_names(configfiles) -> list[str]:
+    """The config files of a run as the reports name them: relative to the working
+    directory where they lie under it (no machine's absolute path in a committed file)."""
+    out = []
+    for f in configfiles or [DEFAULT_CONFIG]:
+        p = Path(f)
+        try:
+            out.append(p.resolve().relative_to(Path.cwd().resolve()).as_posix())
+        except ValueError:
+            out.append(p.name if p.is_absolute() else p.as_posix())
+    return out
+
+
+def require_sweeps(config: dict, configfiles) -> None:
+    """A config without sweeps, with the hint a user layering their own file needs."""
+    if not config.get("sweeps"):
+        given = " ".join(config_names(configfiles))
+        raise ConfigError(
+            f"config key sweeps: no sweep defined by {given} (need at least one). A "
+            "--configfile replaces config/config.yaml; to change a few keys of it, layer "
+            f"yours on it: --configfile config/config.yaml {given}"
+        )
+
+
+def results_dir(config: dict) -> str:
+    """``results/<name>``: where every output of this run goes."""
+    return f"results/{run_name(config)}"
+
+
+def run_name(config: dict) -> str:
+    """The config's run name (``default`` for a config dict built without one)."""
+    return str(config.get("name") or "default")
+
+
+def prepare(config: dict, schema=SCHEMA, base=None, configfiles=None) -> dict:
     """For the Snakefile, after ``snakemake.utils.validate``: fill the defaults the
-    validator does not reach (inside each sweep), merge the decide loop's trials file
-    (``decide.trials_file``, relative to ``base``) and run :func:`check_config`, in place."""
+    validator does not reach (inside each sweep), settle the run name from the config files
+    given (:func:`settle_name`), merge the decide loop's trials file (``decide.trials_file``,
+    relative to ``base``) and run :func:`check_config`, in place."""
     config.update(with_defaults(config, load_schema(schema)))
+    settle_name(config, configfiles)
     trials_file = (config.get("decide") or {}).get("trials_file")
     if trials_file:
         apply_decided(config, Path(base or ".") / trials_file)
@@ -168,7 +231,8 @@ def check_config(config: dict) -> dict:
             for D_over_d in sweep["D_over_d"]:
                 for mu in sweep["mu"]:
                     for N in sweep["N"]:
-                        PipePoint(float(sweep["d"]), float(D_over_d), float(mu), int(N))
+                        PipePoint(float(sweep["d"]), float(D_over_d), float(mu), int(N),
+                                  mu_w=sweep.get("mu_w"))
         except ValueError as err:
             raise ConfigError(f"config key {where}: {err}") from None
     return config
@@ -220,6 +284,11 @@ def apply_decided(config: dict, path) -> dict:
     return config
 
 
+def mu_w_option(sweep: dict) -> str:
+    """The simulate job's ``--mu-w`` option for a sweep with its own wall friction."""
+    return "" if sweep.get("mu_w") is None else f"--mu-w {fmt(sweep['mu_w'])}"
+
+
 def observables(sweep: dict) -> list[str]:
     groups = list(sweep.get("observables", ["core"]))
     return groups if "core" in groups else ["core", *groups]
@@ -227,11 +296,14 @@ def observables(sweep: dict) -> list[str]:
 
 def settings_spec(sweep: dict, seed: int) -> dict:
     """Everything besides point and trial index that decides a chunk's content."""
-    return {
+    spec = {
         "engine": engine_settings(sweep).as_dict(),
         "seed": int(seed),
         "observables": observables(sweep),
     }
+    if sweep.get("mu_w") is not None:  # only then: sweeps with mu_w = mu keep their hash
+        spec["mu_w"] = float(sweep["mu_w"])
+    return spec
 
 
 def settings_hash(sweep: dict, seed: int) -> str:
@@ -253,6 +325,7 @@ def chunk_paths(config: dict, name: str) -> list[str]:
         for a, b in chunk_ranges(sweep, N, D_over_d, mu):
             out.append(
                 CHUNK.format(
+                    cfg=run_name(config),
                     sweep=name,
                     hash=h,
                     d=fmt(sweep["d"]),
@@ -268,7 +341,7 @@ def chunk_paths(config: dict, name: str) -> list[str]:
 
 
 def sweep_paths(config: dict, suffix=".nc") -> list[str]:
-    return [SWEEP.format(sweep=name) + suffix for name in config["sweeps"]]
+    return [SWEEP.format(cfg=run_name(config), sweep=name) + suffix for name in config["sweeps"]]
 
 
 def sweep_json(config: dict, name: str) -> str:

@@ -250,17 +250,15 @@ def open_dataset(path, kind: str | None = None, required=()) -> xr.Dataset:
 # ---------------------------------------------------------------- provenance
 
 
-WORKFLOW_OUTPUTS = ("figures", "paper_checks/report.md", "paper_checks/report.json",
-                    "paper_checks/speed_accuracy.md", "paper_checks/decided.yaml")
+WORKFLOW_OUTPUTS = ("paper_checks/decided.yaml",)
 
 
 @functools.cache
 def git_commit() -> str:
     """The package checkout's commit, '<sha>-dirty' with uncommitted changes to tracked
-    files, or 'unknown' outside a git checkout. The files the workflow itself writes into
-    the tree (WORKFLOW_OUTPUTS: the published figures and reports, the decide loop's trials
-    file, recorded in each sweep's config instead) do not make it dirty: a run of a clean
-    clone rewrites them."""
+    files, or 'unknown' outside a git checkout. The one tracked file a run itself rewrites
+    (WORKFLOW_OUTPUTS: the decide loop's trials file, recorded in each sweep's config
+    instead) does not make it dirty; every other output goes under results/ (ignored)."""
     root = Path(__file__).resolve().parents[2]
     try:
         sha = subprocess.run(

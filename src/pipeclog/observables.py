@@ -66,20 +66,28 @@ ARCH_SCALARS = (
 ARCH_RAGGED = ("arch_fn", "arch_ft", "arch_kind", "arch_angle")
 
 
+def healthy_trials(res: TrialResults) -> np.ndarray:
+    """The one definition of a healthy trial (bool per trial): the bed was quiet at release
+    (largest speed below QUIET_SPEED = 1e-3 m/s), the deciding last step converged, and no
+    contact overflowed its buffer. J leaves unhealthy trials out (``stats.outcome_counts``).
+
+    Why these: transient steps (impacts, the arrest of a clog) may stop at the sweep cap
+    without harm, but the outcome is decided on the last step, so that one must have
+    converged; a disk left rolling on the plate (a free mode of rigid disks) keeps the bed
+    from reaching settle_speed, which does not matter below QUIET_SPEED."""
+    return (
+        (res.stat("release_speed") < QUIET_SPEED)
+        & (res.stat("final_converged") > 0)
+        & (res.stat("overflow") == 0)
+    )
+
+
 def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
     p = res.point
     h_p_i = res.stat("h_p_i")
     with np.errstate(divide="ignore", invalid="ignore"):
         phi_b = p.N * np.pi * p.d**2 / (4.0 * h_p_i * p.D)
-    # Transient steps (impacts, the arrest of a clog) may stop at the sweep cap without harm;
-    # the outcome is decided on the last step, so that one must have converged. The bed must
-    # be quiet at release: a disk left rolling on the plate (a free mode of rigid disks)
-    # keeps it from reaching settle_speed, which does not matter below QUIET_SPEED.
-    healthy = (
-        (res.stat("release_speed") < QUIET_SPEED)
-        & (res.stat("final_converged") > 0)
-        & (res.stat("overflow") == 0)
-    )
+    healthy = healthy_trials(res)
     return {
         "outcome": res.outcome,
         "h_p_i": h_p_i,

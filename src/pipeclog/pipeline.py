@@ -18,7 +18,8 @@
   ``(D_over_d, mu, N, trial)``; ``<sample_dimension>_instance`` is the flat C-order index of
   each sample's instance, the count variable is over ``(D_over_d, mu, N, trial)``;
 * over ``(D_over_d, mu, N)``: ``n_trials``, ``n_clogged``, ``n_flowed``, ``n_undecided``,
-  ``n_unhealthy``, ``J = n_clogged / (n_clogged + n_flowed)`` with its Wilson 95% interval
+  ``n_unhealthy``, ``J = n_clogged / (n_clogged + n_flowed)`` over the healthy trials
+  (``stats.outcome_counts``, the one definition) with its Wilson 95% interval
   ``J_low``, ``J_high`` (NaN with no decided trial), the summed cost and
   ``core_seconds_per_trial``.
 
@@ -40,9 +41,9 @@ from .grid import fmt
 from .observables import compute_observables
 from .protocol import DEFAULT_SEED, SEED_RULE, PipePoint, run_trials
 from .settings import EngineSettings
-from .stats import wilson
+from .stats import outcome_counts, wilson
 
-CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash")
+CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash", "mu_w")
 COST = ("wall_seconds", "core_seconds", "cpu_seconds")
 
 
@@ -109,10 +110,18 @@ def simulate_chunk(
                 "engine": settings.as_dict(),
                 "seed": int(seed),
                 "observables": groups,
+                **({"mu_w": point.mu_w} if point.mu_w is not None else {}),
             }
         ),
+        **_wall_friction(point),
     )
     return io.annotate(ds)
+
+
+def _wall_friction(point) -> dict:
+    """The ``mu_w`` attribute of a chunk whose wall friction differs from ``mu`` (its ``mu``
+    coordinate is then the disk-disk friction mu_p); none when mu_w = mu_p = mu."""
+    return {} if point.mu_w is None else {"mu_w": float(point.mu_w)}
 
 
 def _check_consistent(chunks, paths):
@@ -171,6 +180,8 @@ def aggregate(
         out[name] = (io.POINT_DIMS, arr)
     _add_counts(out)
     attrs = {k: chunks[0].attrs.get(k, "") for k in CONSISTENT}
+    if attrs["mu_w"] == "":
+        del attrs["mu_w"]  # mu_w = mu_p = mu: the mu coordinate is both frictions
     commits = sorted({c.attrs.get("git_commit", "unknown") for c in chunks})
     cfg = (
         sweep_config
@@ -213,18 +224,16 @@ def _gather_samples(out, chunks, where, shape, sample):
 
 
 def _add_counts(out):
-    outcome = out["outcome"].values
-    present = ~np.isnan(outcome)
-    n = {"n_trials": present.sum(-1)}
-    for key, flag in (("n_flowed", 0), ("n_clogged", 1), ("n_undecided", 2)):
-        n[key] = (outcome == flag).sum(-1)
-    if "healthy" in out:
-        n["n_unhealthy"] = (present & (out["healthy"].values == 0)).sum(-1)
+    counts = outcome_counts(out["outcome"].values, out["healthy"].values if "healthy" in out
+                            else None)
+    J = counts.pop("J")
+    if "healthy" not in out:
+        counts.pop("n_unhealthy")
+    n = counts
     for key, v in n.items():
         out[key] = (io.POINT_DIMS, v.astype(np.int32))
     decided = n["n_clogged"] + n["n_flowed"]
     with np.errstate(invalid="ignore", divide="ignore"):
-        J = np.where(decided > 0, n["n_clogged"] / np.maximum(decided, 1), np.nan)
         per_trial = np.where(n["n_trials"] > 0, out["core_seconds"].values / n["n_trials"], np.nan)
     lo, hi = wilson(n["n_clogged"], decided)
     out["J"] = (io.POINT_DIMS, J)

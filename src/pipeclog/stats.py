@@ -4,6 +4,13 @@ Inputs are plain arrays over the grid points of one curve J(D/d): ``x[P]`` (D/d,
 increasing), ``k[P]`` (clogged trials) and ``n[P]`` (decided, healthy trials), so J = k / n.
 Nothing here reads files; ``pipeclog.checks`` builds these arrays from the sweep datasets.
 
+J has one definition, used by the datasets, the tables, ``pipeclog simulate``, the figures
+and the checks (``outcome_counts``): J = n_clogged / (n_clogged + n_flowed) over the healthy
+trials (``observables.healthy_trials``: the bed quiet at release, the deciding last step
+converged, no contact overflow); an unhealthy trial is left out whatever its outcome and
+counted in n_unhealthy, a healthy undecided trial (still moving at the step cap) is left out
+and counted in n_undecided.
+
 Estimators (each function's docstring states its own):
 
 - ``wilson``: Wilson score interval of a binomial proportion.
@@ -44,6 +51,27 @@ def z_of(level):
     from scipy.stats import norm
 
     return float(norm.ppf(0.5 + level / 2.0))
+
+
+OUTCOME = {"flowed": 0, "clogged": 1, "undecided": 2}  # the datasets' outcome flags
+
+
+def outcome_counts(outcome, healthy=None, axis=-1) -> dict[str, np.ndarray]:
+    """The counts J is made of, summed along ``axis``: n_trials (every trial present;
+    NaN or a fill value is absent), n_clogged, n_flowed, n_undecided (healthy trials of
+    each outcome), n_unhealthy (``healthy`` 0, any outcome; no ``healthy``: none) and J
+    (NaN where no trial is decided). The module docstring has the definition."""
+    outcome = np.asarray(outcome, dtype=float)
+    present = np.isin(outcome, tuple(OUTCOME.values()))
+    ok = present if healthy is None else present & (np.asarray(healthy, dtype=float) == 1)
+    n = {"n_trials": present.sum(axis)}
+    for key, flag in OUTCOME.items():
+        n[f"n_{key}"] = (ok & (outcome == flag)).sum(axis)
+    n["n_unhealthy"] = (present & ~ok).sum(axis)
+    decided = n["n_clogged"] + n["n_flowed"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n["J"] = np.where(decided > 0, n["n_clogged"] / np.maximum(decided, 1), np.nan)
+    return n
 
 
 def wilson(k, n, z=Z95):

@@ -36,7 +36,7 @@ variables:
   max_speed_end: {dims: [trial], units: m s-1, long_name: largest disk speed at the end of the run, dtype: f8, group: core}
   final_converged: {dims: [trial], units: "1", long_name: 1 if the Gauss-Seidel of the deciding last step reached its tolerance, dtype: i1, group: core}
   release_speed: {dims: [trial], units: m s-1, long_name: largest disk speed when the plate is removed, dtype: f8, group: core}
-  healthy:  {dims: [trial], units: "1", long_name: "1 if the bed was quiet at release (below 1e-3 m/s), the last step converged and no contact overflow", dtype: i1, group: core}
+  healthy:  {dims: [trial], units: "1", long_name: "1 if the bed was quiet at release (largest speed below 1e-3 m/s), the deciding last step converged and no contact overflowed; J leaves the others out", dtype: i1, group: core}
 
   # ---- arch: clogged trials only (NaN / -1 otherwise)
   arch_found: {dims: [trial], units: "1", long_name: 1 if a spanning arch was identified, dtype: i1, group: arch}
@@ -71,11 +71,11 @@ variables:
 
   # ---- aggregate: sweep files only, dims (D_over_d, mu, N); J over decided trials
   n_trials:    {dims: [D_over_d, mu, N], units: "1", long_name: trials recorded at the point, dtype: i4, group: aggregate}
-  n_clogged:   {dims: [D_over_d, mu, N], units: "1", long_name: trials that clogged, dtype: i4, group: aggregate}
-  n_flowed:    {dims: [D_over_d, mu, N], units: "1", long_name: trials that flowed out entirely, dtype: i4, group: aggregate}
-  n_undecided: {dims: [D_over_d, mu, N], units: "1", long_name: trials stopped at the discharge step cap without a verdict, dtype: i4, group: aggregate}
-  n_unhealthy: {dims: [D_over_d, mu, N], units: "1", long_name: "trials with healthy = 0 (not settled, iteration-cap hit or contact overflow)", dtype: i4, group: aggregate}
-  J:           {dims: [D_over_d, mu, N], units: "1", long_name: "clogging probability n_clogged / (n_clogged + n_flowed)", dtype: f8, group: aggregate}
+  n_clogged:   {dims: [D_over_d, mu, N], units: "1", long_name: healthy trials that clogged, dtype: i4, group: aggregate}
+  n_flowed:    {dims: [D_over_d, mu, N], units: "1", long_name: healthy trials that flowed out entirely, dtype: i4, group: aggregate}
+  n_undecided: {dims: [D_over_d, mu, N], units: "1", long_name: healthy trials stopped at the discharge step cap without a verdict, dtype: i4, group: aggregate}
+  n_unhealthy: {dims: [D_over_d, mu, N], units: "1", long_name: "trials with healthy = 0, any outcome (bed not quiet at release, deciding step unconverged or contact overflow)", dtype: i4, group: aggregate}
+  J:           {dims: [D_over_d, mu, N], units: "1", long_name: "clogging probability n_clogged / (n_clogged + n_flowed), healthy decided trials only", dtype: f8, group: aggregate}
   J_low:       {dims: [D_over_d, mu, N], units: "1", long_name: lower end of the Wilson 95% interval of J, dtype: f8, group: aggregate}
   J_high:      {dims: [D_over_d, mu, N], units: "1", long_name: upper end of the Wilson 95% interval of J, dtype: f8, group: aggregate}
   core_seconds_per_trial: {dims: [D_over_d, mu, N], units: s, long_name: core seconds per trial at the point (sum of chunk core_seconds over n_trials), dtype: f8, group: aggregate}

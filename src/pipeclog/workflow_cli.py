@@ -101,6 +101,14 @@ def simulate_parser():
         help="friction coefficient, disk-disk and disk-wall (dimensionless, >= 0)",
     )
     p.add_argument(
+        "--mu-w",
+        dest="mu_w",
+        default=None,
+        type=_number("--mu-w", 0.0, 100.0),
+        help="disk-wall friction if it differs from --mu, which is then disk-disk only "
+        "(dimensionless, >= 0; default: --mu)",
+    )
+    p.add_argument(
         "--N",
         required=True,
         type=_number("--N", 1, 10**6, integer=True),
@@ -163,8 +171,10 @@ def main_simulate_chunk(argv=None) -> int:
     if unknown:
         p.error(f"--engine: unknown settings {unknown}; allowed {list(grid.ENGINE_KEYS)}")
     sweep = {"accuracy": a.accuracy, "observables": a.observables, **a.engine}
+    if a.mu_w is not None:
+        sweep["mu_w"] = a.mu_w
     try:
-        point = PipePoint(a.d, a.D_over_d, a.mu, a.N)
+        point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w)
         settings = grid.engine_settings(sweep)
     except ValueError as err:
         p.error(str(err))

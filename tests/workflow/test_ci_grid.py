@@ -76,7 +76,7 @@ def config():
 
 def test_every_sweep_dataset(run, config):
     for name, sweep in config["sweeps"].items():
-        ds = io.open_dataset(run / "results" / "sweeps" / f"{name}.nc", kind="sweep")
+        ds = io.open_dataset(run / "results" / "ci" / "sweeps" / f"{name}.nc", kind="sweep")
         assert ds.outcome.dims == ("D_over_d", "mu", "N", "trial")
         assert ds.J.dims == ("D_over_d", "mu", "N")
         np.testing.assert_allclose(ds.D_over_d.values, sorted(sweep["D_over_d"]))
@@ -96,12 +96,12 @@ def test_every_sweep_dataset(run, config):
         assert ds.attrs["sweep"] == name and "pipeclog" in ds.attrs["source"]
         if "arch" in sweep["observables"]:
             assert "arch_contact_count" in ds and "arch_contact_instance" in ds
-        table = (run / "results" / "tables" / f"{name}.tsv").read_text().splitlines()
+        table = (run / "results" / "ci" / "tables" / f"{name}.tsv").read_text().splitlines()
         assert len(table) == 1 + ds.J.size
 
 
 def test_chunks_logs_benchmarks(run, config):
-    chunks = sorted((run / "results" / "chunks").rglob("*.nc"))
+    chunks = sorted((run / "results" / "ci" / "chunks").rglob("*.nc"))
     expected = sum(len(grid.chunk_paths(config, s)) for s in config["sweeps"])
     assert len(chunks) == expected
     ds = io.open_dataset(chunks[0], kind="chunk")
@@ -120,9 +120,10 @@ def test_chunks_logs_benchmarks(run, config):
     ):
         assert str(ds.attrs[key]), key
     assert float(ds.wall_seconds) > 0
-    assert len(list((run / "results" / "logs" / "simulate").rglob("*.log"))) == expected
-    assert len(list((run / "results" / "benchmarks" / "simulate").rglob("*.tsv"))) == expected
-    assert not list((run / "results").rglob("*.part"))  # no temporary left behind
+    out = run / "results" / "ci"
+    assert len(list((out / "logs" / "simulate").rglob("*.log"))) == expected
+    assert len(list((out / "benchmarks" / "simulate").rglob("*.tsv"))) == expected
+    assert not list((run / "results" / "ci").rglob("*.part"))  # no temporary left behind
 
 
 def test_nothing_to_do_on_rerun(run):
@@ -172,7 +173,8 @@ def test_lint_clean(tmp_path):
 
 
 BAD = [
-    ("unknown key", lambda c: c["sweeps"]["n_scan"].update(mu_w=[0.2]), "mu_w"),
+    ("unknown key", lambda c: c["sweeps"]["n_scan"].update(mu_wall=[0.2]), "mu_wall"),
+    ("mu_w out of range", lambda c: c["sweeps"]["n_scan"].update(mu_w=-0.1), "mu_w"),
     ("wrong type", lambda c: c["sweeps"]["n_scan"].update(N=["ten"]), "'N'"),
     ("out of range", lambda c: c["sweeps"]["n_scan"].update(mu=[-1.0]), "'mu'"),
     ("duplicate point", lambda c: c["sweeps"]["n_scan"].update(N=[10, 10]), "'N'"),
@@ -201,9 +203,9 @@ def test_bad_config_stops_before_any_job(tmp_path, case, change, key):
 
 def test_interrupted_run_loses_nothing(run, tmp_path):
     """SIGTERM to snakemake mid-run, rerun: the dataset equals the uninterrupted run's."""
-    target = "results/sweeps/n40_d12.nc"  # two simulate jobs: killed during the second
+    target = "results/ci/sweeps/n40_d12.nc"  # two simulate jobs: killed during the second
     proc = snakemake(tmp_path, target, "-c1", popen=True)
-    chunks = tmp_path / "results" / "chunks"
+    chunks = tmp_path / "results" / "ci" / "chunks"
     deadline = time.time() + 120
     while time.time() < deadline and not (chunks.exists() and any(chunks.rglob("*.nc"))):
         time.sleep(0.2)
@@ -217,3 +219,70 @@ def test_interrupted_run_loses_nothing(run, tmp_path):
     b = io.open_dataset(run / target)
     keep = [n for n in a.data_vars if n not in COST_VARS]
     xr.testing.assert_equal(a[keep], b[keep])
+
+
+def test_run_writes_only_under_its_name(run):
+    """Every output of the ci run is under results/ci/: nothing in a showcase folder."""
+    assert sorted(p.name for p in (run / "results").iterdir()) == ["ci"]
+    assert not (run / "figures").exists() and not (run / "paper_checks").exists()
+
+
+def test_fresh_dry_run_plans_the_simulations(tmp_path):
+    out = snakemake(tmp_path, "figures", "-n", "--quiet", "rules").stdout
+    assert "simulate" in out and "sweep_figure" in out, out
+
+
+def test_layered_config_runs_under_its_own_name(tmp_path):
+    """ci.yaml + mine.yaml (no name): outputs under results/mine/; mine.yaml gets no
+    publish folders from the file under it."""
+    mine = tmp_path / "mine.yaml"
+    mine.write_text(yaml.safe_dump({"seed": 7}))
+    proc = snakemake(tmp_path, "simulations", "-n", "--configfile", str(CI), str(mine),
+                     configfile=None)
+    assert "results/mine/sweeps/n_scan.nc" in proc.stdout
+    assert "results/ci/" not in proc.stdout
+    pub = snakemake(tmp_path, "publish", "-c1", "--configfile", str(CI), str(mine),
+                    configfile=None, check=False)
+    assert pub.returncode != 0
+    assert "publishes nothing" in pub.stdout + pub.stderr + _logs(tmp_path, "mine")
+
+
+def _logs(workdir, name):
+    return "".join(p.read_text() for p in (workdir / "results" / name).rglob("*.log"))
+
+
+def test_config_without_sweeps_hints_layering(tmp_path):
+    lone = tmp_path / "lone.yaml"
+    lone.write_text(yaml.safe_dump({"seed": 7}))
+    proc = snakemake(tmp_path, "figures", "-n", configfile=lone, check=False)
+    assert proc.returncode != 0
+    text = proc.stdout + proc.stderr
+    assert "no sweep defined" in text and "--configfile config/config.yaml" in text, text
+
+
+def test_missing_sweep_is_reported(tmp_path):
+    cfg = yaml.safe_load(CI.read_text())
+    del cfg["sweeps"]["mu_scan"]
+    path = tmp_path / "no_mu.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    proc = snakemake(tmp_path, "figures", "-n", configfile=path)
+    text = proc.stdout + proc.stderr
+    assert "figure fig2b left out: the config has no sweep mu_scan" in text, text
+    assert "results/ci/figures/fig2a.png" in text and "fig2b.png" not in text
+
+
+def test_publish_copies_checks_with_a_manifest(run):
+    """A config that publishes (here only the checks, into a scratch folder) copies the
+    run's report and writes a manifest naming the config and the datasets' commit."""
+    cfg = yaml.safe_load(CI.read_text())
+    cfg["publish"] = {"checks": "showcase/checks"}
+    path = run / "pub.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    snakemake(run, "publish", "-c2", "--config", "allow_dirty=true", configfile=path)
+    report = run / "showcase" / "checks" / "report.md"
+    assert report.read_bytes() == (run / "results/ci/paper_checks/report.md").read_bytes()
+    manifest = (run / "showcase" / "checks" / "PUBLISHED.md").read_text()
+    ds = io.open_dataset(run / "results/ci/sweeps/n_scan.nc")
+    assert ds.attrs["git_commit"] in manifest and "pub.yaml" in manifest
+    assert "report.json" in manifest
+    assert not (run / "figures").exists()  # it publishes what the config names, no more

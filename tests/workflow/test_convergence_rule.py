@@ -36,7 +36,7 @@ def snakemake(workdir, *args, configfile=CI):
 
 def test_convergence_rule_on_ci(tmp_path):
     snakemake(tmp_path, "convergence", "-c2")
-    ds = xr.load_dataset(tmp_path / "results" / "convergence" / "convergence.nc")
+    ds = xr.load_dataset(tmp_path / "results" / "ci" / "convergence" / "convergence.nc")
     block = yaml.safe_load(CI.read_text())["convergence"]
     ids = [s.id for s in conv.settings_of(block)]
     assert list(ds.setting.values) == ids
@@ -45,8 +45,8 @@ def test_convergence_rule_on_ci(tmp_path):
                  "undecided_share", "core_seconds_per_trial", "error", "cost", "pareto"):
         assert name in ds and "units" in ds[name].attrs, name
     assert float(ds.error.sel(setting="reference")) == 0.0
-    assert (tmp_path / "figures" / "speed_accuracy.png").stat().st_size > 1000
-    md = (tmp_path / "paper_checks" / "speed_accuracy.md").read_text()
+    assert (tmp_path / "results" / "ci" / "figures" / "speed_accuracy.png").stat().st_size > 1000
+    md = (tmp_path / "results" / "ci" / "paper_checks" / "speed_accuracy.md").read_text()
     assert "| reference |" in md and "## Recommended settings" in md
     assert "Nothing to be done" in snakemake(tmp_path, "convergence", "-n")
     # one knob value changed: only that setting (and the report) rerun

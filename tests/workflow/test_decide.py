@@ -33,7 +33,7 @@ def decide(workdir, *configs, restart=False):
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "NUMBA_NUM_THREADS": "1"}
     proc = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    return yaml.safe_load((workdir / "results" / "decided.yaml").read_text())
+    return yaml.safe_load((workdir / "results" / "ci" / "decided.yaml").read_text())
 
 
 def key(p):
@@ -48,13 +48,14 @@ def workdir(tmp_path_factory):
 @pytest.fixture(scope="module")
 def claims(workdir):
     path = workdir / "claims.yaml"
-    path.write_text(yaml.safe_dump({"claims": CLAIMS}))
+    # a layered file runs under its own name unless it names the run
+    path.write_text(yaml.safe_dump({"name": "ci", "claims": CLAIMS}))
     return path
 
 
 def test_no_budget_adds_nothing(workdir, claims):
     zero = workdir / "budget0.yaml"
-    zero.write_text(yaml.safe_dump({"decide": {"budget_core_seconds": 0}}))
+    zero.write_text(yaml.safe_dump({"name": "ci", "decide": {"budget_core_seconds": 0}}))
     doc = decide(workdir, claims, zero)
     assert doc["trials"] == {} and doc["trials_added"] == 0
     assert doc["stopped"] == "budget spent" and doc["looks_taken"] == 1
@@ -65,7 +66,7 @@ def test_trials_go_only_where_a_claim_is_undecided_within_budget(workdir, claims
     budget = yaml.safe_load(CI.read_text())["decide"]["budget_core_seconds"]
     assert 0 < doc["core_seconds_estimated"] <= budget
     assert doc["looks_taken"] == 2 and doc["trials_added"] > 0
-    look1 = json.loads((workdir / "results" / "decide" / "look1.json").read_text())["claims"]
+    look1 = json.loads((workdir / "results" / "ci" / "decide" / "look1.json").read_text())["claims"]
     wanted = {key(p) for r in look1.values() if r["verdict"] == "not enough data"
               for p in (r.get("focus") or r.get("points") or [])}
     decided = {key(p) for r in look1.values() if r["verdict"] != "not enough data"
@@ -80,12 +81,12 @@ def test_trials_go_only_where_a_claim_is_undecided_within_budget(workdir, claims
     assert "cannot be decided" in doc["notes"]["off_grid"]
     # the added trials are in the sweep datasets, and the report counts them
     for name, rows in doc["trials"].items():
-        ds = xr.open_dataset(workdir / "results" / "sweeps" / f"{name}.nc")
+        ds = xr.open_dataset(workdir / "results" / "ci" / "sweeps" / f"{name}.nc")
         for r in rows:
             sel = ds["n_trials"].sel(D_over_d=r["D_over_d"], mu=r["mu"], N=r["N"],
                                      method="nearest")
             assert int(sel) == r["trials"] > r["base"]
             assert np.isclose(float(sel.D_over_d), r["D_over_d"])
-    final = json.loads((workdir / "paper_checks" / "report.json").read_text())
+    final = json.loads((workdir / "results" / "ci" / "paper_checks" / "report.json").read_text())
     assert final["meta"]["decided"]["looks_taken"] == 2
     assert any(c.get("trials_added", 0) > 0 for c in final["claims"].values())

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import stats
+from ..stats import outcome_counts
 
 CANONICAL = ("D_over_d", "mu", "N", "trial")
 VERDICTS = ("pass", "fail", "not enough data")
@@ -156,14 +157,11 @@ def resolve(candidates, sweeps, needs):
 def j_points(src, opts, **extra):
     """Per D/d point: clogged k, decided healthy n, totals, usability and its reason."""
     out = src.arr("outcome", **extra)
-    healthy = src.arr("healthy", **extra) == 1
-    valid = np.isin(out, (0, 1, 2))
-    n_total = valid.sum(1)
-    decided = valid & healthy & (out != 2)
-    unhealthy = (valid & ~healthy).sum(1)
-    undecided = (valid & healthy & (out == 2)).sum(1)
-    n = decided.sum(1)
-    k = (decided & (out == 1)).sum(1)
+    healthy = src.arr("healthy", **extra)
+    c = outcome_counts(out, healthy, axis=1)  # the one definition of J (pipeclog.stats)
+    n_total, unhealthy, undecided = c["n_trials"], c["n_unhealthy"], c["n_undecided"]
+    k, n = c["n_clogged"], c["n_clogged"] + c["n_flowed"]
+    decided = np.isin(out, (0, 1)) & (healthy == 1)
     with np.errstate(invalid="ignore", divide="ignore"):
         s_unh = np.where(n_total > 0, unhealthy / np.maximum(n_total, 1), 1.0)
         s_und = np.where(n_total > 0, undecided / np.maximum(n_total, 1), 1.0)

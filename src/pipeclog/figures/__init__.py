@@ -8,6 +8,9 @@ its file formats. Every function has the form ``plot_<id>(dataset, ..., out)`` w
 one path or several (one per format); it reads datasets only and never simulates.
 Captions (for the Snakemake report) are the files ``captions/<id>.rst`` next to this module.
 
+``SWEEP_FIGURE`` (id ``sweep``) is the J(D/d) figure every sweep of a config gets, whatever
+its name (``results/<name>/figures/sweep_<sweep>.png``).
+
 Draw one figure: ``python -m pipeclog.figures fig2a --inputs results/sweeps/n_scan.nc
 --out figures/fig2a.png figures/fig2a.pdf``, or from Python ``render("fig2a", [...], [...])``.
 """
@@ -68,6 +71,9 @@ FIGURES = {
     )
 }
 
+# the figure every sweep gets (J vs D/d per (mu, N), figures/sweep.py), not tied to a sweep name
+SWEEP_FIGURE = Figure("sweep", "sweep:plot_sweep", ("sweeps/<sweep>",), ("png",))
+
 # observable groups each sweep must record for its figures (the rest of J sweeps stay light)
 NEEDS = {
     "n_scan": ("core",),
@@ -98,6 +104,17 @@ def configured(config: dict) -> list[str]:
     return [fid for fid in FIGURES if all(s in sweeps for s in sweeps_of(fid))]
 
 
+def left_out(config: dict) -> dict[str, list[str]]:
+    """The paper figures this config cannot draw, each with the sweeps it lacks (the
+    workflow reports them: a figure is never dropped silently)."""
+    sweeps = config.get("sweeps", {})
+    return {
+        fid: [s for s in sweeps_of(fid) if s not in sweeps]
+        for fid in FIGURES
+        if not all(s in sweeps for s in sweeps_of(fid))
+    }
+
+
 def input_paths(fid: str, results: str = "results") -> list[str]:
     return [f"{results}/{name}.nc" for name in FIGURES[fid].inputs]
 
@@ -122,9 +139,10 @@ def render(fid: str, inputs, out):
     """Open the input datasets and draw figure ``fid`` to ``out`` (paths)."""
     from .. import io
 
-    if fid not in FIGURES:
-        raise ValueError(f"figure {fid!r}: allowed {sorted(FIGURES)}")
-    fig = FIGURES[fid]
+    known = {**FIGURES, SWEEP_FIGURE.id: SWEEP_FIGURE}
+    if fid not in known:
+        raise ValueError(f"figure {fid!r}: allowed {sorted(known)}")
+    fig = known[fid]
     if len(inputs) != len(fig.inputs):
         raise ValueError(
             f"figure {fid}: {len(inputs)} inputs given, it reads "

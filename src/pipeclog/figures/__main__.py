@@ -5,12 +5,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import FIGURES, render
+from . import FIGURES, SWEEP_FIGURE, render
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pipeclog.figures", description=__doc__)
-    ap.add_argument("figure", choices=sorted(FIGURES), metavar="ID", help="figure id")
+    ap.add_argument("figure", choices=sorted([*FIGURES, SWEEP_FIGURE.id]), metavar="ID",
+                    help="figure id (fig2a, ...; 'sweep': J(D/d) of any one sweep dataset)")
     ap.add_argument("--inputs", nargs="+", required=True, help="datasets, in the figure's order")
     ap.add_argument("--out", nargs="+", required=True, help="output files (.png, .pdf, .gif)")
     args = ap.parse_args(argv)

@@ -1,0 +1,42 @@
+"""The figure any sweep gets without code: J against D/d, one curve per (mu, N) point of the
+sweep, with Wilson 95% intervals (``results/<name>/figures/sweep_<sweep>.png``).
+
+J is the clogged share of the decided healthy trials (``pipeclog.stats``); a curve with no
+decided trial is left out and named in the panel. The sweep's own description (the
+``description`` key of its config block) is the title.
+"""
+
+from __future__ import annotations
+
+import json
+
+from . import data, style
+from .probability import _errorbar, _J_axes
+
+
+def plot_sweep(ds, out):
+    """J vs D/d for every (mu, N) of the sweep."""
+    fig, ax = style.figure()
+    ax = ax[0, 0]
+    mus, Ns = data.coord(ds, "mu"), data.coord(ds, "N")
+    pairs = [(mu, N) for mu in mus for N in Ns]
+    colors = style.colors(len(pairs), "viridis")
+    empty = []
+    for k, ((mu, N), c) in enumerate(zip(pairs, colors, strict=True)):
+        x, J, lo, hi = data.j_curve(ds, mu=mu, N=N)
+        label = style.params(N=N if len(Ns) > 1 else None, mu=mu if len(mus) > 1 else None)
+        if len(x) == 0:
+            empty.append(label or f"mu={mu:g}, N={N:g}")
+            continue
+        _errorbar(ax, x, J, lo, hi, color=c, marker=style.MARKERS[k % 10], ms=3,
+                  label=label or None)
+    if empty:
+        style.note(ax, "no decided trials: " + "; ".join(empty))
+    _J_axes(ax, drop=False)
+    sweep = json.loads(ds.attrs.get("sweep_config", "{}"))
+    title = sweep.get("description") or ds.attrs.get("sweep", "sweep")
+    fixed = style.params(N=Ns[0] if len(Ns) == 1 else None, mu=mus[0] if len(mus) == 1 else None)
+    ax.set_title(f"{title}" + (f"\n{fixed}" if fixed else ""), fontsize=6.5)
+    if len(pairs) > 1:
+        style.legend(ax)
+    return style.save(fig, out)

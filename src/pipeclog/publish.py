@@ -1,0 +1,135 @@
+"""Publish a finished run: copy its figures and checks from ``results/<name>/`` into the
+committed showcase (``figures/``, ``paper_checks/`` for config/config.yaml; the folders of
+the config's ``publish`` key), with a manifest naming what made them.
+
+The workflow never writes the showcase itself: the rules write under ``results/<name>/``
+and only this step (``snakemake publish``) copies, so a fresh clone reruns everything, a
+small config cannot overwrite the showcase, and a run of a clean checkout records a clean
+commit. The manifest (``PUBLISHED.md`` in each destination folder) lists every file with its
+SHA-256, the run name, the config files, and the commits recorded by the datasets the files
+come from; publishing refuses datasets made from a dirty tree unless ``--allow-dirty``.
+
+    python -m pipeclog.publish --name default --configs config/config.yaml \\
+        --datasets results/default/sweeps/*.nc --pairs SRC DEST [SRC DEST ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import shutil
+import sys
+from pathlib import Path
+
+MANIFEST = "PUBLISHED.md"
+
+
+def showcase_paths(outputs, publish: dict) -> dict[str, str]:
+    """{run output: showcase path} for the outputs a config publishes: files under a
+    ``paper_checks/`` folder go to ``publish["checks"]``, paper figures (not the per-sweep
+    ``sweep_*`` ones) under ``figures/`` to ``publish["figures"]``; nothing for a config
+    without ``publish``."""
+    out = {}
+    for p in outputs:
+        parts, name = Path(p).parts, Path(p).name
+        if "paper_checks" in parts[:-1]:
+            kind = "checks"
+        elif "figures" in parts[:-1] and not name.startswith("sweep_"):
+            kind = "figures"
+        else:
+            continue
+        if kind in publish:
+            out[str(p)] = f"{publish[kind]}/{name}"
+    return out
+
+
+def dataset_commits(paths) -> list[str]:
+    """The distinct git commits recorded by the datasets (their ``git_commit`` attribute)."""
+    import netCDF4
+
+    commits = set()
+    for p in paths:
+        with netCDF4.Dataset(p) as nc:
+            commits.add(str(getattr(nc, "git_commit", "unknown")))
+    return sorted(commits)
+
+
+def sha256(path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def publish(pairs, name, configs, datasets, allow_dirty=False) -> list[Path]:
+    """Copy each ``(source, destination)``; write one manifest per destination folder.
+    Returns the manifests written. Raises ``ValueError`` (before copying anything) for a
+    missing source or datasets from a dirty tree."""
+    pairs = [(Path(a), Path(b)) for a, b in pairs]
+    missing = [str(a) for a, _ in pairs if not a.is_file()]
+    if missing:
+        raise ValueError(f"publish: missing outputs of the run {name!r}: {missing}")
+    commits = dataset_commits(datasets)
+    dirty = [c for c in commits if c.endswith("-dirty") or c == "unknown"]
+    if dirty and not allow_dirty:
+        raise ValueError(
+            f"publish: the datasets of run {name!r} were made from {dirty} (not a clean "
+            "commit); rerun from a clean checkout, or pass --allow-dirty to publish anyway"
+        )
+    folders: dict[Path, list[tuple[Path, Path]]] = {}
+    for src, dest in pairs:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        tmp = dest.with_name(f".{dest.name}.part")
+        shutil.copyfile(src, tmp)
+        os.replace(tmp, dest)
+        folders.setdefault(dest.parent, []).append((src, dest))
+    written = []
+    for folder, files in folders.items():
+        lines = [
+            "# Published outputs",
+            "",
+            f"Copied by `snakemake publish` from the run `{name}` (config: "
+            + ", ".join(f"`{c}`" for c in configs)
+            + "), made by pipeclog at commit "
+            + ", ".join(f"`{c}`" for c in commits)
+            + " (the datasets' `git_commit`).",
+            "",
+            "| file | from | sha256 |",
+            "|---|---|---|",
+            *(f"| `{d.name}` | `{s.as_posix()}` | `{sha256(d)}` |" for s, d in sorted(files)),
+            "",
+        ]
+        manifest = folder / MANIFEST
+        manifest.write_text("\n".join(lines))
+        written.append(manifest)
+    return written
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.publish", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--name", required=True, help="the run name (results/<name>/)")
+    ap.add_argument("--configs", nargs="+", default=[], help="the config files of the run")
+    ap.add_argument("--datasets", nargs="+", default=[],
+                    help="sweep datasets whose recorded commits the manifest names")
+    ap.add_argument("--pairs", nargs="+", required=True, metavar="PATH",
+                    help="source and destination, alternating")
+    ap.add_argument("--allow-dirty", action="store_true",
+                    help="publish datasets made from a tree with uncommitted changes")
+    args = ap.parse_args(argv)
+    if len(args.pairs) % 2:
+        ap.error("--pairs: an even number of paths (source destination ...)")
+    pairs = list(zip(args.pairs[::2], args.pairs[1::2], strict=True))
+    try:
+        for m in publish(pairs, args.name, args.configs, args.datasets, args.allow_dirty):
+            print(f"wrote {m}")
+    except ValueError as err:
+        print(err, file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

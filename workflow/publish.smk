@@ -1,0 +1,61 @@
+# Publish: the committed showcase, copied from this run (pipeclog.publish), with a manifest
+# (PUBLISHED.md: files, SHA-256, config, the datasets' commits). Only a config whose last
+# file sets `publish` (config/config.yaml: figures/, paper_checks/; paper.yaml:
+# figures/paper/, paper_checks/paper/) publishes; the rules above never write there.
+#
+#   snakemake -c2 publish               paper figures and the checks' report
+#   snakemake -c2 publish_convergence   the speed/accuracy study's figure and table
+
+from pipeclog.publish import showcase_paths as _showcase
+
+_PUB = config.get("publish", {})
+_PUB_CONFIGS = " ".join(grid.config_names(workflow.overwrite_configfiles))
+_PUB_MAIN = _showcase(FIGURES + CHECKS, _PUB)
+_PUB_CONV = _showcase(CONVERGENCE, _PUB)
+_PUB_DIRTY = str(config.get("allow_dirty", False)).lower() in ("true", "1", "yes")
+_PUB_SHELL = (
+    "if [ -z '{params.pairs}' ]; then echo 'the config {params.name} publishes nothing"
+    " (its last config file has no publish key)' >&2; exit 1; fi;"
+    " python -m pipeclog.publish --name {params.name} --configs {params.configs}"
+    " --datasets {input.datasets} --pairs {params.pairs} {params.dirty} > {log} 2>&1"
+)
+
+
+rule publish:
+    localrule: True
+    input:
+        outputs=list(_PUB_MAIN),
+        datasets=grid.sweep_paths(config) if _PUB_MAIN else [],
+    output:
+        list(_PUB_MAIN.values()),
+    log:
+        f"{RESULTS}/logs/publish/publish.log",
+    params:
+        pairs=" ".join(f"{a} {b}" for a, b in _PUB_MAIN.items()),
+        configs=_PUB_CONFIGS,
+        name=config["name"],
+        dirty="--allow-dirty" if _PUB_DIRTY else "",
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        _PUB_SHELL
+
+
+rule publish_convergence:
+    localrule: True
+    input:
+        outputs=list(_PUB_CONV),
+        datasets=CONVERGENCE[:1] if _PUB_CONV else [],
+    output:
+        list(_PUB_CONV.values()),
+    log:
+        f"{RESULTS}/logs/publish/publish_convergence.log",
+    params:
+        pairs=" ".join(f"{a} {b}" for a, b in _PUB_CONV.items()),
+        configs=_PUB_CONFIGS,
+        name=config["name"],
+        dirty="--allow-dirty" if _PUB_DIRTY else "",
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        _PUB_SHELL
