@@ -17,12 +17,19 @@ STEEL_DENSITY = 7800.0  # kg/m^3, stainless steel disks (paper, Methods)
 QUIET_SPEED = 1e-3  # m/s: largest disk speed at the plate's removal for a healthy trial
 
 ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
+# Gauss-Seidel stopping tests (engine/core.py): LMGC90's QuadDV alone, or its whole 'Quad'
+# test (QuadDV, QuadDVR and |MeanDVoR| each below tol)
+STOP_TESTS = {"quad_dv": 0, "quad": 1}
+# settings added after results were recorded: left out of as_dict() while at their default,
+# so the settings hash (grid.settings_hash) of every chunk recorded before them stays
+LATER_SETTINGS = ("stop_test",)
 
 # the kernels' view of the settings (a numba-friendly named tuple; floats and ints only)
 KernelParams = namedtuple(
     "KernelParams",
     "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed "
-    "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order skip",
+    "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order skip "
+    "stop_test",
 )
 
 
@@ -47,6 +54,9 @@ class EngineSettings:
     # same numbers bitwise, fewer solves (off only to measure what it saves)
     skip_unchanged: bool = True
     g: float = G_STANDARD  # m/s^2
+    # the Gauss-Seidel stopping test: "quad_dv" (LMGC90's QuadDV alone, the default) or "quad"
+    # (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)
+    stop_test: str = "quad_dv"
 
     BOUNDS = {
         "dt": (1e-6, 1e-2, "s"),
@@ -75,12 +85,19 @@ class EngineSettings:
                 )
         if self.order not in ORDERS:
             raise ValueError(f"engine setting order={self.order!r}: allowed {sorted(ORDERS)}")
+        if self.stop_test not in STOP_TESTS:
+            raise ValueError(f"engine setting stop_test={self.stop_test!r}: allowed "
+                             f"{sorted(STOP_TESTS)}")
 
     def replace(self, **changes) -> EngineSettings:
         return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        out = dataclasses.asdict(self)
+        for name in LATER_SETTINGS:
+            if out[name] == EngineSettings.__dataclass_fields__[name].default:
+                del out[name]
+        return out
 
     def kernel(self, D, H, mu_p, mu_w, mu_b=None, base_y=0.0) -> KernelParams:
         return KernelParams(
@@ -93,6 +110,7 @@ class EngineSettings:
             stop_speed=float(self.stop_speed), max_discharge_steps=int(self.max_discharge_steps),
             flow_speed=float(self.flow_speed), cold_start=int(bool(self.cold_start)),
             order=int(ORDERS[self.order]), skip=int(bool(self.skip_unchanged)),
+            stop_test=int(STOP_TESTS[self.stop_test]),
         )
 
 

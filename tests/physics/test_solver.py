@@ -24,7 +24,15 @@ import pytest
 from conftest import R_DISK, RHO, Bodies
 
 from pipeclog import engine
-from pipeclog.engine.core import ORDER_DETECTION, WALL_LEFT, WALL_RIGHT, WARM_SLOTS, gauss_seidel
+from pipeclog.engine.core import (
+    ORDER_DETECTION,
+    STOP_QUAD,
+    WALL_LEFT,
+    WALL_RIGHT,
+    WARM_SLOTS,
+    complementarity_residual,
+    gauss_seidel,
+)
 from pipeclog.settings import EngineSettings
 
 ANGLE = np.radians(30.0)
@@ -133,3 +141,55 @@ def test_pyramid_step_with_a_stale_warm_impulse_matches_the_cold_start():
         np.testing.assert_allclose(ends[STALE][pr], ends[0.0][pr], rtol=1e-12, atol=1e-15 * rn)
     np.testing.assert_allclose(ends[0.0][(0, 1)], [rn, MU * rn], rtol=1e-12)
     np.testing.assert_allclose(ends[0.0][(0, 2)], [0.0, 0.0], atol=1e-15 * rn)
+
+
+@pytest.mark.parametrize("check_every", [1, 50])
+def test_whole_quad_test_solves_the_pyramid_from_the_stale_warm_start(check_every):
+    # LMGC90's whole 'Quad' test (QuadDV, QuadDVR, |MeanDVoR|) on the same scene: the sweep
+    # that zeroes the stale impulse has rloc = (5 + 0) / 2 != 0, so it is not converged
+    # either, and the solve ends at the exact solution
+    mass = _mass()
+    rad = np.array([R_DISK])
+    im, iI = engine.inverse_mass_and_inertia(rad, np.array([RHO]))
+    s, c = np.sin(ANGLE), np.cos(ANGLE)
+    C = np.array([[s, c, 0.0, 1 / mass, 3 / mass, MU], [-s, c, 0.0, 1 / mass, 3 / mass, MU]])
+    ci, cj = np.array([0, 0]), np.array([WALL_LEFT, WALL_RIGHT])
+    R = np.array([[0.0, 0.0], [STALE, 0.0]])
+    vx, vy, w = np.array([-SPEED]), np.zeros(1), np.zeros(1)
+    p = EngineSettings(stop_test="quad")
+    gauss_seidel(2, ci, cj, C, R, np.empty(2, np.int64), vx, vy, w, rad, im, iI, np.array([0]),
+                 1, p.dt, p.tol, p.max_iter, check_every, ORDER_DETECTION, 1, np.uint64(1),
+                 STOP_QUAD)
+    rn = SPEED * s * mass
+    np.testing.assert_allclose(R, [[rn, MU * rn], [0.0, 0.0]], rtol=1e-12, atol=1e-15 * rn)
+    assert _normal_speeds(ci, cj, C, 2, vx, vy, w, p.dt).min() >= -APPROACH_TOL
+
+
+def test_complementarity_residual_is_zero_exactly_at_the_solution():
+    # The held-supports scene, with the end velocities built here from the impulses
+    # (v = v_free + r_n n / m + r_t t / m, w = R r_t / I): the exact solution has residual 0
+    # (to rounding), the force-free state the old exit left has no impulse and a closing
+    # contact (residual 1 by definition where, as here, g = 0 leaves no weight to scale by),
+    # and a frictionless answer (r_t = 0: the contact
+    # slides with no friction force) or one that overshoots (r_n 10% high: the contact opens
+    # with a force) violates the law at a fraction of the impulse scale.
+    mass = _mass()
+    inertia = 0.5 * mass * R_DISK**2
+    s, c = np.sin(ANGLE), np.cos(ANGLE)
+    C = np.array([[s, c, 0.0, 1 / mass, 3 / mass, MU], [-s, c, 0.0, 1 / mass, 3 / mass, MU]])
+    ci, cj = np.array([0, 0]), np.array([WALL_LEFT, WALL_RIGHT])
+    rad = np.array([R_DISK])
+    rn = SPEED * s * mass
+
+    def residual(r_left):
+        rn_, rt_ = r_left
+        n, t = C[0, :2], np.array([C[0, 1], -C[0, 0]])
+        v = np.array([-SPEED, 0.0]) + (rn_ * n + rt_ * t) / mass
+        R = np.array([r_left, [0.0, 0.0]], float)
+        return complementarity_residual(2, ci, cj, C, R, v[:1], v[1:], np.array(
+            [R_DISK * rt_ / inertia]), rad, 5e-4, 0.0)
+
+    assert residual((rn, MU * rn)) < 1e-14
+    assert residual((0.0, 0.0)) == 1.0
+    assert 0.1 < residual((rn, 0.0)) < 1.0
+    assert 0.01 < residual((1.1 * rn, 1.1 * MU * rn)) < 1.0

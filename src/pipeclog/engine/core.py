@@ -43,6 +43,9 @@ ORDER_REVERSED = 1
 ORDER_SHUFFLED = 2
 ORDER_SYMMETRIC = 3  # forward and backward sweeps in turn
 
+STOP_QUAD_DV = 0  # LMGC90's QuadDV alone
+STOP_QUAD = 1  # LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR|
+
 
 @jit
 def inverse_mass_and_inertia(rad, rho):
@@ -292,7 +295,7 @@ def bare_sweeps(V, Q, IJ, sweeps, repeats):
 
 @jit
 def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, tol,
-                 max_iter, check_every, mode, skip, rng):
+                 max_iter, check_every, mode, skip, rng, stop_test=STOP_QUAD_DV):
     """Nonlinear Gauss-Seidel on the contact impulses R[:m] (N s), from the warm start R[:m]
     and the free velocities (vx, vy, w); body velocities are kept equal to
     V_free + M^-1 H R throughout, so each contact reads its local velocity directly. On
@@ -304,6 +307,20 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
     under-estimates the error when Gauss-Seidel converges slowly (long force chains), so a
     test after a single sweep can accept a creeping state: see the convergence study.
     Returns (sweeps, single-contact solves, residual, rng state).
+
+    ``stop_test``: STOP_QUAD_DV tests that norm alone (err = sqrt(sum |W_kk dr_k|^2 /
+    sum |W_kk r_k|^2), r the impulse after the visit). STOP_QUAD is LMGC90's whole 'Quad'
+    test (its nlgs module, as read from its source): with r the impulse before a contact's
+    solve and r' after it, rloc = (r + r') / 2, dv = W_kk (r - r'),
+        QuadDV   = sqrt(sum |dv|^2 / sum (|W r|^2 + |W r'|^2) / 2)
+        QuadDVR  = sqrt(n_act sum |dv|^2 |rloc|^2) / sum (W r.r + W r'.r') / 2
+        MeanDVoR = sum rloc.dv / sum (W r.r + W r'.r') / 2
+    (n_act: contacts with rloc != 0), each below tol; err is the largest of the three.
+    LMGC90 measures them on a separate pass that solves every contact without writing the
+    result back; here, as for QuadDV, they are measured on the test sweep itself (which
+    updates), so no extra sweep is paid; both vanish at a fixed point. Where no contact
+    carries an impulse (LMGC90 then reports converged), a sweep that changed nothing is
+    converged and one that changed something is not (err = 1), as for QuadDV.
 
     Layout for the sweep: the contacts are packed, in the order the sweep visits them, into
     one row of 8 doubles each (a cache line: n, gap term, W_nn, W_tt, mu, r_n, r_t), and each
@@ -346,6 +363,12 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
                 sweep[k], sweep[s] = sweep[s], sweep[k]
         sum_dv = 0.0
         sum_v = 0.0
+        # the whole 'Quad' test's sums (stop_test == STOP_QUAD)
+        sum_wrwr = 0.0
+        sum_dvdvrr = 0.0
+        sum_dvor = 0.0
+        sum_wrr = 0.0
+        n_act = 0
         # the residual is needed only on test sweeps (and the last); other sweeps only ask
         # whether any impulse is left, which ends force-free steps after one sweep
         check = (it + 1) % check_every == 0 or it + 1 == max_iter
@@ -387,6 +410,18 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
                 vt = wt * rt
                 sum_dv += dvn * dvn + dvt * dvt
                 sum_v += vn * vn + vt * vt
+                if stop_test == STOP_QUAD:
+                    vn0 = wn * rn0
+                    vt0 = wt * rt0
+                    sum_wrwr += 0.5 * (vn0 * vn0 + vt0 * vt0 + vn * vn + vt * vt)
+                    sum_wrr += 0.5 * (vn0 * rn0 + vt0 * rt0 + vn * rn + vt * rt)
+                    rln = 0.5 * (rn0 + rn)
+                    rlt = 0.5 * (rt0 + rt)
+                    rr = rln * rln + rlt * rlt
+                    sum_dvdvrr += (dvn * dvn + dvt * dvt) * rr
+                    sum_dvor -= rln * dvn + rlt * dvt  # dv = W (r - r') = -(dvn, dvt)
+                    if rr != 0.0:
+                        n_act += 1
             elif rn != 0.0 or rt != 0.0:
                 loaded = True
         it += 1
@@ -395,7 +430,13 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
         # (one that opened them may have hidden a closing contact), so the next sweep, from
         # all-zero impulses, decides
         if check:
-            if sum_v > 0.0:
+            if stop_test == STOP_QUAD:
+                if n_act > 0 and sum_wrr > 0.0 and sum_wrwr > 0.0:
+                    err = max(np.sqrt(sum_dv / sum_wrwr),
+                              np.sqrt(n_act * sum_dvdvrr) / sum_wrr, abs(sum_dvor) / sum_wrr)
+                else:
+                    err = 1.0 if changed else 0.0
+            elif sum_v > 0.0:
                 err = np.sqrt(sum_dv / sum_v)
             else:
                 err = 1.0 if changed else 0.0  # the change is all of the impulse scale
@@ -416,6 +457,63 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
         R[perm[kk], 0] = Q[kk, 6]
         R[perm[kk], 1] = Q[kk, 7]
     return it, solves, err, rng
+
+
+@jit
+def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
+    """How far the step's impulses R[:m] and end velocities (vx, vy, w) are from solving its
+    contact problem, relative to the impulse scale:
+        sqrt(sum |e_k|^2 / sum (|r_k|^2 + (rho_k g h)^2))
+    over the contacts, with the natural-map residual of the contact law (De Saxce's form of IQS and
+    Coulomb: r in K = {|r_t| <= mu r_n}, u~ = (u_n + max(0, g/h) + mu |u_t|, u_t) in K*,
+    r . u~ = 0, which holds exactly when r = P_K(r - rho u~) for any rho > 0)
+        e_k = r_k - P_K(r_k - rho_k u~_k),   rho_k = 1 / W_nn,k (kg: e_k is an impulse).
+    It is 0 exactly at a solution, whatever solver found it (Gauss-Seidel's stopping norm
+    measures the last sweep's change instead). rho_k g h, the impulse that holds a resting
+    contact against one step of gravity, floors the scale: a force-free step (a column in
+    free fall, impulses 0 or rounding noise) reads its rounding-level error against the
+    weight's scale, not as 0/0. Where the scale is 0 (no impulse, g = 0) the measure is 0 if
+    the law holds, else 1. Read-only; one pass over the contacts, in detection order
+    (obstacles at rest)."""
+    gh = g * h
+    sum_e = 0.0
+    sum_r = 0.0
+    for k in range(m):
+        i = ci[k]
+        j = cj[k]
+        nx = C[k, 0]
+        ny = C[k, 1]
+        dvx = vx[i]
+        dvy = vy[i]
+        spin = rad[i] * w[i]
+        if j >= 0:
+            dvx -= vx[j]
+            dvy -= vy[j]
+            spin += rad[j] * w[j]
+        un = dvx * nx + dvy * ny + max(0.0, C[k, 2]) / h
+        ut = dvx * ny - dvy * nx + spin
+        mu = C[k, 5]
+        rn = R[k, 0]
+        rt = R[k, 1]
+        rho = 1.0 / C[k, 3]
+        zn = rn - rho * (un + mu * abs(ut))
+        zt = rt - rho * ut
+        if abs(zt) <= mu * zn:  # in K
+            pn = zn
+            pt = zt
+        elif mu * abs(zt) <= -zn:  # in the polar cone: projects to the apex
+            pn = 0.0
+            pt = 0.0
+        else:  # onto the edge of K on z's side
+            pn = (zn + mu * abs(zt)) / (1.0 + mu * mu)
+            pt = mu * pn if zt > 0.0 else -mu * pn
+        en = rn - pn
+        et = rt - pt
+        sum_e += en * en + et * et
+        sum_r += rn * rn + rt * rt + (rho * gh) * (rho * gh)
+    if sum_r > 0.0:
+        return np.sqrt(sum_e / sum_r)
+    return 1.0 if sum_e > 0.0 else 0.0
 
 
 @jit
@@ -476,7 +574,7 @@ def step(S, W, order, nalive, has_base, p, rng):
     m, pen, overflow = predict(S, W, order, nalive, has_base, p)
     it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
                                         nalive, h, p.tol, p.max_iter, p.check_every, p.order,
-                                        p.skip, rng)
+                                        p.skip, rng, p.stop_test)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
     for a in range(nalive):
         i = order[a]

@@ -18,7 +18,7 @@ snapshots during the discharge.
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from .core import WARM_SLOTS, inverse_mass_and_inertia, step
+from .core import WARM_SLOTS, complementarity_residual, inverse_mass_and_inertia, step
 
 # stats[] layout (CAP_HITS: discharge steps that hit the sweep cap; the deposition's impacts
 # are counted apart in CAP_HITS_SETTLE: they do not touch the clog decision)
@@ -38,7 +38,12 @@ PROFILE_BINS = ("1", "2-50", "51-100", "101-1000", "over-1000")
 PROFILE_PHASES = ("deposition", "discharge")
 _NBINS = len(PROFILE_BINS)
 _PROFILE_VISITS = _NBINS * len(PROFILE_PHASES)  # offset of the visit counts after the steps
-NSTATS = PROFILE + 2 * _PROFILE_VISITS
+# then the largest complementarity residual of a step (core.complementarity_residual: the
+# distance of the step's impulses from solving its contact problem, relative to the impulse
+# scale), over every step and over the discharge's
+MAX_COMPL = PROFILE + 2 * _PROFILE_VISITS
+MAX_COMPL_DISCHARGE = MAX_COMPL + 1
+NSTATS = MAX_COMPL + 2
 STAT_NAMES = (
     "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
     "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
@@ -46,7 +51,9 @@ STAT_NAMES = (
     "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
     "cap_hits_settle", "final_converged", "release_speed", "contact_solves",
 ) + tuple(f"{kind}_{phase}_sweeps_{b}" for kind in ("steps", "visits")
-          for phase in PROFILE_PHASES for b in PROFILE_BINS)
+          for phase in PROFILE_PHASES for b in PROFILE_BINS) + (
+    "max_complementarity", "max_complementarity_discharge",
+)
 
 FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
 OUTCOME_NAMES = ("flowed", "clogged", "undecided")
@@ -196,6 +203,9 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
         m, it, solves, err, pen, of, rng = step(S, W, order, nalive, True, p, rng)
         settle += 1
         _account(stats, CAP_HITS_SETTLE, m, it, solves, err, pen, of, p.max_iter)
+        stats[MAX_COMPL] = max(stats[MAX_COMPL],
+                               complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt,
+                                                        p.g))
         if _max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
             settled = True
             break
@@ -229,6 +239,10 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
         ds += 1
         _account(stats, CAP_HITS, m, it, solves, err, pen, of, p.max_iter)
         stats[MAX_RES_DISCHARGE] = max(stats[MAX_RES_DISCHARGE], err)
+        compl = complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt,
+                                                        p.g)
+        stats[MAX_COMPL] = max(stats[MAX_COMPL], compl)
+        stats[MAX_COMPL_DISCHARGE] = max(stats[MAX_COMPL_DISCHARGE], compl)
         # disks whose top is below the open end have left the pipe
         k = 0
         for a in range(nalive):
