@@ -1,0 +1,248 @@
+"""A step's local contact problem, taken out of a trial: to solve it with another solver
+(Siconos, tests/siconos) and compare.
+
+The problem of one step (engine/core.py): with the free velocities V_free of the bodies and
+the contacts found at the predicted configuration, find the impulses r (N s, per contact
+(r_n, r_t)) with
+
+    u = W r + q,   W = G M^-1 G^T (2m x 2m),   q = G V_free + (max(0, g_k) / h, 0)_k,
+    r_k in K_k = {|r_t| <= mu_k r_n},  u~_k = (u_n + mu_k |u_t|, u_t) in K_k*,  r_k . u~_k = 0
+
+(IQS and Coulomb in De Saxce's form, the gap term folded into q). G maps the bodies'
+velocities (v_x, v_y, w per disk; obstacles have none) to each contact's local velocity in
+its frame (n from the antagonist to the candidate, t = (n_y, -n_x)):
+u_n = (v_i - v_j) . n, u_t = (v_i - v_j) . t + R_i w_i + R_j w_j. Rows and columns are per
+contact, normal first: index 2k is contact k's normal, 2k + 1 its tangent (Siconos' fc2d
+layout). W is dense: a reference check, not a solver's data structure.
+
+``hard_steps`` runs a trial of the protocol step by step with the engine's own kernels (the
+same calls as engine.trial.run_trial, so the same numbers: tested against it) and keeps the
+steps whose Gauss-Seidel took the most sweeps; ``save_problem``/``load_problem`` write and
+read one step as an .npz file (W, q, mu, the warm start, our solution and its sweeps).
+"""
+
+from __future__ import annotations
+
+import heapq
+from pathlib import Path
+
+import numpy as np
+
+from . import engine
+from .engine import core, trial
+from .protocol import DEFAULT_SEED, PipePoint, kernel_params, prepare
+from .settings import EngineSettings
+
+
+def delassus(m, ci, cj, C, rad, im, iI):
+    """(W[2m, 2m], G[2m, 3n]) of contacts ci, cj (an obstacle: cj < 0) with normals C[:, 0:2],
+    between disks of radius rad[n], inverse mass im[n] and inverse inertia iI[n]."""
+    n = len(rad)
+    G = np.zeros((2 * m, 3 * n))
+    for k in range(m):
+        i, j = int(ci[k]), int(cj[k])
+        nx, ny = C[k, 0], C[k, 1]
+        G[2 * k, 3 * i: 3 * i + 2] = (nx, ny)
+        G[2 * k + 1, 3 * i: 3 * i + 3] = (ny, -nx, rad[i])
+        if j >= 0:
+            G[2 * k, 3 * j: 3 * j + 2] = (-nx, -ny)
+            G[2 * k + 1, 3 * j: 3 * j + 3] = (-ny, nx, rad[j])
+    minv = np.empty(3 * n)
+    minv[0::3] = im
+    minv[1::3] = im
+    minv[2::3] = iI
+    return (G * minv) @ G.T, G
+
+
+def local_problem(m, ci, cj, C, R_warm, vx, vy, w, rad, im, iI, h):
+    """The step's problem as a dict: W, q, mu (per contact) and the warm start r_warm[2m],
+    from the contacts of ``predict`` and the free velocities (vx, vy, w)."""
+    W, G = delassus(m, ci, cj, C, rad, im, iI)
+    v = np.empty(3 * len(rad))
+    v[0::3], v[1::3], v[2::3] = vx, vy, w
+    q = G @ v
+    q[0::2] += np.maximum(0.0, C[:m, 2]) / h
+    return dict(W=W, q=q, mu=C[:m, 5].copy(), r_warm=R_warm[:m].reshape(-1).copy())
+
+
+def residual(W, q, mu, r, gh=0.0):
+    """The relative natural-map residual of impulses r[2m] (the measure of
+    engine.core.complementarity_residual, from W and q):
+    sqrt(sum |e_k|^2 / sum (|r_k|^2 + (rho_k gh)^2)), e_k = r_k - P_K(r_k - rho_k u~_k),
+    rho_k = 1 / W_nn,k, gh = g h (m/s: a problem's ``gh``); 0 or 1 where the scale is 0."""
+    r = np.asarray(r, float).reshape(-1, 2)
+    u = (W @ r.reshape(-1) + q).reshape(-1, 2)
+    rho = 1.0 / np.diag(W)[0::2]
+    zn = r[:, 0] - rho * (u[:, 0] + mu * np.abs(u[:, 1]))
+    zt = r[:, 1] - rho * u[:, 1]
+    inside = np.abs(zt) <= mu * zn
+    apex = ~inside & (mu * np.abs(zt) <= -zn)
+    pn = np.where(inside, zn, np.where(apex, 0.0, (zn + mu * np.abs(zt)) / (1 + mu * mu)))
+    pt = np.where(inside, zt, np.where(apex, 0.0, np.sign(zt) * mu * pn))
+    e = float(np.sum((r[:, 0] - pn) ** 2 + (r[:, 1] - pt) ** 2))
+    s = float(np.sum(r * r) + np.sum((rho * gh) ** 2))
+    if s > 0.0:
+        return float(np.sqrt(e / s))
+    return 1.0 if e > 0.0 else 0.0
+
+
+class _Step:
+    """What a step's solve starts from (contacts, warm start, free velocities, body order),
+    enough to build its problem and to solve it again with our Gauss-Seidel."""
+
+    def __init__(self, index, phase, m, W, S, order, nalive, rng):
+        ci, cj, C, R = W[:4]
+        vx, vy, w = S[2:5]
+        self.index, self.phase, self.m = index, phase, m
+        self.ci, self.cj, self.C, self.R = ci[:m].copy(), cj[:m].copy(), C[:m].copy(), R[:m].copy()
+        self.vx, self.vy, self.w = vx.copy(), vy.copy(), w.copy()
+        self.order, self.nalive, self.rng = order.copy(), nalive, rng
+
+
+def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_test=None,
+           cold=False):
+    """Our Gauss-Seidel on a recorded step from its warm start (from zero if ``cold``):
+    (R, sweeps, err)."""
+    R = np.zeros_like(st.R) if cold else st.R.copy()
+    vx, vy, w = st.vx.copy(), st.vy.copy(), st.w.copy()
+    it, _, err, _ = core.gauss_seidel(
+        st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
+        st.order, st.nalive, p.dt, p.tol if tol is None else tol,
+        p.max_iter if max_iter is None else max_iter,
+        p.check_every if check_every is None else check_every, p.order, p.skip, st.rng,
+        p.stop_test if stop_test is None else stop_test)
+    return R, it, err
+
+
+def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | None = None,
+               seed: int = DEFAULT_SEED, count: int = 3, phases=("deposition", "discharge"),
+               tight_tol: float | None = None, tight_max_iter: int = 200000):
+    """Run one trial of the protocol and return its ``count`` hardest steps (most sweeps) of
+    the given phases as problems, hardest first: dicts with W, q, mu, r_warm, r_ours, sweeps,
+    err, gh (g h, m/s, the residual's floor), residual_engine (core.complementarity_residual
+    of our solution), step, phase, m; and with ``tight_tol`` r_tight, sweeps_tight, err_tight:
+    our Gauss-Seidel from the same warm start run to that tolerance, and r_tight_cold,
+    sweeps_tight_cold, err_tight_cold: the same from zero impulses. Also the trial's counts
+    (dict: outcome, total_iterations, settle_steps, discharge_steps), to check it against
+    run_trial."""
+    settings = settings or EngineSettings()
+    X0, Y0, seeds = prepare(point, [trial_index], seed)
+    n = point.N
+    rad = np.full(n, 0.5 * point.d)
+    rho = np.full(n, point.density)
+    _, p = kernel_params(point, settings)
+    im, iI = engine.inverse_mass_and_inertia(rad, rho)
+    x, y = X0[0].copy(), Y0[0].copy()
+    vx, vy, w = np.zeros(n), np.zeros(n), np.zeros(n)
+    S = (x, y, vx, vy, w, rad, im, iI, np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+    cap = engine.contact_capacity(n)
+    W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
+         np.zeros((cap, 2)), np.empty(cap, np.int64), np.zeros(n, np.int64),
+         np.empty((n, core.WARM_SLOTS), np.int64), np.empty((n, core.WARM_SLOTS, 2)))
+    ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
+    order = np.argsort(y)
+    rng = np.uint64(seeds[0])
+    kept: list = []  # heap of (sweeps, -step, serial, _Step, R after, err, residual)
+    total_it = 0
+    serial = 0
+
+    def one_step(nalive, has_base, index, phase):
+        nonlocal rng, total_it, serial
+        m, _, _ = core.predict(S, W, order, nalive, has_base, p)
+        st = _Step(index, phase, m, W, S, order, nalive, rng) if phase in phases else None
+        it, _, err, rng = core.gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
+                                            order, nalive, p.dt, p.tol, p.max_iter,
+                                            p.check_every, p.order, p.skip, rng, p.stop_test)
+        compl = core.complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt, p.g)
+        core.remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
+        th, h = p.theta, p.dt
+        live = order[:nalive]
+        x[live] += h * ((1.0 - th) * S[10][live] + th * vx[live])
+        y[live] += h * ((1.0 - th) * S[11][live] + th * vy[live])
+        total_it += it
+        if st is not None and m > 0:
+            item = (it, -index, serial, st, R[:m].copy(), err, compl)
+            serial += 1
+            if len(kept) < count:
+                heapq.heappush(kept, item)
+            elif item[:2] > kept[0][:2]:
+                heapq.heapreplace(kept, item)
+
+    nalive = n
+    settle = 0
+    while settle < p.max_settle_steps:
+        one_step(nalive, True, settle, "deposition")
+        settle += 1
+        if trial._max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
+            break
+    if p.cold_start:
+        ws_cnt[:] = 0
+    alive = np.ones(n, bool)
+    outcome = trial.UNDECIDED
+    ds = 0
+    while True:
+        if nalive == 0:
+            outcome = trial.FLOWED
+            break
+        if ds >= p.max_discharge_steps:
+            break
+        one_step(nalive, False, ds, "discharge")
+        ds += 1
+        live = order[:nalive]
+        gone = y[live] + rad[live] < 0.0
+        if gone.any():
+            alive[live[gone]] = False
+            order[: nalive - int(gone.sum())] = live[~gone]
+            nalive -= int(gone.sum())
+        live = order[:nalive]
+        v = np.maximum(np.sqrt(vx[live] * vx[live] + vy[live] * vy[live]),
+                       np.abs(w[live]) * rad[live])
+        if nalive > 0 and v.max() < p.stop_speed:
+            outcome = trial.CLOGGED
+            break
+
+    problems = []
+    for it, _, _, st, r_ours, err, compl in sorted(kept, key=lambda t: (-t[0], -t[1])):
+        prob = local_problem(st.m, st.ci, st.cj, st.C, st.R, st.vx, st.vy, st.w, rad, im, iI,
+                             p.dt)
+        prob.update(r_ours=r_ours.reshape(-1), sweeps=it, err=err, residual_engine=compl,
+                    gh=p.g * p.dt, step=st.index,
+                    phase=st.phase, m=st.m, tol=p.tol, stop_test=settings.stop_test)
+        if tight_tol is not None:
+            R2, it2, err2 = _solve(st, rad, im, iI, p, tol=tight_tol, max_iter=tight_max_iter)
+            R3, it3, err3 = _solve(st, rad, im, iI, p, tol=tight_tol, max_iter=tight_max_iter,
+                                   cold=True)
+            prob.update(r_tight=R2.reshape(-1), sweeps_tight=it2, err_tight=err2,
+                        r_tight_cold=R3.reshape(-1), sweeps_tight_cold=it3,
+                        err_tight_cold=err3, tight_tol=tight_tol)
+        problems.append(prob)
+    counts = dict(outcome=outcome, total_iterations=total_it, settle_steps=settle,
+                  discharge_steps=ds)
+    return problems, counts
+
+
+def save_problem(path, prob: dict) -> Path:
+    """Write one step's problem (a dict of ``hard_steps``) as an .npz file."""
+    path = Path(path)
+    np.savez(path, **{k: np.asarray(v) for k, v in prob.items()})
+    return path
+
+
+def load_problem(path) -> dict:
+    with np.load(path, allow_pickle=False) as z:
+        return {k: (z[k].item() if z[k].ndim == 0 else z[k]) for k in z.files}
+
+
+def dump_hard_steps(folder, point: PipePoint, trial_index: int,
+                    settings: EngineSettings | None = None, seed: int = DEFAULT_SEED,
+                    count: int = 3, phases=("deposition", "discharge"),
+                    tight_tol: float | None = 1e-10) -> list[Path]:
+    """Write the ``count`` hardest steps of a trial to folder/step-<phase>-<step>.npz."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    problems, _ = hard_steps(point, trial_index, settings, seed, count, phases, tight_tol)
+    return [save_problem(folder / f"step-{p['phase']}-{p['step']}.npz", p) for p in problems]
+
+
+__all__ = ["delassus", "dump_hard_steps", "hard_steps", "load_problem", "local_problem",
+           "residual", "save_problem"]
