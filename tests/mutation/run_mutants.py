@@ -104,7 +104,7 @@ MUTANTS = {
         "a sweep ending with every impulse zero is taken as converged although it changed "
         "impulses (a stale warm start hid a closing contact)",
         [(CORE, "        elif not loaded and not changed:\n", "        elif not loaded:\n"),
-         (CORE, "err = 1.0 if changed else 0.0", "err = 0.0")],
+         (CORE, "err = 1.0 if changed else 0.0  # the change is all", "err = 0.0  #")],
         [f"{SOLVER}::test_stale_warm_impulse_that_opens_a_closing_contact_is_not_converged",
          f"{SOLVER}::test_pyramid_step_with_a_stale_warm_impulse_matches_the_cold_start"],
     ),
