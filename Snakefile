@@ -5,10 +5,11 @@
 #   snakemake -c2 publish                                   copy them to figures/, paper_checks/
 #   snakemake -c2 --configfile config/paper.yaml simulations    the full campaign (Table II)
 #   snakemake -c2 --configfile config/ci.yaml all              tiny grid, every rule
-#   snakemake -c2 --configfile config/config.yaml mine.yaml figures   your changes on top
+#   snakemake -c2 figures --configfile config/config.yaml mine.yaml   your changes on top
 #   snakemake --report report.html                         HTML report (after a run)
 #
-# A --configfile replaces config/config.yaml; several are merged in order (later keys win).
+# A --configfile replaces config/config.yaml; several are merged in order (later keys win);
+# name the target before --configfile, which takes every word after it as a file.
 # Every output goes under results/<name>/, <name> from the last config file (its `name` key,
 # else its file stem): runs of different configs never share or overwrite a file, and the
 # committed showcase (figures/, paper_checks/report.*) is written only by `publish`.
@@ -27,6 +28,7 @@
 
 import os
 import re
+import sys
 
 from snakemake.utils import min_version, validate
 
@@ -50,6 +52,8 @@ validate(config, "config/config.schema.yaml")
 # decide.trials_file (relative to the working directory)
 grid.prepare(config, configfiles=workflow.overwrite_configfiles)
 RESULTS = grid.results_dir(config)
+# `snakemake --report` reads a finished run; before one, say so instead of a missing file
+grid.require_finished_for_report(config, sys.argv, workflow.overwrite_configfiles)
 
 
 report: "workflow/report/workflow.rst"

@@ -6,7 +6,6 @@ seed: 20250101
 jobs:
   threads: 1
   mem_mb: 500
-  seconds_per_trial: 0.5
 sweeps:
   n_scan:
     d: 0.01

@@ -63,12 +63,27 @@ properties:
         maximum: 1000000
         default: 1000
         description: memory per simulate job (MB)
-      seconds_per_trial:
+      runtime_safety:
+        type: number
+        minimum: 1
+        maximum: 100
+        default: 3.0
+        description: "a simulate job's runtime resource = this x the measured cost of its trials: job start-up + trials x seconds per trial at its N for its preset (pipeclog.grid.runtime_minutes, profiles/slurm/README.md) (1)"
+      runtime_floor_minutes:
+        type: number
+        minimum: 1
+        maximum: 10000
+        default: 5
+        description: "least runtime a simulate job asks for (min)"
+      runtime_scale:
         type: number
         exclusiveMinimum: 0
-        maximum: 100000
+        maximum: 1000
         default: 1.0
-        description: "assumed core-seconds per N = 50 trial (s), scaled as (N/50)^2; sets each job's runtime resource (3x margin, at least 5 min)"
+        description: "how many times slower the compute nodes are than the machine the costs were measured on (1)"
+      cost_file:
+        type: string
+        description: "measured cost model (written by pipeclog bench --save-costs FILE), relative to the repository root; default src/pipeclog/costs.yaml"
   sweeps:
     type: object
     minProperties: 1

@@ -10,7 +10,7 @@
 # 1.3 core-s per trial for N = 25, 40, 50, 100, 200, 500: ~10 core-minutes of trials here;
 # the ~290 jobs' start-up (~1.7 core-s each) and the figures come on top.
 # To re-size: change the trials, check `snakemake -n figures`, and read the measured cost in
-# results/tables/<sweep>.tsv (core_seconds_per_trial).
+# results/default/tables/<sweep>.tsv (core_seconds_per_trial).
 name: default  # outputs under results/default/
 publish:
   figures: figures
@@ -19,7 +19,6 @@ seed: 20250101
 jobs:
   threads: 1
   mem_mb: 1000
-  seconds_per_trial: 0.5
 sweeps:
   n_scan:
     description: "Fig. 2(a): J(D/d) for various N at mu = 0.4, d = 10 mm (reduced trials)"

@@ -20,7 +20,6 @@ seed: 20250101
 jobs:
   threads: 1
   mem_mb: 2000
-  seconds_per_trial: 1.0
 sweeps:
   n_scan:
     description: "Fig. 2(a): J(D/d) for various N at mu = 0.4, d = 10 mm (Table II)"

@@ -51,6 +51,9 @@ rule aggregate:
         "results/{cfg}/benchmarks/aggregate/{sweep}.tsv"
     params:
         sweep_config=lambda w: grid.sweep_json(config, w.sweep),
+        regenerate=lambda w, output: grid.regenerate_command(
+            workflow.overwrite_configfiles, output.sweep
+        ),
     threads: 1
     resources:
         mem_mb=2000,
@@ -60,4 +63,5 @@ rule aggregate:
     shell:
         "python -m pipeclog.workflow_cli aggregate --sweep {wildcards.sweep}"
         " --sweep-config {params.sweep_config:q} --output {output.sweep}"
-        " --table {output.table} {input.chunks} > {log} 2>&1"
+        " --table {output.table} --regenerate {params.regenerate:q} {input.chunks}"
+        " > {log} 2>&1"

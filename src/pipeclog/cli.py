@@ -4,7 +4,11 @@
     pipeclog scene      one hand-built scene (JSON)
     pipeclog bench      reference workloads: cost per trial, per step, per contact update
     pipeclog decide     more trials where a paper claim is undecided, then the report again
-    pipeclog simulate-chunk / aggregate / provenance / check   the workflow's steps
+    pipeclog config validate FILE...   check config files (layered in order) as snakemake would
+    pipeclog variables  the data dictionary: every dataset variable with its units
+    pipeclog provenance FILE           how a dataset was made, and the command that remakes it
+    pipeclog simulate-chunk / aggregate / check   the workflow's steps
+    pipeclog --version
 """
 
 from __future__ import annotations
@@ -34,16 +38,37 @@ DELEGATED = {
 }
 
 
+# internal names in error messages -> the options a user typed
+OPTION_NAMES = {
+    "D_over_d": "--D-over-d", "mu_w": "--mu-w", "mu": "--mu", "N": "--N", "d": "--d",
+    "engine setting dt": "--dt", "engine setting tol": "--tol",
+    "engine setting max_iter": "--max-iter",
+    "engine setting max_discharge_steps": "--max-discharge-steps",
+}
+
+
+def as_option(message: str) -> str:
+    """An error message with the internal parameter name (``D_over_d=0.5``) replaced by the
+    option the user typed (``--D-over-d=0.5``)."""
+    for name in sorted(OPTION_NAMES, key=len, reverse=True):
+        if message.startswith(f"{name}="):
+            return OPTION_NAMES[name] + message[len(name):]
+    return message
+
+
 def _add_engine_options(ap):
     ap.add_argument("--accuracy", choices=sorted(PRESETS), default="paper",
-                    help="preset of engine settings (default: paper)")
-    ap.add_argument("--dt", type=float, help="time step in s (preset: 5e-4)")
-    ap.add_argument("--tol", type=float, help="Gauss-Seidel relative tolerance, 1")
-    ap.add_argument("--max-iter", type=int, help="Gauss-Seidel sweeps per step at most")
+                    help="preset of engine settings (default: paper: dt 5e-4 s, tol 1e-4)")
+    ap.add_argument("--dt", type=float, help="time step in s (default: the preset's)")
+    ap.add_argument("--tol", type=float,
+                    help="Gauss-Seidel relative tolerance, dimensionless (default: the preset's)")
+    ap.add_argument("--max-iter", type=int,
+                    help="Gauss-Seidel sweeps per step at most, a count (default: the preset's)")
     ap.add_argument("--max-discharge-steps", type=int,
-                    help="discharge steps before a moving trial is 'undecided' (default 2000)")
+                    help="discharge time steps before a moving trial is 'undecided', a count "
+                    "(default 2000)")
     ap.add_argument("--order", choices=["detection", "reversed", "shuffled", "symmetric"],
-                    help="contact order of the Gauss-Seidel sweeps")
+                    help="contact order of the Gauss-Seidel sweeps (default: the preset's)")
     ap.add_argument("--cold-start", action="store_true",
                     help="forget the contact forces when the base plate is removed")
 
@@ -61,13 +86,19 @@ def cmd_simulate(argv):
         "probability J = clogged / (clogged + flowed) over the healthy trials, with its "
         "Wilson 95%% interval; undecided and unhealthy trials are counted and left out.")
     ap.add_argument("--d", type=float, default=0.01, help="disk diameter in m (default 0.01)")
-    ap.add_argument("--D-over-d", type=float, required=True, help="pipe width over d, > 1")
-    ap.add_argument("--mu", type=float, required=True, help="friction coefficient, >= 0")
-    ap.add_argument("--mu-w", type=float, help="disk-wall friction if not mu, >= 0")
-    ap.add_argument("--N", type=int, required=True, help="number of disks, >= 1")
-    ap.add_argument("--trials", type=int, default=100, help="number of trials, >= 1")
-    ap.add_argument("--first-trial", type=int, default=0, help="index of the first trial")
-    ap.add_argument("--seed", type=int, default=DEFAULT_SEED, help="base seed")
+    ap.add_argument("--D-over-d", type=float, required=True,
+                    help="pipe width over disk diameter D/d, dimensionless, > 1")
+    ap.add_argument("--mu", type=float, required=True,
+                    help="friction coefficient, dimensionless, >= 0 (disk-disk and disk-wall "
+                    "unless --mu-w)")
+    ap.add_argument("--mu-w", type=float,
+                    help="disk-wall friction, dimensionless, >= 0 (default: --mu)")
+    ap.add_argument("--N", type=int, required=True, help="number of disks, a count >= 1")
+    ap.add_argument("--trials", type=int, default=100, help="number of trials (default 100)")
+    ap.add_argument("--first-trial", type=int, default=0,
+                    help="index of the first trial (default 0; seeds derive from the index)")
+    ap.add_argument("--seed", type=int, default=DEFAULT_SEED,
+                    help=f"base seed, an integer (default {DEFAULT_SEED})")
     ap.add_argument("--threads", type=int, help="cores to use (default: all)")
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _add_engine_options(ap)
@@ -82,7 +113,7 @@ def cmd_simulate(argv):
             raise ValueError(f"--threads={a.threads}: must be >= 1")
         settings = settings_from_args(a)
     except ValueError as e:
-        ap.error(str(e))
+        ap.error(as_option(str(e)))
     trials = np.arange(a.first_trial, a.first_trial + a.trials)
     # chunks only pace the progress bar: a trial's seed depends on its index alone
     import numba
@@ -174,12 +205,66 @@ def cmd_scene(argv):
     return 0
 
 
-COMMANDS = {"simulate": cmd_simulate, "scene": cmd_scene}
+def cmd_config(argv):
+    from .grid import ConfigError, validate_files
+
+    ap = argparse.ArgumentParser(
+        prog="pipeclog config",
+        description="Check config files as the workflow reads them: several files are "
+        "layered in order (later keys win, as snakemake --configfile A B does), then "
+        "validated against config/config.schema.yaml and the grid's checks.")
+    ap.add_argument("action", choices=["validate"], help="what to do")
+    ap.add_argument("files", nargs="+", metavar="FILE", help="config files (YAML), in order")
+    a = ap.parse_args(argv)
+    try:
+        config = validate_files(a.files)
+    except (ConfigError, OSError) as err:
+        print(f"pipeclog config validate: {err}", file=sys.stderr)
+        return 1
+    from .grid import chunk_paths, results_dir
+
+    jobs = sum(len(chunk_paths(config, s)) for s in config["sweeps"])
+    print(f"{' + '.join(a.files)}: valid; run name {config['name']!r} (outputs under "
+          f"{results_dir(config)}/), {len(config['sweeps'])} sweeps, {jobs} simulate jobs; "
+          + (f"publishes to {config['publish']}" if config.get("publish") else "publishes nothing"))
+    return 0
+
+
+def cmd_variables(argv):
+    from pathlib import Path
+
+    from .io import data_dictionary
+
+    ap = argparse.ArgumentParser(
+        prog="pipeclog variables",
+        description="Print the data dictionary (every dataset variable: dims, units, dtype, "
+        "meaning) generated from variables.yaml.")
+    ap.add_argument("--write", action="store_true",
+                    help="write it to src/pipeclog/variables.md instead of printing it")
+    a = ap.parse_args(argv)
+    text = data_dictionary()
+    if a.write:
+        out = Path(__file__).with_name("variables.md")
+        out.write_text(text)
+        print(f"wrote {out}")
+    else:
+        print(text, end="")
+    return 0
+
+
+COMMANDS = {"simulate": cmd_simulate, "scene": cmd_scene, "config": cmd_config,
+            "variables": cmd_variables}
 
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     names = sorted(set(COMMANDS) | set(DELEGATED))
+    if argv[:1] in (["--version"], ["-V"]):
+        from . import __version__
+        from .io import git_commit
+
+        print(f"pipeclog {__version__} (git {git_commit()})")
+        return 0
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         print("commands: " + ", ".join(names))

@@ -130,19 +130,7 @@ def merge(old, new):
 
 def _config(files):
     """The config as snakemake sees it: the files merged in order, validated, defaults."""
-    doc = {}
-    for f in files:
-        doc = _merge_dicts(doc, yaml.safe_load(Path(f).read_text()) or {})
-    schema = grid.load_schema()
-    return grid.check_config(grid.settle_name(grid.validate_schema(doc, schema), files))
-
-
-def _merge_dicts(a, b):
-    out = dict(a)
-    for k, v in b.items():
-        out[k] = _merge_dicts(out[k], v) if isinstance(v, dict) and isinstance(out.get(k),
-                                                                               dict) else v
-    return out
+    return grid.validate_files(files, decided=False)
 
 
 def run_snakemake(configfiles, cores, extra):

@@ -25,6 +25,7 @@ from __future__ import annotations
 import copy
 import math
 import re
+import shlex
 from pathlib import Path
 
 import numpy as np
@@ -74,6 +75,43 @@ def load_config(path, schema=SCHEMA) -> dict:
     return check_config(settle_name(config, [path]))
 
 
+def merge_configs(files) -> dict:
+    """Config files layered in order, as ``snakemake --configfile A B`` does: nested
+    mappings merged key by key, later values win."""
+    doc: dict = {}
+    for f in files:
+        path = Path(f)
+        if not path.is_file():
+            raise ConfigError(f"config file {f}: no such file")
+        try:
+            layer = yaml.safe_load(path.read_text()) or {}
+        except yaml.YAMLError as err:
+            raise ConfigError(f"config file {f}: not valid YAML ({err})") from None
+        if not isinstance(layer, dict):
+            raise ConfigError(f"config file {f}: must be a mapping of config keys")
+        doc = _merge(doc, layer)
+    return doc
+
+
+def _merge(a: dict, b: dict) -> dict:
+    out = dict(a)
+    for k, v in b.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def validate_files(files, schema=SCHEMA, decided=True) -> dict:
+    """The config the workflow runs for ``--configfile files...``: layered, schema-checked
+    with defaults, run name settled, the decide loop's trials merged (``decided``), checked."""
+    config = merge_configs(files)
+    require_sweeps(config, files)
+    config = settle_name(validate_schema(config, load_schema(schema)), files)
+    trials_file = (config.get("decide") or {}).get("trials_file")
+    if decided and trials_file:
+        apply_decided(config, trials_file)
+    return check_config(config)
+
+
 def settle_name(config: dict, configfiles) -> dict:
     """Set ``name`` (the results folder, ``results/<name>/``) from the last config file of
     ``configfiles`` (config/config.yaml when there are none): its own ``name`` key, else its
@@ -101,12 +139,38 @@ def config_names(configfiles) -> list[str]:
     directory where they lie under it (no machine's absolute path in a committed file)."""
     out = []
     for f in configfiles or [DEFAULT_CONFIG]:
-        p = Path(f)
-        try:
-            out.append(p.resolve().relative_to(Path.cwd().resolve()).as_posix())
-        except ValueError:
-            out.append(p.name if p.is_absolute() else p.as_posix())
+        p = Path(f).resolve()
+        for base in (Path.cwd().resolve(), SCHEMA.parents[1]):  # the working dir, the repo
+            if p.is_relative_to(base):
+                out.append(p.relative_to(base).as_posix())
+                break
+        else:
+            out.append(p.name)
     return out
+
+
+def regenerate_command(configfiles, target: str, cores: int = 2) -> str:
+    """The Snakemake command that remakes ``target`` from the repository root (with
+    config/config.yaml named when no config file was given: the same run either way)."""
+    # the target before --configfile, which takes every word after it as a file
+    return shlex.join(["snakemake", "--cores", str(cores), target, "--configfile",
+                       *config_names(configfiles)])
+
+
+def require_finished_for_report(config: dict, argv, configfiles) -> None:
+    """For ``snakemake --report``: the report shows a finished run's files, so a run whose
+    sweep datasets are missing gets a message saying which run to finish first."""
+    if not any(a == "--report" or a.startswith("--report=") for a in argv):
+        return
+    missing = [p for p in sweep_paths(config) if not Path(p).exists()]
+    if missing:
+        run = regenerate_command(configfiles, "all")
+        raise ConfigError(
+            f"snakemake --report shows the files of a finished run, and run "
+            f"{run_name(config)!r} has none yet ({missing[0]} and {len(missing) - 1} more "
+            f"missing): run it first ({run}, or the target you want in the report), "
+            "then --report"
+        )
 
 
 def require_sweeps(config: dict, configfiles) -> None:

@@ -39,6 +39,7 @@ import hashlib
 import json
 import os
 import platform
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -81,7 +82,10 @@ class VarSpec:
 
     @property
     def attrs(self) -> dict:
-        return {"units": self.units, "long_name": self.long_name, **dict(self.extra)}
+        extra = dict(self.extra)
+        if "flag_values" in extra:  # CF: flag_values of the variable's own type
+            extra["flag_values"] = np.asarray(extra["flag_values"], dtype=np.dtype(self.dtype))
+        return {"units": self.units, "long_name": self.long_name, **extra}
 
     @property
     def sample_dimension(self) -> str | None:
@@ -129,6 +133,37 @@ def spec(name: str) -> VarSpec:
             f"variable {name!r} is not in pipeclog/variables.yaml: add it there (units, "
             "long_name, dims, dtype, group) before writing it"
         ) from None
+
+
+def data_dictionary() -> str:
+    """Every coordinate and variable of the registry as a Markdown table (the data
+    dictionary, ``src/pipeclog/variables.md``: ``pipeclog variables --write``)."""
+    out = [
+        "# Data dictionary",
+        "",
+        "Every coordinate and variable a pipeclog netCDF file can hold, generated from",
+        "`src/pipeclog/variables.yaml` by `pipeclog variables --write` (a test keeps the two",
+        "equal). Dims are those of a chunk file (one grid point); in a sweep file a per-trial",
+        "variable is over (D_over_d, mu, N, trial) and a per-chunk scalar over (D_over_d, mu,",
+        "N). Ragged groups: the count variable names its `sample_dimension`; the",
+        "`<sample_dimension>_instance` variable gives each sample's flat C-order index into",
+        "the count's dims (`pipeclog.load_sweep(...).samples(...)` unpacks them).",
+        "",
+        "| name | dims | units | dtype | group | meaning |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, s in registry().items():
+        extra = dict(s.extra)
+        meaning = s.long_name
+        if "flag_values" in extra:
+            pairs = zip(extra["flag_values"], str(extra["flag_meanings"]).split(), strict=True)
+            meaning += " (" + ", ".join(f"{v} = {m}" for v, m in pairs) + ")"
+        if "sample_dimension" in extra:
+            meaning += f"; sample_dimension: {extra['sample_dimension']}"
+        dims = ", ".join(s.dims) if s.dims else "(scalar)"
+        group = "coordinate" if s.is_coordinate else s.group
+        out.append(f"| `{name}` | {dims} | {s.units} | {s.dtype} | {group} | {meaning} |")
+    return "\n".join(out) + "\n"
 
 
 def ragged_pairs() -> dict[str, str]:
@@ -309,13 +344,24 @@ def config_hash(obj) -> str:
     return hashlib.sha256(canonical_json(obj).encode()).hexdigest()
 
 
+def _command_text(command) -> str:
+    """A command as text that runs when pasted into a shell: a list's first item is the
+    program (it may be several words, ``python -m ...``), the rest are quoted arguments."""
+    if command is None:
+        return shlex.join([Path(sys.argv[0]).name, *sys.argv[1:]])
+    if isinstance(command, str):
+        return command
+    command = [str(c) for c in command]
+    return " ".join([command[0], shlex.join(command[1:])]) if len(command) > 1 else command[0]
+
+
 def provenance_attrs(title: str, command=None, **extra) -> dict:
     """Global attributes every pipeclog file carries; ``extra`` values that are not str,
     int or float are stored as canonical JSON."""
     import numba  # deferred: the registry and readers do not need numba
 
     commit = git_commit()
-    command = " ".join(command if command is not None else [Path(sys.argv[0]).name, *sys.argv[1:]])
+    command = _command_text(command)
     now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     attrs = {
         "Conventions": CONVENTIONS,
@@ -362,7 +408,8 @@ def describe_provenance(path) -> str:
         if commit.endswith("-dirty")
         else ""
     )
-    lines += ["to regenerate:", f"  {checkout}{note}", f"  {a.get('command', '?')}"]
+    again = a.get("regenerate") or a.get("command", "?")
+    lines += ["to regenerate (from the repository root):", f"  {checkout}{note}", f"  {again}"]
     if "sweep_config" in a:
         lines.append(f"  sweep config:  {a['sweep_config']}")
     return "\n".join(lines)

@@ -136,7 +136,8 @@ def _check_consistent(chunks, paths):
 
 
 def aggregate(
-    paths, sweep: str = "", sweep_config: str | dict | None = None, command=None
+    paths, sweep: str = "", sweep_config: str | dict | None = None, command=None,
+    regenerate: str = "",
 ) -> xr.Dataset:
     """Combine chunk files into one sweep dataset (layout: module docstring)."""
     paths = [Path(p) for p in paths]
@@ -197,6 +198,7 @@ def aggregate(
         chunk_git_commits=" ".join(commits),
         sweep_config=cfg or "",
         config_hash=io.config_hash(json.loads(cfg)) if cfg else "",
+        **({"regenerate": regenerate} if regenerate else {}),
     )
     return io.annotate(out)
 

@@ -17,7 +17,7 @@ last caption time (``min_t_clog``), so the snapshots show the evolution. Failing
 records which (2, 1, 0). Trials are the sweeps' trials: the same seed rule, so a probe's
 trial k at a point is trial k of a sweep at that point.
 
-Dataset (``results/probes/<probe>.nc``; names, units in variables.yaml, group ``probe``):
+Dataset (``results/<name>/probes/<probe>.nc``; names, units in variables.yaml, group ``probe``):
 dims ``panel`` (P), ``frame`` (F, all panels' snapshots in order), ``disk`` (N) and the ragged
 ``frame_contact``: per panel ``probe_D_over_d``, ``probe_mu``, ``probe_trial``,
 ``probe_outcome``, ``probe_match``, ``probe_t_clog``, ``probe_t_end``, ``probe_D``,

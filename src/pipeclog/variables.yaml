@@ -10,7 +10,7 @@
 coordinates:
   d:        {units: m, long_name: disk diameter, dtype: f8}
   D_over_d: {units: "1", long_name: pipe width over disk diameter, dtype: f8}
-  mu:       {units: "1", long_name: friction coefficient (disk-disk and disk-wall), dtype: f8}
+  mu:       {units: "1", long_name: "friction coefficient: disk-disk, and disk-wall unless the file has a mu_w attribute", dtype: f8}
   N:        {units: "1", long_name: number of disks, dtype: i4}
   trial:    {units: "1", long_name: trial index (seeds derive from it), dtype: i4}
 

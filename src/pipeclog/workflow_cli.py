@@ -1,8 +1,9 @@
 """Command-line entries the Snakemake rules call (SI units throughout).
 
     python -m pipeclog.workflow_cli simulate-chunk --d 0.01 --D-over-d 2.5 --mu 0.4 --N 40 \\
-        --trials 0:50 --output results/chunks/....nc
-    python -m pipeclog.workflow_cli aggregate --sweep n_scan --output results/sweeps/n_scan.nc \\
+        --trials 0:50 --output results/<name>/chunks/....nc
+    python -m pipeclog.workflow_cli aggregate --sweep n_scan \\
+        --output results/<name>/sweeps/n_scan.nc \\
         CHUNK.nc ...
     python -m pipeclog.workflow_cli provenance FILE.nc
 
@@ -226,6 +227,11 @@ def aggregate_parser():
     p.add_argument(
         "--table", default=None, help="also write J per point as a tab-separated table here"
     )
+    p.add_argument(
+        "--regenerate", default="",
+        help="the command that remakes the file (the Snakemake target), recorded for "
+        "pipeclog provenance",
+    )
     return p
 
 
@@ -237,6 +243,9 @@ def main_aggregate(argv=None) -> int:
 
     argv = sys.argv[1:] if argv is None else list(argv)
     short = [x for x in argv if not x.endswith(".nc") or x == a.output]
+    if a.regenerate:  # recorded apart, not as part of the command
+        k = short.index("--regenerate")
+        short = short[:k] + short[k + 2:]
     try:
         ds = aggregate(
             a.chunks,
@@ -247,6 +256,7 @@ def main_aggregate(argv=None) -> int:
                 *short,
                 f"<{len(a.chunks)} chunk files>",
             ],
+            regenerate=a.regenerate,
         )
     except io.DatasetError as err:
         print(f"pipeclog aggregate: error: {err}", file=sys.stderr)

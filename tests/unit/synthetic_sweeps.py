@@ -1,4 +1,5 @@
-"""Synthetic sweep datasets with the layout of results/sweeps/{sweep}.nc, for the checks' tests.
+"""Synthetic sweep datasets with the layout of results/<name>/sweeps/{sweep}.nc, for the
+checks' tests.
 
 ``make_sweep(x, mus, Ns, trials, J)`` draws outcomes from a known clogging probability
 ``J(x, mu, N)`` and fills the arch variables from the paper's own relations (Eq. 1 angles,

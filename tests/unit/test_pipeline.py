@@ -153,4 +153,5 @@ def test_chunk_invariance(tmp_path, settings):
     assert "outcome" in keep and "arch_contact_count" in keep
     xr.testing.assert_equal(one[keep], two[keep])  # values, dims, coords (not the history)
     for name in keep:
-        assert one[name].attrs == two[name].attrs
+        a, b = ({k: np.asarray(v).tolist() for k, v in x[name].attrs.items()} for x in (one, two))
+        assert a == b

@@ -159,7 +159,7 @@ def test_simulate_json_counts_and_interval():
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--D-over-d", "1.0"], "D_over_d"),
+        (["--D-over-d", "1.0"], "--D-over-d=1.0"),
         (["--mu", "-1"], "mu"),
         (["--N", "0"], "N"),
         (["--trials", "0"], "--trials"),

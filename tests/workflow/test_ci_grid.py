@@ -286,3 +286,37 @@ def test_publish_copies_checks_with_a_manifest(run):
     assert ds.attrs["git_commit"] in manifest and "pub.yaml" in manifest
     assert "report.json" in manifest
     assert not (run / "figures").exists()  # it publishes what the config names, no more
+
+
+def test_example_notebook_runs_on_the_ci_results(run, monkeypatch):
+    """src/pipeclog/examples/load_results.ipynb, its code cells executed in order against
+    the ci run (as a user would after `snakemake --configfile config/ci.yaml simulations`)."""
+    import json
+
+    nb = json.loads((ROOT / "src/pipeclog/examples/load_results.ipynb").read_text())
+    monkeypatch.chdir(run)
+    (run / "results" / "ci" / "figures").mkdir(parents=True, exist_ok=True)
+    scope: dict = {}
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "code":
+            exec(compile("".join(cell["source"]), "load_results.ipynb", "exec"), scope)
+    fig = run / "results" / "ci" / "figures" / "fig2a_from_notebook.png"
+    assert fig.stat().st_size > 5000
+    ds = io.open_dataset(run / "results/ci/sweeps/n_scan.nc")
+    points = scope["points"]
+    assert len(points) == int((ds.n_trials > 0).sum())
+    np.testing.assert_allclose(
+        np.sort(points["J"].dropna().to_numpy()), np.sort(ds.J.values[np.isfinite(ds.J.values)])
+    )
+    # the unpacked arch contacts: as many as the count variable says, each in a clogged trial
+    mu_scan = io.open_dataset(run / "results/ci/sweeps/mu_scan.nc")
+    contacts = scope["contacts"]
+    assert len(contacts) == int(np.nansum(mu_scan.arch_contact_count.values))
+    for (D, mu, N, t), _ in contacts.groupby(["D_over_d", "mu", "N", "trial"]):
+        assert int(mu_scan.outcome.sel(D_over_d=D, mu=mu, N=N, trial=t)) == 1
+
+
+def test_report_before_a_run_says_so(tmp_path):
+    proc = snakemake(tmp_path, "--report", str(tmp_path / "r.html"), check=False)
+    assert proc.returncode != 0
+    assert "shows the files of a finished run" in proc.stdout + proc.stderr

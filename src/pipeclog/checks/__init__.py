@@ -1,10 +1,10 @@
 """Published claims -> measured statistics -> verdicts (paper_checks/published.yaml -> report).
 
 ``run_checks(claims_path, sweep_paths)`` measures every claim of ``published.yaml`` from the
-aggregated sweep datasets ``results/sweeps/{sweep}.nc`` and returns one entry per claim id:
+aggregated sweep datasets ``results/<name>/sweeps/{sweep}.nc`` and returns one entry per claim id:
 published, measured, low, high (95% interval), verdict in {"pass", "fail", "not enough data"},
 the reason, and the per-point numbers behind it. ``write_report`` writes report.md and
-report.json. Command line: ``python -m pipeclog.checks --sweeps results/sweeps --out
+report.json. Command line: ``python -m pipeclog.checks --sweeps results/default/sweeps --out
 paper_checks [--strict]`` (--strict: exit status 1 when any claim fails).
 
 Dataset layout read (see variables.yaml): per-trial variables over (D_over_d, mu, N, trial),

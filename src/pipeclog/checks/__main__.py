@@ -1,4 +1,4 @@
-"""``python -m pipeclog.checks --sweeps results/sweeps --out paper_checks [--strict]``."""
+"""``python -m pipeclog.checks --sweeps results/default/sweeps --out DIR [--strict]``."""
 
 import sys
 

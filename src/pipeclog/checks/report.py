@@ -146,7 +146,7 @@ def write_report(meta, results, out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m pipeclog.checks", description=DESCRIPTION)
-    ap.add_argument("--sweeps", nargs="+", default=["results/sweeps"],
+    ap.add_argument("--sweeps", nargs="+", default=["results/default/sweeps"],
                     help="sweep datasets (.nc) or folders of them")
     ap.add_argument("--claims", default="paper_checks/published.yaml")
     ap.add_argument("--out", default="paper_checks", help="folder for report.md, report.json")

@@ -3,7 +3,8 @@
 ``FIGURES`` maps a figure id (its file name) to the plotting function (``module:function``,
 imported only when the figure is drawn, so reading the registry needs no matplotlib), the
 datasets it reads, in the order of the function's arguments (``sweeps/<sweep>`` for
-``results/sweeps/<sweep>.nc``, ``probes/<probe>`` for ``results/probes/<probe>.nc``), and
+``results/<name>/sweeps/<sweep>.nc``, ``probes/<probe>`` for
+``results/<name>/probes/<probe>.nc``), and
 its file formats. Every function has the form ``plot_<id>(dataset, ..., out)`` with ``out``
 one path or several (one per format); it reads datasets only and never simulates.
 Captions (for the Snakemake report) are the files ``captions/<id>.rst`` next to this module.
@@ -11,7 +12,7 @@ Captions (for the Snakemake report) are the files ``captions/<id>.rst`` next to 
 ``SWEEP_FIGURE`` (id ``sweep``) is the J(D/d) figure every sweep of a config gets, whatever
 its name (``results/<name>/figures/sweep_<sweep>.png``).
 
-Draw one figure: ``python -m pipeclog.figures fig2a --inputs results/sweeps/n_scan.nc
+Draw one figure: ``python -m pipeclog.figures fig2a --inputs results/default/sweeps/n_scan.nc
 --out figures/fig2a.png figures/fig2a.pdf``, or from Python ``render("fig2a", [...], [...])``.
 """
 

@@ -1,6 +1,6 @@
 """Reading sweep and probe datasets for plotting: points, per-trial values, ragged samples.
 
-A sweep dataset (``results/sweeps/<sweep>.nc``, see io.py and pipeline.py) holds per-trial
+A sweep dataset (``results/<name>/sweeps/<sweep>.nc``, see io.py and pipeline.py) holds per-trial
 variables over (D_over_d, mu, N, trial) (missing points NaN, integers decoded as float),
 J, J_low, J_high over (D_over_d, mu, N), and ragged samples along flat sample dimensions
 with a ``<sample_dimension>_instance`` variable: the flat C-order index into the count

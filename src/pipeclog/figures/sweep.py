@@ -24,7 +24,7 @@ def plot_sweep(ds, out):
     empty = []
     for k, ((mu, N), c) in enumerate(zip(pairs, colors, strict=True)):
         x, J, lo, hi = data.j_curve(ds, mu=mu, N=N)
-        label = style.params(N=N if len(Ns) > 1 else None, mu=mu if len(mus) > 1 else None)
+        label = _label(N=N if len(Ns) > 1 else None, mu=mu if len(mus) > 1 else None, ds=ds)
         if len(x) == 0:
             empty.append(label or f"mu={mu:g}, N={N:g}")
             continue
@@ -35,8 +35,20 @@ def plot_sweep(ds, out):
     _J_axes(ax, drop=False)
     sweep = json.loads(ds.attrs.get("sweep_config", "{}"))
     title = sweep.get("description") or ds.attrs.get("sweep", "sweep")
-    fixed = style.params(N=Ns[0] if len(Ns) == 1 else None, mu=mus[0] if len(mus) == 1 else None)
+    fixed = _label(N=Ns[0] if len(Ns) == 1 else None, mu=mus[0] if len(mus) == 1 else None,
+                   ds=ds)
+    if "mu_w" in ds.attrs:
+        fixed = ", ".join(t for t in (fixed, rf"$\mu_w = {float(ds.attrs['mu_w']):g}$") if t)
     ax.set_title(f"{title}" + (f"\n{fixed}" if fixed else ""), fontsize=6.5)
     if len(pairs) > 1:
         style.legend(ax)
     return style.save(fig, out)
+
+
+def _label(N, mu, ds) -> str:
+    """'$N = 50$, $\\mu = 0.4$'; mu is the disk-disk mu_p when the sweep sets mu_w."""
+    text = style.params(N=N)
+    if mu is not None:
+        sym = r"\mu_p" if "mu_w" in ds.attrs else r"\mu"
+        text = ", ".join(t for t in (text, rf"${sym} = {mu:g}$") if t)
+    return text
