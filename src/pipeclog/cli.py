@@ -71,12 +71,16 @@ def _add_engine_options(ap):
                     help="contact order of the Gauss-Seidel sweeps (default: the preset's)")
     ap.add_argument("--cold-start", action="store_true",
                     help="forget the contact forces when the base plate is removed")
+    ap.add_argument("--stop-test", choices=["quad_dv", "quad"],
+                    help="Gauss-Seidel stopping test: LMGC90's QuadDV alone (default) or its "
+                    "whole 'Quad' test (QuadDV, QuadDVR and |MeanDVoR| below --tol)")
 
 
 def settings_from_args(a):
     return preset(a.accuracy, dt=a.dt, tol=a.tol, max_iter=a.max_iter,
                   max_discharge_steps=a.max_discharge_steps, order=a.order,
-                  cold_start=True if a.cold_start else None)
+                  cold_start=True if a.cold_start else None,
+                  stop_test=getattr(a, "stop_test", None))
 
 
 def cmd_simulate(argv):

@@ -433,9 +433,7 @@ def runtime_minutes(config: dict, wildcards) -> int:
     ``jobs.runtime_safety`` (default 3: the bench prices one D/d per N, other D/d cost up to
     1.7x more at N = 500, and the same machine ran 1.8x slower on some days, BENCHMARKS.md),
     ``jobs.runtime_floor_minutes`` (default 5), ``jobs.runtime_scale`` (default 1: how much
-    slower than the measuring machine the cluster's nodes are). The old
-    ``jobs.seconds_per_trial`` (an assumed N = 50 cost scaled as (N/50)^2, 3x margin) is
-    accepted and no longer used."""
+    slower than the measuring machine the cluster's nodes are)."""
     jobs = config.get("jobs") or {}
     sweep = (config.get("sweeps") or {}).get(getattr(wildcards, "sweep", None)) or {}
     accuracy = sweep.get("accuracy", "paper")

@@ -101,6 +101,8 @@ def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
         "settled": res.stat("settled").astype(np.int8),
         "max_penetration": res.stat("max_penetration"),
         "max_residual": res.stat("max_residual"),
+        "max_complementarity": res.stat("max_complementarity"),
+        "max_complementarity_discharge": res.stat("max_complementarity_discharge"),
         "cap_hits": res.stat("cap_hits").astype(np.int32),
         "iterations_mean": res.stat("iterations_mean"),
         "iterations_max": res.stat("iterations_max").astype(np.int32),

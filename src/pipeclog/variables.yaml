@@ -30,6 +30,8 @@ variables:
   settled:  {dims: [trial], units: "1", long_name: 1 if the bed came to rest before the deposition cap, dtype: i1, group: core}
   max_penetration: {dims: [trial], units: m, long_name: largest interpenetration of any contact, dtype: f8, group: core}
   max_residual: {dims: [trial], units: "1", long_name: largest final Gauss-Seidel residual of any step, dtype: f8, group: core}
+  max_complementarity: {dims: [trial], units: "1", long_name: "largest complementarity residual of any step's contact law relative to the impulse scale (engine.core.complementarity_residual)", dtype: f8, group: core}
+  max_complementarity_discharge: {dims: [trial], units: "1", long_name: "largest complementarity residual of a discharge step relative to the impulse scale", dtype: f8, group: core}
   cap_hits: {dims: [trial], units: "1", long_name: discharge steps whose Gauss-Seidel hit the iteration cap, dtype: i4, group: core}
   iterations_mean: {dims: [trial], units: "1", long_name: mean Gauss-Seidel sweeps per step, dtype: f8, group: core}
   iterations_max: {dims: [trial], units: "1", long_name: largest Gauss-Seidel sweeps in a step, dtype: i4, group: core}

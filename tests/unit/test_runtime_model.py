@@ -33,7 +33,8 @@ def test_an_n500_chunk_asks_for_the_measured_cost_times_the_safety_factor():
     minutes = grid.runtime_minutes(cfg, job(500, 0, 250))
     assert minutes == math.ceil(3 * (model["job_overhead_seconds"] + 250 * per_trial) / 60)
     assert 2 * 60 < minutes < 3 * 60  # 2.3 h: 46 min measured, times 3; not the old 21 h
-    old = 3 * 250 * cfg["jobs"]["seconds_per_trial"] * (500 / 50) ** 2 / 60
+    # the former rule: an assumed 1.0 s per N = 50 trial (paper.yaml), scaled as (N/50)^2
+    old = 3 * 250 * 1.0 * (500 / 50) ** 2 / 60
     assert old > 20 * 60 and minutes < old / 8
 
 

@@ -60,6 +60,15 @@ def snakemake(workdir, *args, configfile=CI, timeout=600, check=True, popen=Fals
     return proc
 
 
+def _tree_is_clean() -> bool:
+    proc = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                          capture_output=True, text=True)
+    return proc.returncode == 0 and not proc.stdout.strip()
+
+
+CLEAN_BEFORE = _tree_is_clean()  # a fresh clone (CI): the run must record a clean commit
+
+
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     workdir = tmp_path_factory.mktemp("ci")
@@ -320,3 +329,13 @@ def test_report_before_a_run_says_so(tmp_path):
     proc = snakemake(tmp_path, "--report", str(tmp_path / "r.html"), check=False)
     assert proc.returncode != 0
     assert "shows the files of a finished run" in proc.stdout + proc.stderr
+
+
+@pytest.mark.skipif(not CLEAN_BEFORE, reason="the checkout has uncommitted changes")
+def test_clean_checkout_records_a_clean_commit(run):
+    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True,
+                          text=True, check=True).stdout.strip()
+    for path in (run / "results" / "ci" / "sweeps").glob("*.nc"):
+        ds = io.open_dataset(path)
+        assert ds.attrs["git_commit"] == head, path
+        assert ds.attrs["chunk_git_commits"] == head, path
