@@ -1,0 +1,240 @@
+"""A second contact model: soft disks (discrete element method, spring-dashpot contacts with
+Cundall-Strack friction), in the same pipe as the rigid engine (core.py).
+
+Bodies as in core.py: centre ``x[n], y[n]`` (m), velocity ``vx[n], vy[n]`` (m/s), angular
+velocity ``w[n]`` (rad/s, counter-clockwise), radius ``rad[n]`` (m), mass ``mass[n]`` (kg) and
+moment of inertia ``inertia[n]`` (kg m^2) of a disk of unit thickness (1 m, as LMGC90's 2D
+disks), so forces are per metre of thickness (N/m) and stiffnesses N/m per metre (N/m^2).
+Obstacles as in core.py: the walls x = 0 and x = D from y = 0 to y = H as zero-thickness
+segments (a disk below a wall's lower end meets its corner), and, while present, the base
+plate y = base_y.
+
+Contact law, for a contact with overlap delta > 0 and unit normal n from the other body to
+the disk (relative velocity of the disk's contact point: normal v_n, > 0 separating, and
+tangential v_t along t = (-n_y, n_x)):
+
+    F_n = k_n delta - c_n v_n,     c_n = 2 zeta sqrt(m_eff k_n),
+    zeta = -ln e / sqrt(pi^2 + ln^2 e)   (a linear spring-dashpot: restitution e exactly,
+                                          contact time t_c = pi / (omega_0 sqrt(1 - zeta^2)),
+                                          omega_0 = sqrt(k_n / m_eff))
+    xi  += v_t dt,   F_t = -k_t xi - c_t v_t,   |F_t| <= mu F_n  (Cundall-Strack: at the
+          Coulomb limit the spring is reset to xi = -(F_t) / k_t so it holds exactly mu F_n),
+    c_t = 2 zeta sqrt(m_eff k_t).
+
+F_n is not clipped at zero: near the end of a collision the dashpot may pull (a small
+tensile force), which keeps e exact; the contact ends when the overlap does. The linear law is
+chosen over a 2D Hertz law (whose force-overlap relation has no closed form for disks) so
+that the stiffness is one number with a known contact time.
+
+Time stepping: symplectic Euler (v += a dt, then x += v dt), with dt a fraction of t_c
+(``soft_time_step``). Contact history (the tangential spring xi) is kept per contact in
+``hist_j[n, SLOTS]`` (partner: a disk index, or WALL_LEFT, WALL_RIGHT, BASE) and
+``hist_xi[n, SLOTS]`` (m), stored on the lower-index disk of a pair.
+"""
+
+import math
+
+import numpy as np
+
+from .._numba import jit
+from .core import BASE, WALL_LEFT, WALL_RIGHT
+
+SLOTS = 12  # remembered contacts per disk (a disk in 2D touches at most ~8 bodies)
+EMPTY = -99
+
+
+def damping_ratio(e: float) -> float:
+    """zeta of a linear spring-dashpot with restitution e (0 < e <= 1)."""
+    if not 0.0 < e <= 1.0:
+        raise ValueError(f"restitution e={e!r}: allowed (0, 1]")
+    le = math.log(e)
+    return -le / math.sqrt(math.pi**2 + le * le)
+
+
+def contact_time(k_n: float, m_eff: float, e: float) -> float:
+    """Duration (s) of a linear spring-dashpot collision of reduced mass m_eff (kg)."""
+    z = damping_ratio(e)
+    return math.pi / (math.sqrt(k_n / m_eff) * math.sqrt(1.0 - z * z))
+
+
+def soft_time_step(k_n: float, m_min: float, e: float, fraction: float = 1.0 / 50) -> float:
+    """dt (s): ``fraction`` of the shortest contact time (two of the lightest disks)."""
+    return fraction * contact_time(k_n, 0.5 * m_min, e)
+
+
+@jit
+def _slot(hist_j, i, j):
+    """Index of i's history slot for partner j, or -1."""
+    for s in range(hist_j.shape[1]):
+        if hist_j[i, s] == j:
+            return s
+    return -1
+
+
+@jit
+def _contact_force(i, j, nx, ny, delta, vxr, vyr, m_eff, Ri, Rj, wi, wj, k_n, k_t, zeta, mu,
+                   dt, hist_j, hist_xi, seen):
+    """Normal and tangential force (N/m) on disk i of its contact with j; updates the
+    tangential spring of that contact."""
+    tx, ty = -ny, nx
+    vn = vxr * nx + vyr * ny
+    vt = vxr * tx + vyr * ty - wi * Ri - wj * Rj
+    c_n = 2.0 * zeta * math.sqrt(m_eff * k_n)
+    c_t = 2.0 * zeta * math.sqrt(m_eff * k_t)
+    fn = k_n * delta - c_n * vn
+    s = _slot(hist_j, i, j)
+    if s < 0:  # a new contact: a free slot, its spring at rest
+        s = _slot(hist_j, i, EMPTY)
+        if s < 0:
+            return fn, 0.0, True  # no slot left: reported as an overflow
+        hist_j[i, s] = j
+        hist_xi[i, s] = 0.0
+    seen[i, s] = True
+    xi = hist_xi[i, s] + vt * dt
+    ft = -k_t * xi - c_t * vt
+    limit = mu * max(fn, 0.0)
+    if abs(ft) > limit:
+        ft = math.copysign(limit, ft)
+        xi = -ft / k_t  # the spring stretched just to the Coulomb limit
+    hist_xi[i, s] = xi
+    return fn, ft, False
+
+
+@jit
+def _wall_point(px, y, H):
+    """Closest point of the wall segment x = px, 0 <= y <= H to height y."""
+    return px, min(max(y, 0.0), H)
+
+
+@jit
+def forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base, base_y, k_n,
+           k_t, e_zeta, mu_p, mu_w, mu_b, dt, hist_j, hist_xi, fx, fy, tq, g):
+    """Contact and gravity forces fx, fy (N/m) and torques tq (N m/m) at the current state;
+    returns (contacts, largest overlap in m, overflow)."""
+    n = x.shape[0]
+    seen = np.zeros(hist_j.shape, np.bool_)
+    for a in range(nalive):
+        i = order[a]
+        fx[i] = 0.0
+        fy[i] = -mass[i] * g
+        tq[i] = 0.0
+    contacts = 0
+    pen = 0.0
+    overflow = False
+    rmax = 0.0
+    for a in range(nalive):
+        rmax = max(rmax, rad[order[a]])
+    for a in range(nalive):
+        i = order[a]
+        # disk-disk: order is sorted by height, so partners lie within 2 rmax above
+        for b in range(a + 1, nalive):
+            j = order[b]
+            if y[j] - y[i] > 2.0 * rmax:
+                break
+            dx, dy = x[i] - x[j], y[i] - y[j]
+            dist = math.sqrt(dx * dx + dy * dy)
+            delta = rad[i] + rad[j] - dist
+            if delta <= 0.0 or dist == 0.0:
+                continue
+            lo, hi = (i, j) if i < j else (j, i)
+            nx, ny = dx / dist, dy / dist  # from j to i
+            if lo != i:
+                nx, ny = -nx, -ny  # from hi to lo: the force acts on lo
+            vxr = vx[lo] - vx[hi]
+            vyr = vy[lo] - vy[hi]
+            m_eff = mass[lo] * mass[hi] / (mass[lo] + mass[hi])
+            fn, ft, of = _contact_force(lo, hi, nx, ny, delta, vxr, vyr, m_eff, rad[lo],
+                                        rad[hi], w[lo], w[hi], k_n, k_t, e_zeta, mu_p, dt,
+                                        hist_j, hist_xi, seen)
+            overflow |= of
+            Fx, Fy = fn * nx - ft * ny, fn * ny + ft * nx
+            fx[lo] += Fx
+            fy[lo] += Fy
+            fx[hi] -= Fx
+            fy[hi] -= Fy
+            tq[lo] -= rad[lo] * ft
+            tq[hi] -= rad[hi] * ft
+            contacts += 1
+            pen = max(pen, delta)
+        # obstacles: the two walls (segments) and the plate
+        for kind in range(3):
+            if kind == 0:
+                px, py = _wall_point(0.0, y[i], H)
+                mu, j = mu_w, WALL_LEFT
+            elif kind == 1:
+                px, py = _wall_point(D, y[i], H)
+                mu, j = mu_w, WALL_RIGHT
+            else:
+                if not has_base or x[i] < 0.0 or x[i] > D:
+                    continue
+                px, py = x[i], base_y
+                mu, j = mu_b, BASE
+            dx, dy = x[i] - px, y[i] - py
+            dist = math.sqrt(dx * dx + dy * dy)
+            delta = rad[i] - dist
+            if delta <= 0.0 or dist == 0.0:
+                continue
+            nx, ny = dx / dist, dy / dist
+            fn, ft, of = _contact_force(i, j, nx, ny, delta, vx[i], vy[i], mass[i], rad[i],
+                                        0.0, w[i], 0.0, k_n, k_t, e_zeta, mu, dt, hist_j,
+                                        hist_xi, seen)
+            overflow |= of
+            fx[i] += fn * nx - ft * ny
+            fy[i] += fn * ny + ft * nx
+            tq[i] -= rad[i] * ft
+            contacts += 1
+            pen = max(pen, delta)
+    # contacts that ended forget their spring
+    for i in range(n):
+        for s in range(hist_j.shape[1]):
+            if hist_j[i, s] != EMPTY and not seen[i, s]:
+                hist_j[i, s] = EMPTY
+                hist_xi[i, s] = 0.0
+    return contacts, pen, overflow
+
+
+@jit
+def sort_by_height(order, nalive, y):
+    for a in range(1, nalive):  # insertion sort: the order changes little between steps
+        i = order[a]
+        b = a - 1
+        while b >= 0 and y[order[b]] > y[i]:
+            order[b + 1] = order[b]
+            b -= 1
+        order[b + 1] = i
+
+
+@jit
+def advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt):
+    """Symplectic Euler: velocities from the forces, then positions from the new velocities."""
+    for a in range(nalive):
+        i = order[a]
+        vx[i] += dt * fx[i] / mass[i]
+        vy[i] += dt * fy[i] / mass[i]
+        w[i] += dt * tq[i] / inertia[i]
+        x[i] += dt * vx[i]
+        y[i] += dt * vy[i]
+
+
+@jit
+def run_steps(x, y, vx, vy, w, rad, mass, inertia, alive, order, nalive, D, H, has_base,
+              base_y, k_n, k_t, zeta, mu_p, mu_w, mu_b, dt, g, hist_j, hist_xi, steps):
+    """``steps`` steps of the soft model; returns (largest overlap, overflow)."""
+    n = x.shape[0]
+    fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
+    pen = 0.0
+    overflow = False
+    for _ in range(steps):
+        sort_by_height(order, nalive, y)
+        c, p, of = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base,
+                          base_y, k_n, k_t, zeta, mu_p, mu_w, mu_b, dt, hist_j, hist_xi, fx,
+                          fy, tq, g)
+        pen = max(pen, p)
+        overflow |= of
+        advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt)
+    return pen, overflow
+
+
+def new_history(n: int):
+    """Empty contact history arrays (hist_j, hist_xi) for n disks."""
+    return np.full((n, SLOTS), EMPTY, np.int64), np.zeros((n, SLOTS))
