@@ -187,6 +187,8 @@ properties:
           check_every: {type: integer, minimum: 1, maximum: 1000000, description: "sweeps between convergence tests (1)"}
           order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
           stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: LMGC90's QuadDV alone, or its whole 'Quad' test (QuadDV, QuadDVR, |MeanDVoR| below tol)"}
+          solver: {type: string, enum: [nlgs, nncg], description: "contact solver: nlgs (Gauss-Seidel stopped at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient to residual_tol)"}
+          residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual, relative to the impulse scale (1)"}
           theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}
           cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       knobs:
@@ -314,5 +316,7 @@ $defs:
       cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
       stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: quad_dv (LMGC90's QuadDV alone, the default) or quad (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)"}
+      solver: {type: string, enum: [nlgs, nncg], description: "contact solver: nlgs (nonlinear Gauss-Seidel stopped by stop_test at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps, stopped when the step's complementarity residual is below residual_tol)"}
+      residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual relative to the impulse scale, tested every check_every sweeps (1; default 1e-6)"}
       skip_unchanged: {type: boolean, description: "skip a contact whose last solve changed nothing while its disks stayed unchanged (bitwise the same results; off only to measure it)"}
       g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}

@@ -20,16 +20,19 @@ ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
 # Gauss-Seidel stopping tests (engine/core.py): LMGC90's QuadDV alone, or its whole 'Quad'
 # test (QuadDV, QuadDVR and |MeanDVoR| each below tol)
 STOP_TESTS = {"quad_dv": 0, "quad": 1}
+# contact solvers (engine/core.py step): nonlinear Gauss-Seidel with the stopping test above,
+# or nonsmooth nonlinear conjugate gradient on its sweeps to residual_tol (engine/nncg.py)
+SOLVERS = {"nlgs": 0, "nncg": 1}
 # settings added after results were recorded: left out of as_dict() while at their default,
 # so the settings hash (grid.settings_hash) of every chunk recorded before them stays
-LATER_SETTINGS = ("stop_test",)
+LATER_SETTINGS = ("stop_test", "solver", "residual_tol")
 
 # the kernels' view of the settings (a numba-friendly named tuple; floats and ints only)
 KernelParams = namedtuple(
     "KernelParams",
     "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed "
     "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order skip "
-    "stop_test",
+    "stop_test solver residual_tol",
 )
 
 
@@ -57,6 +60,14 @@ class EngineSettings:
     # the Gauss-Seidel stopping test: "quad_dv" (LMGC90's QuadDV alone, the default) or "quad"
     # (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)
     stop_test: str = "quad_dv"
+    # the contact solver: "nlgs" (nonlinear Gauss-Seidel stopped by stop_test at tol, the
+    # default) or "nncg" (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps,
+    # stopped when the step's complementarity residual, relative to the impulse scale, is
+    # below residual_tol, tested every check_every sweeps; tol and stop_test unused)
+    solver: str = "nlgs"
+    # 1, the nncg solver's tolerance on the residual (1e-8 is out of reach of sweep-based
+    # iterations on some steps of a hyperstatic bed: see BENCHMARKS.md, 2026-12-18)
+    residual_tol: float = 1e-6
 
     BOUNDS = {
         "dt": (1e-6, 1e-2, "s"),
@@ -71,6 +82,7 @@ class EngineSettings:
         "max_discharge_steps": (1, 10**8, "1"),
         "flow_speed": (0.0, 10.0, "m/s"),
         "g": (0.0, 100.0, "m/s^2"),
+        "residual_tol": (1e-15, 1.0, "1"),
     }
 
     def __post_init__(self):
@@ -88,6 +100,8 @@ class EngineSettings:
         if self.stop_test not in STOP_TESTS:
             raise ValueError(f"engine setting stop_test={self.stop_test!r}: allowed "
                              f"{sorted(STOP_TESTS)}")
+        if self.solver not in SOLVERS:
+            raise ValueError(f"engine setting solver={self.solver!r}: allowed {sorted(SOLVERS)}")
 
     def replace(self, **changes) -> EngineSettings:
         return dataclasses.replace(self, **changes)
@@ -110,7 +124,8 @@ class EngineSettings:
             stop_speed=float(self.stop_speed), max_discharge_steps=int(self.max_discharge_steps),
             flow_speed=float(self.flow_speed), cold_start=int(bool(self.cold_start)),
             order=int(ORDERS[self.order]), skip=int(bool(self.skip_unchanged)),
-            stop_test=int(STOP_TESTS[self.stop_test]),
+            stop_test=int(STOP_TESTS[self.stop_test]), solver=int(SOLVERS[self.solver]),
+            residual_tol=float(self.residual_tol),
         )
 
 

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from . import engine
-from .engine import core, trial
+from .engine import core, nncg, trial
 from .protocol import DEFAULT_SEED, PipePoint, kernel_params, prepare
 from .settings import EngineSettings
 
@@ -96,15 +96,25 @@ class _Step:
         self.index, self.phase, self.m = index, phase, m
         self.ci, self.cj, self.C, self.R = ci[:m].copy(), cj[:m].copy(), C[:m].copy(), R[:m].copy()
         self.vx, self.vy, self.w = vx.copy(), vy.copy(), w.copy()
-        self.order, self.nalive, self.rng = order.copy(), nalive, rng
+        # the generator's state as numba's uint64 (a Python int above 2^63 would be dispatched
+        # to a kernel compiled for int64 and overflow)
+        self.order, self.nalive, self.rng = order.copy(), nalive, np.uint64(rng)
 
 
 def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_test=None,
-           cold=False):
-    """Our Gauss-Seidel on a recorded step from its warm start (from zero if ``cold``):
+           cold=False, solver=None):
+    """Our Gauss-Seidel (or the ``solver`` of core.SOLVER_*; for SOLVER_NNCG ``tol`` is the
+    residual tolerance) on a recorded step from its warm start (from zero if ``cold``):
     (R, sweeps, err)."""
     R = np.zeros_like(st.R) if cold else st.R.copy()
     vx, vy, w = st.vx.copy(), st.vy.copy(), st.w.copy()
+    if solver == core.SOLVER_NNCG:
+        it, _, err = nncg.nncg(
+            st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
+            st.order, st.nalive, p.dt, p.g, p.residual_tol if tol is None else tol,
+            p.max_iter if max_iter is None else max_iter,
+            p.check_every if check_every is None else check_every)
+        return R, it, err
     it, _, err, _ = core.gauss_seidel(
         st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
         st.order, st.nalive, p.dt, p.tol if tol is None else tol,
@@ -116,7 +126,9 @@ def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_t
 
 def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | None = None,
                seed: int = DEFAULT_SEED, count: int = 3, phases=("deposition", "discharge"),
-               tight_tol: float | None = None, tight_max_iter: int = 200000):
+               tight_tol: float | None = None, tight_max_iter: int = 200000,
+               discharge_after: int = 0, nncg_tol: float | None = None,
+               nncg_max_iter: int = 200000):
     """Run one trial of the protocol and return its ``count`` hardest steps (most sweeps) of
     the given phases as problems, hardest first: dicts with W, q, mu, r_warm, r_ours, sweeps,
     err, gh (g h, m/s, the residual's floor), residual_engine (core.complementarity_residual
@@ -124,7 +136,11 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     our Gauss-Seidel from the same warm start run to that tolerance, and r_tight_cold,
     sweeps_tight_cold, err_tight_cold: the same from zero impulses. Also the trial's counts
     (dict: outcome, total_iterations, settle_steps, discharge_steps), to check it against
-    run_trial."""
+    run_trial). With ``nncg_tol``, r_nncg, sweeps_nncg, err_nncg: the nncg solver
+    (engine/nncg.py) from the same warm start to that residual, tested every 10 sweeps.
+    ``discharge_after``: discharge steps before this one are not kept (the plate's
+    removal is the hardest discharge step of a column that clogs at once; an arch that comes
+    to rest after a flow is found later)."""
     settings = settings or EngineSettings()
     X0, Y0, seeds = prepare(point, [trial_index], seed)
     n = point.N
@@ -149,10 +165,18 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     def one_step(nalive, has_base, index, phase):
         nonlocal rng, total_it, serial
         m, _, _ = core.predict(S, W, order, nalive, has_base, p)
-        st = _Step(index, phase, m, W, S, order, nalive, rng) if phase in phases else None
-        it, _, err, rng = core.gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
-                                            order, nalive, p.dt, p.tol, p.max_iter,
-                                            p.check_every, p.order, p.skip, rng, p.stop_test)
+        keep = phase in phases and (phase != "discharge" or index >= discharge_after)
+        st = _Step(index, phase, m, W, S, order, nalive, rng) if keep else None
+        if p.solver == core.SOLVER_NNCG:
+            it, _, err = nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
+                                   nalive, p.dt, p.g, p.residual_tol, p.max_iter,
+                                   p.check_every)
+        else:
+            it, _, err, rng = core.gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
+                                                iI, order, nalive, p.dt, p.tol, p.max_iter,
+                                                p.check_every, p.order, p.skip, rng,
+                                                p.stop_test)
+            rng = np.uint64(rng)
         compl = core.complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt, p.g)
         core.remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
         th, h = p.theta, p.dt
@@ -215,6 +239,11 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
             prob.update(r_tight=R2.reshape(-1), sweeps_tight=it2, err_tight=err2,
                         r_tight_cold=R3.reshape(-1), sweeps_tight_cold=it3,
                         err_tight_cold=err3, tight_tol=tight_tol)
+        if nncg_tol is not None:
+            R4, it4, err4 = _solve(st, rad, im, iI, p, tol=nncg_tol, max_iter=nncg_max_iter,
+                                   check_every=10, solver=core.SOLVER_NNCG)
+            prob.update(r_nncg=R4.reshape(-1), sweeps_nncg=it4, err_nncg=err4,
+                        nncg_tol=nncg_tol)
         problems.append(prob)
     counts = dict(outcome=outcome, total_iterations=total_it, settle_steps=settle,
                   discharge_steps=ds)
@@ -236,11 +265,12 @@ def load_problem(path) -> dict:
 def dump_hard_steps(folder, point: PipePoint, trial_index: int,
                     settings: EngineSettings | None = None, seed: int = DEFAULT_SEED,
                     count: int = 3, phases=("deposition", "discharge"),
-                    tight_tol: float | None = 1e-10) -> list[Path]:
+                    tight_tol: float | None = 1e-10, discharge_after: int = 0) -> list[Path]:
     """Write the ``count`` hardest steps of a trial to folder/step-<phase>-<step>.npz."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    problems, _ = hard_steps(point, trial_index, settings, seed, count, phases, tight_tol)
+    problems, _ = hard_steps(point, trial_index, settings, seed, count, phases, tight_tol,
+                             discharge_after=discharge_after)
     return [save_problem(folder / f"step-{p['phase']}-{p['step']}.npz", p) for p in problems]
 
 

@@ -1,6 +1,7 @@
 """Shared fixtures and tolerances of the physics tests (sizes are module constants)."""
 
 import numpy as np
+import pytest
 
 from pipeclog import engine
 from pipeclog.settings import EngineSettings
@@ -10,6 +11,16 @@ R_DISK = 0.5 * D_DISK
 RHO = 7800.0  # kg/m^3
 G = 9.81  # m/s^2
 WEIGHT = RHO * np.pi * R_DISK**2 * G  # N per metre of thickness
+
+
+# the contact solvers (engine setting ``solver``): the key physics tests run with each
+SOLVERS = ("nlgs", "nncg")
+
+
+@pytest.fixture(params=SOLVERS)
+def solver(request):
+    """The contact solver a test runs with (each in turn)."""
+    return request.param
 
 
 def force_rtol(tol):

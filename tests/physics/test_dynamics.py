@@ -198,7 +198,7 @@ def test_impact_of_two_disks_matches_rigid_body_mechanics(regime, a_first):
 @pytest.mark.parametrize("D_over_d", [2.3, 2.6])
 @pytest.mark.parametrize("binding", ["wall", "disk"])
 @pytest.mark.parametrize("side", [0.9, 1.1])
-def test_bare_arch_threshold_of_the_contact_that_binds(D_over_d, binding, side):
+def test_bare_arch_threshold_of_the_contact_that_binds(D_over_d, binding, side, solver):
     # The bare arch's statics (conftest) give f = 3G/2 at both the wall and the disk-disk
     # contacts, with normals F1 (wall) and F2 (disk-disk): it holds iff mu_w >= f / F1 =
     # 3 sin th / (3 + cos th) and mu_p >= f / F2 = 3 sin th / (1 + 3 cos th). Give the other
@@ -212,7 +212,7 @@ def test_bare_arch_threshold_of_the_contact_that_binds(D_over_d, binding, side):
     else:
         mu_w, mu_p = 2 * wall_c, side * disk_c
     st, _, cont = run_disks(x, y, D, mu_p, mu_w=mu_w, mu_b=0.05, tol=1e-6,
-                            max_discharge_steps=4000)
+                            max_discharge_steps=4000, solver=solver)
     if side < 1:
         assert st["outcome"] == engine.FLOWED
         return
@@ -227,7 +227,7 @@ def test_bare_arch_threshold_of_the_contact_that_binds(D_over_d, binding, side):
 
 # ---------------------------------------------------------------- force memory: warm, cold
 @pytest.mark.parametrize("cold_start", [False, True])
-def test_arch_survives_the_plate_removal_only_through_its_force_memory(cold_start):
+def test_arch_survives_the_plate_removal_only_through_its_force_memory(cold_start, solver):
     # Protocol: the plate is removed and the contacts keep their impulses (warm start). From
     # zero impulses (cold start) the force-free fall of the whole arch is a rigid solution:
     # all three disks get the same -g h, so no contact velocity closes (the wall normals are
@@ -237,7 +237,7 @@ def test_arch_survives_the_plate_removal_only_through_its_force_memory(cold_star
     # with y_top - g h^2 (n (n - 1) / 2 + n theta) < 0.
     x, y, D, theta = symmetric_arch(2.5)
     st, _, _ = run_disks(x, y, D, 1.2 * bare_arch_threshold(theta), tol=1e-6,
-                         cold_start=cold_start, max_discharge_steps=4000)
+                         cold_start=cold_start, max_discharge_steps=4000, solver=solver)
     if not cold_start:
         assert st["outcome"] == engine.CLOGGED and st["remaining"] == 3
         return

@@ -26,22 +26,22 @@ DT = 5e-4
 
 
 @pytest.mark.parametrize("y0", [0.02, 0.1, 0.37])
-def test_free_fall_exit_time(y0):
-    st, _, _ = run_disks([0.013], [y0], D=0.026, mu=0.4, base=False)
+def test_free_fall_exit_time(y0, solver):
+    st, _, _ = run_disks([0.013], [y0], D=0.026, mu=0.4, base=False, solver=solver)
     assert st["outcome"] == engine.FLOWED
     assert_exit_within_a_step(st["t_end"], y0 + R_DISK, DT)
 
 
 @pytest.mark.parametrize("mu", [0.0, 0.4, 2.0])
-def test_disk_against_one_wall_slides_down(mu):
+def test_disk_against_one_wall_slides_down(mu, solver):
     # touching the left wall: gravity is parallel to the wall, no normal force, no friction
     y0 = 0.05
-    st, _, _ = run_disks([R_DISK], [y0], D=0.026, mu=mu, base=False)
+    st, _, _ = run_disks([R_DISK], [y0], D=0.026, mu=mu, base=False, solver=solver)
     assert st["outcome"] == engine.FLOWED
     assert_exit_within_a_step(st["t_end"], y0 + R_DISK, DT)
 
 
-def test_disk_at_rest_on_plate_carries_its_weight():
+def test_disk_at_rest_on_plate_carries_its_weight(solver):
     n = 1
     x = np.array([0.013])
     y = np.array([R_DISK])
@@ -54,7 +54,7 @@ def test_disk_at_rest_on_plate_carries_its_weight():
     W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
          np.zeros((cap, 2)), np.empty(cap, np.int64), np.zeros(n, np.int64),
          np.empty((n, WARM_SLOTS), np.int64), np.empty((n, WARM_SLOTS, 2)))
-    p = EngineSettings(tol=1e-10, check_every=1).kernel(0.026, 1.0, 0.4, 0.4)
+    p = EngineSettings(tol=1e-10, check_every=1, solver=solver).kernel(0.026, 1.0, 0.4, 0.4)
     order = np.arange(n)
     rng = np.uint64(1)
     for _ in range(200):
@@ -67,10 +67,10 @@ def test_disk_at_rest_on_plate_carries_its_weight():
 
 @pytest.mark.parametrize("D_over_d", [2.2, 2.5, 2.8])
 @pytest.mark.parametrize("side", [0.95, 1.05])
-def test_bare_arch_holds_exactly_above_its_friction_threshold(D_over_d, side):
+def test_bare_arch_holds_exactly_above_its_friction_threshold(D_over_d, side, solver):
     x, y, D, theta = symmetric_arch(D_over_d)
     mu = side * bare_arch_threshold(theta)
-    st, disk, cont = run_disks(x, y, D, mu, max_discharge_steps=4000, tol=1e-6)
+    st, disk, cont = run_disks(x, y, D, mu, max_discharge_steps=4000, tol=1e-6, solver=solver)
     if side > 1:
         assert st["outcome"] == engine.CLOGGED and st["remaining"] == 3
         # forces of the static balance: disk-disk F2 and wall F1 normals, f = 3G/2
@@ -89,32 +89,35 @@ def test_bare_arch_holds_exactly_above_its_friction_threshold(D_over_d, side):
 
 @pytest.mark.parametrize("D_over_d", [2.5, 2.6])
 @pytest.mark.parametrize("k", [5.0, 50.0])
-def test_loaded_arch_threshold_tends_to_eq7(D_over_d, k):
+def test_loaded_arch_threshold_tends_to_eq7(D_over_d, k, solver):
     x, y, D, theta = symmetric_arch(D_over_d)
     mu_c = loaded_arch_threshold(theta, k)
     assert mu_c > np.tan(theta / 2)  # Eq. 7 is the limit of a heavy load
     rho = [RHO, k * RHO, RHO]
-    held = run_disks(x, y, D, 1.03 * mu_c, rho=rho, tol=1e-6, max_discharge_steps=4000)[0]
-    fell = run_disks(x, y, D, 0.97 * mu_c, rho=rho, tol=1e-6, max_discharge_steps=4000)[0]
+    held = run_disks(x, y, D, 1.03 * mu_c, rho=rho, tol=1e-6, max_discharge_steps=4000,
+                     solver=solver)[0]
+    fell = run_disks(x, y, D, 0.97 * mu_c, rho=rho, tol=1e-6, max_discharge_steps=4000,
+                     solver=solver)[0]
     assert held["outcome"] == engine.CLOGGED
     assert fell["outcome"] == engine.FLOWED
 
 
 @pytest.mark.parametrize("D_over_d", [2.5, 2.8])
-def test_frictionless_column_never_clogs(D_over_d):
-    res = run_trials(PipePoint(D_DISK, D_over_d, 0.0, 25), 4)
+def test_frictionless_column_never_clogs(D_over_d, solver):
+    res = run_trials(PipePoint(D_DISK, D_over_d, 0.0, 25), 4, EngineSettings(solver=solver))
     assert (res.outcome == engine.FLOWED).all()
 
 
-def test_same_seed_same_numbers_and_chunk_invariance():
+def test_same_seed_same_numbers_and_chunk_invariance(solver):
     point = PipePoint(D_DISK, 2.7, 0.4, 20)
-    a = run_trials(point, np.arange(6))
-    b = run_trials(point, np.arange(6))
-    c1 = run_trials(point, np.arange(0, 2), threads=1)
-    c2 = run_trials(point, np.arange(2, 6))
+    s = EngineSettings(solver=solver)
+    a = run_trials(point, np.arange(6), s)
+    b = run_trials(point, np.arange(6), s)
+    c1 = run_trials(point, np.arange(0, 2), s, threads=1)
+    c2 = run_trials(point, np.arange(2, 6), s)
     np.testing.assert_array_equal(a.stats, b.stats)
     np.testing.assert_array_equal(a.stats, np.vstack([c1.stats, c2.stats]))
-    d = run_trials(point, np.arange(6), seed=1)
+    d = run_trials(point, np.arange(6), s, seed=1)
     assert not np.array_equal(a.stats, d.stats)
 
 

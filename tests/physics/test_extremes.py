@@ -81,7 +81,7 @@ def scene(x, y, D, mu, **kw):
     vals = np.array([v for k, v in st.items() if k != "t_clog"])
     assert np.isfinite(vals).all() and np.isfinite(disk).all() and np.isfinite(cont).all()
     s = EngineSettings(**{k: v for k, v in kw.items() if k in EngineSettings.BOUNDS
-                          or k in ("order", "cold_start", "skip_unchanged")})
+                          or k in ("order", "cold_start", "skip_unchanged", "solver")})
     check_overlap(st["max_penetration"], s, max(y) + R_DISK,
                   st["cap_hits"] + st["cap_hits_settle"] > 0)
     return st, disk, cont
@@ -89,23 +89,23 @@ def scene(x, y, D, mu, **kw):
 
 # ---------------------------------------------------------------- friction: mu -> 0, mu large
 @pytest.mark.parametrize("mu", [0.0, 1e-6])
-def test_frictionless_columns_never_clog(mu):
+def test_frictionless_columns_never_clog(mu, solver):
     # Physics: a three-disk arch at D/d = 2.6 needs mu >= tan(theta/2) = 0.33 even under an
     # infinite load (Eq. 7; bare: 3 sin th / (1 + 3 cos th) = 0.53). With mu = 0 or 1e-6 no
     # arch can carry any weight: every trial flows out.
-    res = column(2.6, mu, 30, 4)
+    res = column(2.6, mu, 30, 4, solver=solver)
     assert (res.outcome == FLOWED).all(), res.outcome
 
 
 @pytest.mark.parametrize("mu", [0.9, 2.0])
-def test_high_friction_columns_clog(mu):
+def test_high_friction_columns_clog(mu, solver):
     # Physics: for mu >= 1/sqrt(3) Eq. 8 allows arches at every D/d > 2, and D/d = 2.6 is deep
     # in the geometric regime (paper Fig. 2(b): J ~ 1 at mu >= 0.6): (nearly) every trial clogs.
-    res = column(2.6, mu, 30, 4)
+    res = column(2.6, mu, 30, 4, solver=solver)
     assert (res.outcome == CLOGGED).sum() >= 3, res.outcome
 
 
-def test_bare_arch_holds_at_very_high_friction():
+def test_bare_arch_holds_at_very_high_friction(solver):
     # Physics: mu = 2 is far above the bare arch's threshold (0.64 at D/d = 2.5): it holds.
     # The bare arch is statically determinate (force and torque balance), so its disk-disk
     # contacts mobilise f_t / f_n = 3 sin th / (1 + 3 cos th), whatever mu: large friction
@@ -113,42 +113,43 @@ def test_bare_arch_holds_at_very_high_friction():
     x, y, D, theta = symmetric_arch(2.5)
     mu_c = bare_arch_threshold(theta)
     assert mu_c < 0.7
-    st, _, cont = scene(x, y, D, 2.0, tol=1e-6)
+    st, _, cont = scene(x, y, D, 2.0, tol=1e-6, solver=solver)
     assert st["outcome"] == CLOGGED and st["remaining"] == 3
     pp = cont[cont[:, 1] >= 0]
     np.testing.assert_allclose(np.abs(pp[:, 5]) / pp[:, 4], mu_c, rtol=force_rtol(1e-6))
 
 
 # ---------------------------------------------------------------- pipe width
-def test_single_file_flows():
+def test_single_file_flows(solver):
     # Physics: at D/d = 1.05 the disks form a single file; a contact between two disks is
     # within 3 degrees of vertical, so wall friction (<= mu times a normal force of ~5% of the
     # load) cannot carry the file: every trial flows.
-    res = column(1.05, 0.4, 20, 3)
+    res = column(1.05, 0.4, 20, 3, solver=solver)
     assert (res.outcome == FLOWED).all(), res.outcome
 
 
 @pytest.mark.parametrize("D_over_d", [2.0, 2.0 + 1e-9, 2.0 - 1e-9])
 @pytest.mark.parametrize("on_plate", [False, True])
-def test_exactly_fitting_pair_falls_out(D_over_d, on_plate):
+def test_exactly_fitting_pair_falls_out(D_over_d, on_plate, solver):
     # Physics: two disks side by side touching both walls (exactly, or 1e-11 m loose or
     # tight) have only horizontal contact normals; gravity is vertical, so no normal force
     # arises (rigid contacts do not push an overlap apart) and friction, however large
     # (mu = 0.9), holds nothing: both fall freely and leave after sqrt(2 y / g).
     D = D_over_d * D_DISK
     y0 = R_DISK if on_plate else 0.05
-    st, _, _ = scene([R_DISK, D - R_DISK], [y0, y0], D, 0.9, base=on_plate)
+    st, _, _ = scene([R_DISK, D - R_DISK], [y0, y0], D, 0.9, base=on_plate, solver=solver)
     assert st["outcome"] == FLOWED and st["remaining"] == 0
     assert_exit_within_a_step(st["t_end"], y0 + R_DISK, 5e-4)
 
 
 @pytest.mark.parametrize("D_over_d", [3.0, 3.0 - 1e-9])
-def test_exactly_fitting_row_of_three_falls_out(D_over_d):
+def test_exactly_fitting_row_of_three_falls_out(D_over_d, solver):
     # Physics: as for the pair: three disks in a row across D = 3d (or 1e-11 m tight) have
     # horizontal normals only; the force-free fall is the rigid solution from rest.
     D = D_over_d * D_DISK
     y0 = 0.05
-    st, _, _ = scene([R_DISK, 0.5 * D, D - R_DISK], [y0] * 3, D, 0.9, base=False)
+    st, _, _ = scene([R_DISK, 0.5 * D, D - R_DISK], [y0] * 3, D, 0.9, base=False,
+                     solver=solver)
     assert st["outcome"] == FLOWED and st["remaining"] == 0
     assert_exit_within_a_step(st["t_end"], y0 + R_DISK, 5e-4)
 

@@ -46,6 +46,9 @@ ORDER_SYMMETRIC = 3  # forward and backward sweeps in turn
 STOP_QUAD_DV = 0  # LMGC90's QuadDV alone
 STOP_QUAD = 1  # LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR|
 
+SOLVER_NLGS = 0  # nonlinear Gauss-Seidel (gauss_seidel below)
+SOLVER_NNCG = 1  # nonsmooth nonlinear conjugate gradient on its sweeps (nncg.py)
+
 
 @jit
 def inverse_mass_and_inertia(rad, rho):
@@ -572,12 +575,19 @@ def step(S, W, order, nalive, has_base, p, rng):
     h = p.dt
     th = p.theta
     m, pen, overflow = predict(S, W, order, nalive, has_base, p)
-    it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
-                                        nalive, h, p.tol, p.max_iter, p.check_every, p.order,
-                                        p.skip, rng, p.stop_test)
+    if p.solver == SOLVER_NNCG:
+        it, solves, err = _nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
+                                     nalive, h, p.g, p.residual_tol, p.max_iter, p.check_every)
+    else:
+        it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
+                                            order, nalive, h, p.tol, p.max_iter,
+                                            p.check_every, p.order, p.skip, rng, p.stop_test)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
     for a in range(nalive):
         i = order[a]
         x[i] += h * ((1.0 - th) * v0x[i] + th * vx[i])
         y[i] += h * ((1.0 - th) * v0y[i] + th * vy[i])
     return m, it, solves, err, pen, overflow, rng
+
+
+from . import nncg as _nncg  # noqa: E402  (it uses this module's kernels)
