@@ -296,11 +296,29 @@ $defs:
         default: [core]
         description: "observable groups recorded (core always; arch and bulk keep the final state)"
         items: {type: string, enum: [core, arch, bulk]}
+      model:
+        type: string
+        enum: [rigid, soft]
+        default: rigid
+        description: "contact model: rigid (non-smooth contact dynamics, the paper's) or soft (spring-dashpot DEM, pipeclog.soft_model; its settings in `soft`)"
+      soft:
+        type: object
+        additionalProperties: false
+        description: "settings of the soft model (model: soft); absent keys take pipeclog.soft_model.SoftSettings' defaults"
+        properties:
+          stiffness: {type: number, minimum: 1.0e+3, maximum: 1.0e+12, description: "normal stiffness k_n: force per unit thickness per unit overlap (N/m^2)"}
+          restitution: {type: number, minimum: 1.0e-3, maximum: 1.0, description: "coefficient of normal restitution e (1)"}
+          kt_ratio: {type: number, minimum: 0.0, maximum: 10.0, description: "tangential over normal stiffness (1)"}
+          dt_fraction: {type: number, minimum: 1.0e-4, maximum: 0.2, description: "time step over the two-disk contact time (1)"}
+          settle_speed: {type: number, minimum: 0.0, maximum: 1.0, description: "deposition ends below this largest speed (m/s)"}
+          stop_speed: {type: number, minimum: 0.0, maximum: 1.0, description: "clog criterion: largest speed below (m/s)"}
+          settle_seconds: {type: number, minimum: 0.0, maximum: 100.0, description: "deposition time at most (s)"}
+          discharge_seconds: {type: number, minimum: 0.0, maximum: 100.0, description: "discharge time at most (s)"}
       accuracy:
         type: string
         enum: [fast, paper, fine]
         default: paper
-        description: "engine preset (pipeclog.settings.PRESETS); the keys below override it"
+        description: "engine preset of the rigid model (pipeclog.settings.PRESETS); the keys below override it"
       # ---- engine overrides (pipeclog.settings.EngineSettings; absent = the preset's value)
       dt: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2, description: "time step (s)"}
       theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}

@@ -302,7 +302,13 @@ def check_config(config: dict) -> dict:
     return config
 
 
-def engine_settings(sweep: dict) -> EngineSettings:
+def engine_settings(sweep: dict):
+    """The sweep's engine settings: EngineSettings (rigid, a preset and overrides) or, with
+    ``model: soft``, pipeclog.soft_model.SoftSettings."""
+    if sweep.get("model", "rigid") == "soft":
+        from .soft_model import SoftSettings
+
+        return SoftSettings(**(sweep.get("soft") or {}))
     overrides = {k: sweep[k] for k in ENGINE_KEYS if k in sweep}
     return preset(sweep.get("accuracy", "paper"), **overrides)
 
@@ -417,7 +423,10 @@ def sweep_json(config: dict, name: str) -> str:
 
 def engine_json(config: dict, name: str) -> str:
     sweep = config["sweeps"][name]
-    return canonical_json({k: sweep[k] for k in ENGINE_KEYS if k in sweep})
+    out = {k: sweep[k] for k in ENGINE_KEYS if k in sweep}
+    if sweep.get("model", "rigid") == "soft":
+        out.update(model="soft", soft=sweep.get("soft") or {})
+    return canonical_json(out)
 
 
 def runtime_minutes(config: dict, wildcards) -> int:

@@ -41,6 +41,7 @@ from .grid import fmt
 from .observables import compute_observables
 from .protocol import DEFAULT_SEED, SEED_RULE, PipePoint, run_trials
 from .settings import EngineSettings
+from .soft_model import SoftSettings, run_soft_trials
 from .stats import outcome_counts, wilson
 
 CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash", "mu_w")
@@ -64,7 +65,8 @@ def simulate_chunk(
     settings = settings or EngineSettings()
     groups = list(dict.fromkeys(["core", *observables]))
     cpu0 = time.process_time()
-    res = run_trials(
+    run = run_soft_trials if isinstance(settings, SoftSettings) else run_trials
+    res = run(
         point, trials, settings, seed=seed, keep_state=len(groups) > 1, threads=threads
     )
     cpu = time.process_time() - cpu0

@@ -133,7 +133,9 @@ def simulate_parser():
         type=_json_object,
         default={},
         help="engine overrides as a JSON object, SI units: dt (s), tol (1), "
-        "max_iter (1), stop_speed (m/s), ... (see pipeclog.settings)",
+        "max_iter (1), stop_speed (m/s), ... (see pipeclog.settings); or "
+        '{"model": "soft", "soft": {"stiffness": 1e7, ...}} for the soft model '
+        "(pipeclog.soft_model)",
     )
     p.add_argument(
         "--observables",
@@ -168,9 +170,10 @@ def main_simulate_chunk(argv=None) -> int:
     signal.signal(signal.SIGTERM, _terminate)
     p = simulate_parser()
     a = p.parse_args(argv)
-    unknown = sorted(set(a.engine) - set(grid.ENGINE_KEYS))
+    unknown = sorted(set(a.engine) - set(grid.ENGINE_KEYS) - {"model", "soft"})
     if unknown:
-        p.error(f"--engine: unknown settings {unknown}; allowed {list(grid.ENGINE_KEYS)}")
+        p.error(f"--engine: unknown settings {unknown}; allowed {list(grid.ENGINE_KEYS)} "
+                "and model, soft")
     sweep = {"accuracy": a.accuracy, "observables": a.observables, **a.engine}
     if a.mu_w is not None:
         sweep["mu_w"] = a.mu_w

@@ -38,6 +38,32 @@ import numpy as np
 
 from .._numba import jit
 from .core import BASE, WALL_LEFT, WALL_RIGHT
+from .trial import (
+    CLOGGED,
+    DALIVE,
+    DISCHARGE_STEPS,
+    DTF,
+    DX,
+    DY,
+    DYREL,
+    FINAL_CONVERGED,
+    FLOWED,
+    H_P_F,
+    H_P_I,
+    MAX_PEN,
+    MAX_SPEED_END,
+    N_CONTACTS,
+    OUTCOME,
+    OVERFLOW,
+    RELEASE_SPEED,
+    REMAINING,
+    SETTLE_STEPS,
+    SETTLED,
+    T_CLOG,
+    T_END,
+    TOTAL_STEPS,
+    UNDECIDED,
+)
 
 SLOTS = 12  # remembered contacts per disk (a disk in 2D touches at most ~8 bodies)
 EMPTY = -99
@@ -101,6 +127,16 @@ def _contact_force(i, j, nx, ny, delta, vxr, vyr, m_eff, Ri, Rj, wi, wj, k_n, k_
 
 
 @jit
+def _record(cont, k, i, j, nx, ny, fn, ft):
+    cont[k, 0] = i
+    cont[k, 1] = j
+    cont[k, 2] = nx
+    cont[k, 3] = ny
+    cont[k, 4] = fn
+    cont[k, 5] = -ft  # the rigid engine's tangent is -t
+
+
+@jit
 def _wall_point(px, y, H):
     """Closest point of the wall segment x = px, 0 <= y <= H to height y."""
     return px, min(max(y, 0.0), H)
@@ -108,9 +144,12 @@ def _wall_point(px, y, H):
 
 @jit
 def forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base, base_y, k_n,
-           k_t, e_zeta, mu_p, mu_w, mu_b, dt, hist_j, hist_xi, fx, fy, tq, g):
+           k_t, e_zeta, mu_p, mu_w, mu_b, dt, hist_j, hist_xi, fx, fy, tq, g, cont):
     """Contact and gravity forces fx, fy (N/m) and torques tq (N m/m) at the current state;
-    returns (contacts, largest overlap in m, overflow)."""
+    returns (contacts, largest overlap in m, overflow). With ``cont`` of at least one row,
+    the contacts are also written there as rows (candidate, antagonist, n_x, n_y, f_n, f_t)
+    in the rigid engine's convention (candidate the lower index, n from the antagonist to
+    it, f_t along t = (n_y, -n_x))."""
     n = x.shape[0]
     seen = np.zeros(hist_j.shape, np.bool_)
     for a in range(nalive):
@@ -154,6 +193,8 @@ def forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base, bas
             fy[hi] -= Fy
             tq[lo] -= rad[lo] * ft
             tq[hi] -= rad[hi] * ft
+            if contacts < cont.shape[0]:
+                _record(cont, contacts, lo, hi, nx, ny, fn, ft)
             contacts += 1
             pen = max(pen, delta)
         # obstacles: the two walls (segments) and the plate
@@ -182,6 +223,8 @@ def forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base, bas
             fx[i] += fn * nx - ft * ny
             fy[i] += fn * ny + ft * nx
             tq[i] -= rad[i] * ft
+            if contacts < cont.shape[0]:
+                _record(cont, contacts, i, j, nx, ny, fn, ft)
             contacts += 1
             pen = max(pen, delta)
     # contacts that ended forget their spring
@@ -222,13 +265,14 @@ def run_steps(x, y, vx, vy, w, rad, mass, inertia, alive, order, nalive, D, H, h
     """``steps`` steps of the soft model; returns (largest overlap, overflow)."""
     n = x.shape[0]
     fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
+    none = np.zeros((0, 6))
     pen = 0.0
     overflow = False
     for _ in range(steps):
         sort_by_height(order, nalive, y)
         c, p, of = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base,
                           base_y, k_n, k_t, zeta, mu_p, mu_w, mu_b, dt, hist_j, hist_xi, fx,
-                          fy, tq, g)
+                          fy, tq, g, none)
         pen = max(pen, p)
         overflow |= of
         advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt)
@@ -238,3 +282,128 @@ def run_steps(x, y, vx, vy, w, rad, mass, inertia, alive, order, nalive, D, H, h
 def new_history(n: int):
     """Empty contact history arrays (hist_j, hist_xi) for n disks."""
     return np.full((n, SLOTS), EMPTY, np.int64), np.zeros((n, SLOTS))
+
+
+@jit
+def _speed(order, nalive, vx, vy, w, rad):
+    v = 0.0
+    for a in range(nalive):
+        i = order[a]
+        v = max(v, math.sqrt(vx[i] * vx[i] + vy[i] * vy[i]), abs(w[i]) * rad[i])
+    return v
+
+
+@jit
+def _top(order, nalive, y, rad):
+    top = 0.0
+    for a in range(nalive):
+        i = order[a]
+        top = max(top, y[i] + rad[i])
+    return top
+
+
+@jit
+def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, dt, g,
+                   settle_speed, settle_steps_max, stop_speed, discharge_steps_max, flow_speed,
+                   check_every, stats, disk, cont):
+    """The paper's protocol (engine/trial.py) with soft contacts: deposit on the plate until
+    the largest speed is below settle_speed (tested every ``check_every`` steps), remove the
+    plate, discharge until every disk has left (flowed), the largest speed is below
+    stop_speed (clogged) or the step cap (undecided). Fills the rigid engine's ``stats``
+    entries that apply (the rest stay 0), ``disk[n, NDISK]`` and ``cont[cap, 6]`` (final
+    contacts and forces, N/m), in place. x and y are overwritten."""
+    n = x.shape[0]
+    vx, vy, w = np.zeros(n), np.zeros(n), np.zeros(n)
+    mass = rho * math.pi * rad * rad
+    inertia = 0.5 * mass * rad * rad
+    alive = np.ones(n, np.bool_)
+    order = np.argsort(y)
+    nalive = n
+    hist_j = np.full((n, SLOTS), EMPTY, np.int64)
+    hist_xi = np.zeros((n, SLOTS))
+    fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
+    none = np.zeros((0, 6))
+    last_fast = np.zeros(n)
+    stats[:] = 0.0
+    pen = 0.0
+    overflow = False
+    # ---- deposition on the plate
+    settle = 0
+    settled = not has_base
+    while has_base and settle < settle_steps_max:
+        sort_by_height(order, nalive, y)
+        _, pk, of = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, True, 0.0,
+                           k_n, k_t, zeta, mu_p, mu_w, mu_w, dt, hist_j, hist_xi, fx, fy, tq,
+                           g, none)
+        advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt)
+        pen = max(pen, pk)
+        overflow |= of
+        settle += 1
+        if settle % check_every == 0 and _speed(order, nalive, vx, vy, w, rad) < settle_speed:
+            settled = True
+            break
+    stats[SETTLE_STEPS] = settle
+    stats[SETTLED] = 1.0 if settled else 0.0
+    stats[RELEASE_SPEED] = _speed(order, nalive, vx, vy, w, rad)
+    stats[H_P_I] = _top(order, nalive, y, rad)
+    for i in range(n):
+        disk[i, DYREL] = y[i]
+    # ---- discharge: the plate is gone
+    outcome = UNDECIDED
+    t_clog = np.nan
+    ds = 0
+    while ds < discharge_steps_max:
+        if nalive == 0:
+            outcome = FLOWED
+            break
+        sort_by_height(order, nalive, y)
+        _, pk, of = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, False, 0.0,
+                           k_n, k_t, zeta, mu_p, mu_w, mu_w, dt, hist_j, hist_xi, fx, fy, tq,
+                           g, none)
+        advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt)
+        pen = max(pen, pk)
+        overflow |= of
+        ds += 1
+        k = 0
+        for a in range(nalive):  # disks whose top is below the open end have left
+            i = order[a]
+            if y[i] + rad[i] < 0.0:
+                alive[i] = False
+            else:
+                order[k] = i
+                k += 1
+        nalive = k
+        vmax = 0.0
+        for a in range(nalive):
+            i = order[a]
+            v = max(math.sqrt(vx[i] * vx[i] + vy[i] * vy[i]), abs(w[i]) * rad[i])
+            if v > flow_speed:
+                last_fast[i] = ds * dt
+            vmax = max(vmax, v)
+        if nalive > 0 and ds % check_every == 0 and vmax < stop_speed:
+            outcome = CLOGGED
+            t_clog = ds * dt
+            break
+    if outcome == UNDECIDED and nalive == 0:
+        outcome = FLOWED
+    # the final contacts and their forces
+    sort_by_height(order, nalive, y)
+    m, _, _ = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, False, 0.0, k_n,
+                     k_t, zeta, mu_p, mu_w, mu_w, dt, hist_j, hist_xi, fx, fy, tq, g, cont)
+    stats[OUTCOME] = outcome
+    stats[DISCHARGE_STEPS] = ds
+    stats[T_END] = ds * dt
+    stats[T_CLOG] = t_clog
+    stats[REMAINING] = nalive
+    stats[H_P_F] = _top(order, nalive, y, rad)
+    stats[MAX_PEN] = pen
+    stats[OVERFLOW] = 1.0 if overflow or m > cont.shape[0] else 0.0
+    stats[N_CONTACTS] = min(m, cont.shape[0])
+    stats[MAX_SPEED_END] = _speed(order, nalive, vx, vy, w, rad)
+    stats[TOTAL_STEPS] = settle + ds
+    stats[FINAL_CONVERGED] = 1.0  # explicit time stepping: nothing to converge
+    for i in range(n):
+        disk[i, DX] = x[i]
+        disk[i, DY] = y[i]
+        disk[i, DALIVE] = 1.0 if alive[i] else 0.0
+        disk[i, DTF] = last_fast[i]

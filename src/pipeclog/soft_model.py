@@ -1,0 +1,111 @@
+"""The soft contact model's settings and its batch of trials (engine/soft.py), beside the
+rigid engine's (settings.py, protocol.py): same pipe, same initial columns (the same seeds),
+same outcome and observables.
+
+A sweep selects it with ``model: soft`` and sets ``stiffness`` (k_n, N/m^2: force per unit
+thickness per unit overlap), ``restitution`` (e) and the rest below; the time step is
+``dt_fraction`` of the contact time of two disks, so it follows from the stiffness. The
+durations match the rigid protocol's (3 s of deposition at most, 1 s of discharge: the
+paper's N_s = 2000 steps of 5e-4 s).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numba
+import numpy as np
+
+from . import engine
+from .engine import soft
+from .engine.trial import NDISK
+from .protocol import DEFAULT_SEED, PipePoint, TrialResults, pipe_height, prepare
+
+
+@dataclasses.dataclass(frozen=True)
+class SoftSettings:
+    stiffness: float = 1.0e7  # N/m^2, k_n (contact time ~0.5 ms for two 10 mm steel disks)
+    restitution: float = 0.1  # e, nearly inelastic like the rigid model's IQS law (e = 0)
+    kt_ratio: float = 2.0 / 7.0  # k_t / k_n
+    dt_fraction: float = 1.0 / 50  # time step over the contact time
+    settle_speed: float = 1e-5  # m/s, as the rigid model
+    stop_speed: float = 1e-6  # m/s, the clog criterion (paper, Methods)
+    flow_speed: float = 1e-3  # m/s, as the rigid model (t_f)
+    settle_seconds: float = 3.0  # s of deposition at most
+    discharge_seconds: float = 1.0  # s of discharge at most
+    check_every: int = 20  # steps between speed tests
+    g: float = 9.81  # m/s^2
+
+    BOUNDS = {
+        "stiffness": (1.0e3, 1.0e12, "N/m^2"),
+        "restitution": (1.0e-3, 1.0, "1"),
+        "kt_ratio": (0.0, 10.0, "1"),
+        "dt_fraction": (1.0e-4, 0.2, "1"),
+        "settle_speed": (0.0, 1.0, "m/s"),
+        "stop_speed": (0.0, 1.0, "m/s"),
+        "settle_seconds": (0.0, 100.0, "s"),
+        "discharge_seconds": (0.0, 100.0, "s"),
+    }
+
+    def __post_init__(self):
+        for key, (lo, hi, unit) in self.BOUNDS.items():
+            v = getattr(self, key)
+            if not lo <= v <= hi:
+                raise ValueError(f"soft setting {key}={v!r} is out of range: allowed "
+                                 f"[{lo:g}, {hi:g}] {unit}")
+
+    def as_dict(self) -> dict:
+        return {"model": "soft", **{f.name: getattr(self, f.name)
+                                    for f in dataclasses.fields(self)}}
+
+    def time_step(self, mass: float) -> float:
+        return soft.soft_time_step(self.stiffness, mass, self.restitution, self.dt_fraction)
+
+
+@numba.njit(parallel=True, cache=False)
+def _batch(X0, Y0, RAD, RHO, D, H, k_n, k_t, zeta, mu_p, mu_w, dt, g, settle_speed,
+           settle_max, stop_speed, discharge_max, flow_speed, check_every, stats, disks,
+           conts, keep):
+    for t in numba.prange(X0.shape[0]):
+        d = disks[t] if keep else np.empty((X0.shape[1], NDISK))
+        c = conts[t] if keep else np.empty((1, 6))
+        soft.run_soft_trial(X0[t].copy(), Y0[t].copy(), RAD[t], RHO[t], True, D, H, k_n, k_t,
+                            zeta, mu_p, mu_w, dt, g, settle_speed, settle_max, stop_speed,
+                            discharge_max, flow_speed, check_every, stats[t], d, c)
+
+
+def run_soft_trials(point: PipePoint, trials, settings: SoftSettings | None = None,
+                    seed: int = DEFAULT_SEED, keep_state: bool = False,
+                    threads: int | None = None) -> TrialResults:
+    """The soft model's trials at one point (same initial columns as the rigid model's)."""
+    s = settings or SoftSettings()
+    if isinstance(trials, int | np.integer):
+        trials = np.arange(int(trials))
+    trials = np.asarray(trials, dtype=np.int64)
+    X0, Y0, _ = prepare(point, trials, seed)
+    T, n = X0.shape
+    RAD = np.full((T, n), 0.5 * point.d)
+    RHO = np.full((T, n), point.density)
+    H = pipe_height(point)
+    mass = point.density * np.pi * (0.5 * point.d) ** 2
+    dt = s.time_step(mass)
+    mu_w = point.mu if point.mu_w is None else point.mu_w
+    cap = engine.contact_capacity(n)
+    stats = np.zeros((T, engine.NSTATS))
+    disks = np.zeros((T if keep_state else 1, n, NDISK))
+    conts = np.zeros((T if keep_state else 1, cap, 6))
+    threads = threads or numba.config.NUMBA_NUM_THREADS
+    old = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    t0 = time.perf_counter()
+    try:
+        _batch(X0, Y0, RAD, RHO, point.D, H, s.stiffness, s.kt_ratio * s.stiffness,
+               soft.damping_ratio(s.restitution), point.mu, mu_w, dt, s.g, s.settle_speed,
+               int(s.settle_seconds / dt), s.stop_speed, int(s.discharge_seconds / dt),
+               s.flow_speed, s.check_every, stats, disks, conts, keep_state)
+    finally:
+        numba.set_num_threads(old)
+    wall = time.perf_counter() - t0
+    return TrialResults(point, s, trials, int(seed), stats, disks if keep_state else None,
+                        conts if keep_state else None, point.D, H, wall, threads)

@@ -1,0 +1,45 @@
+"""The soft model wired as a sweep setting (model: soft): settings, hashes, determinism."""
+
+import json
+
+import numpy as np
+import pytest
+
+from pipeclog import grid
+from pipeclog.pipeline import simulate_chunk
+from pipeclog.protocol import PipePoint
+from pipeclog.soft_model import SoftSettings, run_soft_trials
+
+SOFT = {"model": "soft", "soft": {"stiffness": 1.0e7}, "observables": ["core"]}
+
+
+def test_settings_bounds_name_the_key():
+    with pytest.raises(ValueError, match=r"soft setting stiffness=1.0 is out of range"):
+        SoftSettings(stiffness=1.0)
+    assert SoftSettings().as_dict()["model"] == "soft"
+
+
+def test_sweep_settings_and_hash():
+    s = grid.engine_settings(SOFT)
+    assert isinstance(s, SoftSettings) and s.stiffness == 1.0e7
+    rigid = grid.settings_hash({"observables": ["core"]}, 1)
+    one = grid.settings_hash(SOFT, 1)
+    other = grid.settings_hash({**SOFT, "soft": {"stiffness": 1.0e8}}, 1)
+    assert len({rigid, one, other}) == 3
+    eng = json.loads(grid.engine_json({"sweeps": {"s": SOFT}}, "s"))
+    assert eng == {"model": "soft", "soft": {"stiffness": 1.0e7}}
+
+
+def test_same_seed_same_numbers_whatever_the_chunking():
+    point = PipePoint(0.01, 2.6, 0.4, 8)
+    s = SoftSettings(stiffness=1.0e7, settle_seconds=0.5, discharge_seconds=0.3)
+    both = run_soft_trials(point, [0, 1], s, threads=2)
+    apart = [run_soft_trials(point, [t], s, threads=1) for t in (0, 1)]
+    np.testing.assert_array_equal(both.stats, np.vstack([a.stats for a in apart]))
+
+
+def test_chunk_records_the_model():
+    ds = simulate_chunk(PipePoint(0.01, 2.6, 0.4, 6), 2,
+                        SoftSettings(stiffness=1.0e7, settle_seconds=0.5, discharge_seconds=0.3))
+    assert json.loads(ds.attrs["engine_settings"])["model"] == "soft"
+    assert set(np.unique(ds.outcome.values)) <= {0, 1, 2} and ds.healthy.dims == ("trial",)
