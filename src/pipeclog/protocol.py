@@ -143,10 +143,9 @@ def prepare(point: PipePoint, trials, seed=DEFAULT_SEED):
     return X0, Y0, seeds
 
 
-def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
-               seed: int = DEFAULT_SEED, keep_state: bool = False, threads: int | None = None):
-    """Run the trials with these indices (an int or a sequence) at one point, in parallel."""
-    settings = settings or EngineSettings()
+def batch_arrays(point: PipePoint, trials, seed, keep_state):
+    """The inputs and output buffers of a batch: (trial indices, X0[T, n], Y0, seeds[T],
+    RAD, RHO, stats[T, NSTATS], disks, conts), the last two of one trial unless kept."""
     if isinstance(trials, int | np.integer):
         trials = np.arange(int(trials))
     trials = np.asarray(trials, dtype=np.int64)
@@ -154,21 +153,37 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
     T, n = X0.shape
     RAD = np.full((T, n), 0.5 * point.d)
     RHO = np.full((T, n), point.density)
-    H, p = kernel_params(point, settings)
     cap = engine.contact_capacity(n)
     stats = np.zeros((T, engine.NSTATS))
     disks = np.zeros((T if keep_state else 1, n, NDISK))
     conts = np.zeros((T if keep_state else 1, cap, 6))
+    return trials, X0, Y0, seeds, RAD, RHO, stats, disks, conts
+
+
+def run_timed(threads, batch):
+    """Run ``batch()`` (a parallel kernel over trials, one trial per chunk) on ``threads``
+    numba threads (default: all); returns (wall seconds, threads)."""
     threads = threads or numba.config.NUMBA_NUM_THREADS
     old = numba.get_num_threads()
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     t0 = time.perf_counter()
     try:
         with numba.parallel_chunksize(1):
-            engine.run_batch(X0, Y0, RAD, RHO, p, seeds, stats, disks, conts, keep_state)
+            batch()
     finally:
         numba.set_num_threads(old)
-    wall = time.perf_counter() - t0
+    return time.perf_counter() - t0, threads
+
+
+def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
+               seed: int = DEFAULT_SEED, keep_state: bool = False, threads: int | None = None):
+    """Run the trials with these indices (an int or a sequence) at one point, in parallel."""
+    settings = settings or EngineSettings()
+    trials, X0, Y0, seeds, RAD, RHO, stats, disks, conts = batch_arrays(point, trials, seed,
+                                                                         keep_state)
+    H, p = kernel_params(point, settings)
+    wall, threads = run_timed(threads, lambda: engine.run_batch(
+        X0, Y0, RAD, RHO, p, seeds, stats, disks, conts, keep_state))
     _warn_unhealthy(point, settings, stats)
     return TrialResults(point, settings, trials, int(seed), stats,
                         disks if keep_state else None, conts if keep_state else None,

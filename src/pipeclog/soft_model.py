@@ -12,15 +12,20 @@ paper's N_s = 2000 steps of 5e-4 s).
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import numba
 import numpy as np
 
-from . import engine
 from .engine import soft
 from .engine.trial import NDISK
-from .protocol import DEFAULT_SEED, PipePoint, TrialResults, pipe_height, prepare
+from .protocol import (
+    DEFAULT_SEED,
+    PipePoint,
+    TrialResults,
+    batch_arrays,
+    pipe_height,
+    run_timed,
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,32 +85,15 @@ def run_soft_trials(point: PipePoint, trials, settings: SoftSettings | None = No
                     threads: int | None = None) -> TrialResults:
     """The soft model's trials at one point (same initial columns as the rigid model's)."""
     s = settings or SoftSettings()
-    if isinstance(trials, int | np.integer):
-        trials = np.arange(int(trials))
-    trials = np.asarray(trials, dtype=np.int64)
-    X0, Y0, _ = prepare(point, trials, seed)
-    T, n = X0.shape
-    RAD = np.full((T, n), 0.5 * point.d)
-    RHO = np.full((T, n), point.density)
+    trials, X0, Y0, _, RAD, RHO, stats, disks, conts = batch_arrays(point, trials, seed,
+                                                                     keep_state)
     H = pipe_height(point)
-    mass = point.density * np.pi * (0.5 * point.d) ** 2
-    dt = s.time_step(mass)
+    dt = s.time_step(point.density * np.pi * (0.5 * point.d) ** 2)
     mu_w = point.mu if point.mu_w is None else point.mu_w
-    cap = engine.contact_capacity(n)
-    stats = np.zeros((T, engine.NSTATS))
-    disks = np.zeros((T if keep_state else 1, n, NDISK))
-    conts = np.zeros((T if keep_state else 1, cap, 6))
-    threads = threads or numba.config.NUMBA_NUM_THREADS
-    old = numba.get_num_threads()
-    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
-    t0 = time.perf_counter()
-    try:
-        _batch(X0, Y0, RAD, RHO, point.D, H, s.stiffness, s.kt_ratio * s.stiffness,
-               soft.damping_ratio(s.restitution), point.mu, mu_w, dt, s.g, s.settle_speed,
-               int(s.settle_seconds / dt), s.stop_speed, int(s.discharge_seconds / dt),
-               s.flow_speed, s.check_every, stats, disks, conts, keep_state)
-    finally:
-        numba.set_num_threads(old)
-    wall = time.perf_counter() - t0
+    wall, threads = run_timed(threads, lambda: _batch(
+        X0, Y0, RAD, RHO, point.D, H, s.stiffness, s.kt_ratio * s.stiffness,
+        soft.damping_ratio(s.restitution), point.mu, mu_w, dt, s.g, s.settle_speed,
+        int(s.settle_seconds / dt), s.stop_speed, int(s.discharge_seconds / dt),
+        s.flow_speed, s.check_every, stats, disks, conts, keep_state))
     return TrialResults(point, s, trials, int(seed), stats, disks if keep_state else None,
                         conts if keep_state else None, point.D, H, wall, threads)

@@ -63,6 +63,8 @@ from .trial import (
     T_END,
     TOTAL_STEPS,
     UNDECIDED,
+    _max_speed,
+    _top,
 )
 
 SLOTS = 12  # remembered contacts per disk (a disk in 2D touches at most ~8 bodies)
@@ -285,21 +287,15 @@ def new_history(n: int):
 
 
 @jit
-def _speed(order, nalive, vx, vy, w, rad):
-    v = 0.0
-    for a in range(nalive):
-        i = order[a]
-        v = max(v, math.sqrt(vx[i] * vx[i] + vy[i] * vy[i]), abs(w[i]) * rad[i])
-    return v
-
-
-@jit
-def _top(order, nalive, y, rad):
-    top = 0.0
-    for a in range(nalive):
-        i = order[a]
-        top = max(top, y[i] + rad[i])
-    return top
+def _step(x, y, vx, vy, w, rad, mass, inertia, alive, order, nalive, D, H, has_base, k_n, k_t,
+          zeta, mu_p, mu_w, dt, g, hist_j, hist_xi, fx, fy, tq, none):
+    """One step: forces at the current state, then symplectic Euler; (overlap, overflow)."""
+    sort_by_height(order, nalive, y)
+    _, pen, of = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base, 0.0,
+                        k_n, k_t, zeta, mu_p, mu_w, mu_w, dt, hist_j, hist_xi, fx, fy, tq, g,
+                        none)
+    advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt)
+    return pen, of
 
 
 @jit
@@ -331,20 +327,17 @@ def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, d
     settle = 0
     settled = not has_base
     while has_base and settle < settle_steps_max:
-        sort_by_height(order, nalive, y)
-        _, pk, of = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, True, 0.0,
-                           k_n, k_t, zeta, mu_p, mu_w, mu_w, dt, hist_j, hist_xi, fx, fy, tq,
-                           g, none)
-        advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt)
+        pk, of = _step(x, y, vx, vy, w, rad, mass, inertia, alive, order, nalive, D, H, True,
+                       k_n, k_t, zeta, mu_p, mu_w, dt, g, hist_j, hist_xi, fx, fy, tq, none)
         pen = max(pen, pk)
         overflow |= of
         settle += 1
-        if settle % check_every == 0 and _speed(order, nalive, vx, vy, w, rad) < settle_speed:
+        if settle % check_every == 0 and _max_speed(order, nalive, vx, vy, w, rad) < settle_speed:
             settled = True
             break
     stats[SETTLE_STEPS] = settle
     stats[SETTLED] = 1.0 if settled else 0.0
-    stats[RELEASE_SPEED] = _speed(order, nalive, vx, vy, w, rad)
+    stats[RELEASE_SPEED] = _max_speed(order, nalive, vx, vy, w, rad)
     stats[H_P_I] = _top(order, nalive, y, rad)
     for i in range(n):
         disk[i, DYREL] = y[i]
@@ -356,11 +349,8 @@ def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, d
         if nalive == 0:
             outcome = FLOWED
             break
-        sort_by_height(order, nalive, y)
-        _, pk, of = forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, False, 0.0,
-                           k_n, k_t, zeta, mu_p, mu_w, mu_w, dt, hist_j, hist_xi, fx, fy, tq,
-                           g, none)
-        advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt)
+        pk, of = _step(x, y, vx, vy, w, rad, mass, inertia, alive, order, nalive, D, H, False,
+                       k_n, k_t, zeta, mu_p, mu_w, dt, g, hist_j, hist_xi, fx, fy, tq, none)
         pen = max(pen, pk)
         overflow |= of
         ds += 1
@@ -399,7 +389,7 @@ def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, d
     stats[MAX_PEN] = pen
     stats[OVERFLOW] = 1.0 if overflow or m > cont.shape[0] else 0.0
     stats[N_CONTACTS] = min(m, cont.shape[0])
-    stats[MAX_SPEED_END] = _speed(order, nalive, vx, vy, w, rad)
+    stats[MAX_SPEED_END] = _max_speed(order, nalive, vx, vy, w, rad)
     stats[TOTAL_STEPS] = settle + ds
     stats[FINAL_CONVERGED] = 1.0  # explicit time stepping: nothing to converge
     for i in range(n):
