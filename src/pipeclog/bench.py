@@ -88,7 +88,20 @@ def time_trials(point, trials, settings, threads=1):
         profile=profile,
         trials=len(per),
         clogged=int((col["outcome"] == 1).sum()),
+        # the worst step's complementarity residual (relative to the impulse scale) and the
+        # steps that hit the sweep cap, over the trials
+        max_complementarity=float(col["max_complementarity"].max()),
+        cap_hits=int((col["cap_hits"] + col["cap_hits_settle"]).sum()),
     )
+
+
+SOLVER_NAMES = ("nlgs", "nncg")
+
+
+def compare_solvers(point, trials, settings, solvers=SOLVER_NAMES):
+    """The same trials (same seeds) with each contact solver, side by side: {solver:
+    time_trials(...)} with the settings' other values."""
+    return {name: time_trials(point, trials, settings.replace(solver=name)) for name in solvers}
 
 
 def settled_column(N=200, D_over_d=2.6, settings=None):
@@ -365,6 +378,11 @@ def _measure(quick, accuracy, from_run, run_config):
     st["peak_memory_mb"] = _peak_mb()
     workloads = [dict(name="trial_N50", **w50), dict(name="trial_N500", **w500),
                  dict(name="static_N200", **st)]
+    # the contact solvers side by side on the trial workloads (the same trials)
+    solvers = {
+        "trial_N50": compare_solvers(PipePoint(0.01, 2.6, 0.4, 50), range(n50), s),
+        "trial_N500": compare_solvers(PipePoint(0.01, 2.3, 0.4, 500), range(1), s),
+    }
     # per-N cost for the projections, for every preset the two configs use: the N = 50 and
     # N = 500 workloads plus short samples
     costs = {accuracy: per_N_costs(s, quick, {50: w50["seconds_per_trial"],
@@ -395,6 +413,7 @@ def _measure(quick, accuracy, from_run, run_config):
     return dict(
         from_run=from_run_out,
         workloads=workloads,
+        solvers=solvers,
         compile_seconds=compile_s,
         cost_per_trial_by_N=cost,
         cost_per_trial_by_N_and_preset=costs,
@@ -512,6 +531,15 @@ def main(argv=None):
                   f"{f['solver_ns']:.1f} ns per solve; {f['solver_skipping_ns_per_visit']:.1f} "
                   f"ns per visit skipping unchanged ones ({share:.0f}% solved); floor (the "
                   f"solves alone, no bookkeeping) {f['floor_ns']:.1f} ns")
+    print("contact solvers side by side (the same trials; residual: the worst step's "
+          "complementarity residual, relative to the impulse scale):")
+    print(f"  {'workload':<12}{'solver':<7}{'s/trial':>9}{'sweeps/step':>13}{'max resid':>11}"
+          f"{'cap hits':>10}{'clogged':>9}")
+    for wname, by in out["solvers"].items():
+        for sname, r in by.items():
+            print(f"  {wname:<12}{sname:<7}{r['seconds_per_trial']:>9.4f}"
+                  f"{r['iterations_per_step']:>13.1f}{r['max_complementarity']:>11.1e}"
+                  f"{r['cap_hits']:>10d}{r['clogged']:>6d}/{r['trials']}")
     print(f"speedup 1 -> {m['numba_threads']} cores: {out['parallel_speedup']:.2f} "
           f"(efficiency {100 * out['parallel_efficiency']:.0f}%)")
     for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items()):
