@@ -69,6 +69,7 @@ include: "workflow/simulate.smk"
 include: "workflow/figures.smk"
 include: "workflow/checks.smk"
 include: "workflow/convergence.smk"
+include: "workflow/studies.smk"
 include: "workflow/publish.smk"
 
 
@@ -80,6 +81,7 @@ rule all:
         FIGURES,
         CHECKS,
         CONVERGENCE,
+        CONTACT,
 
 
 rule simulations:

@@ -29,6 +29,10 @@ properties:
         type: string
         pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
         description: "folder for paper_checks' report.md/json and speed_accuracy.md (e.g. paper_checks)"
+      files:
+        type: array
+        items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
+        description: "publish only the outputs with these names (file stems, e.g. contact_model); absent: every paper figure and the checks"
   allow_dirty:
     description: "publish even when the run's datasets record a commit with uncommitted changes (set with --config allow_dirty=true; the manifest then names the -dirty commit)"
     type: [boolean, string]

@@ -10,7 +10,7 @@ from pipeclog.publish import showcase_paths as _showcase
 
 _PUB = config.get("publish", {})
 _PUB_CONFIGS = " ".join(grid.config_names(workflow.overwrite_configfiles))
-_PUB_MAIN = _showcase(FIGURES + CHECKS, _PUB)
+_PUB_MAIN = _showcase(FIGURES + CHECKS + CONTACT, _PUB)
 _PUB_CONV = _showcase(CONVERGENCE, _PUB)
 _PUB_DIRTY = str(config.get("allow_dirty", False)).lower() in ("true", "1", "yes")
 _PUB_SHELL = (

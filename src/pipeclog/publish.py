@@ -28,8 +28,9 @@ MANIFEST = "PUBLISHED.md"
 def showcase_paths(outputs, publish: dict) -> dict[str, str]:
     """{run output: showcase path} for the outputs a config publishes: files under a
     ``paper_checks/`` folder go to ``publish["checks"]``, paper figures (not the per-sweep
-    ``sweep_*`` ones) under ``figures/`` to ``publish["figures"]``; nothing for a config
-    without ``publish``."""
+    ``sweep_*`` ones) under ``figures/`` to ``publish["figures"]``, only those named in
+    ``publish["files"]`` (file stems) if it is given; nothing for a config without
+    ``publish``."""
     out = {}
     for p in outputs:
         parts, name = Path(p).parts, Path(p).name
@@ -39,7 +40,7 @@ def showcase_paths(outputs, publish: dict) -> dict[str, str]:
             kind = "figures"
         else:
             continue
-        if kind in publish:
+        if kind in publish and ("files" not in publish or Path(p).stem in publish["files"]):
             out[str(p)] = f"{publish[kind]}/{name}"
     return out
 

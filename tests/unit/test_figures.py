@@ -7,6 +7,8 @@ back through io so integer variables arrive as the real files deliver them. Prob
 come from probes.assemble. Nothing may simulate while plotting.
 """
 
+import json
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -18,6 +20,13 @@ from pipeclog.stats import wilson
 X = [2.0, 2.5, 2.6, 2.7, 2.8, 2.9]
 MUS = {"n_scan": [0.4], "mu_scan": [0.25, 0.4, 0.75], "n40_d10": [0.4], "n40_d12": [0.4]}
 NS = {"n_scan": [25, 40], "mu_scan": [50], "n40_d10": [40], "n40_d12": [40]}
+# the contact-model study's sweeps (config/contact_model.yaml): the model in engine_settings
+CONTACT = {"rigid_warm": {}, "rigid_cold": {"cold_start": True},
+           "soft_k1e7": {"model": "soft", "stiffness": 1e7, "restitution": 0.1},
+           "soft_k3e7": {"model": "soft", "stiffness": 3e7, "restitution": 0.1},
+           "soft_k1e8": {"model": "soft", "stiffness": 1e8, "restitution": 0.1}}
+for _name in CONTACT:
+    MUS[_name], NS[_name] = [0.4], [25]
 DS = {"n40_d12": 0.012}
 T = 12
 G = 6.0  # N/m, about the weight of a 10 mm steel disk
@@ -147,7 +156,10 @@ def make_probe(name, clogs=True):
 def inputs(request, tmp_path_factory):
     root = tmp_path_factory.mktemp("clogs" if request.param else "noclogs")
     for name in MUS:
-        io.write_dataset(make_sweep(name, clogs=request.param), root / f"sweeps/{name}.nc")
+        ds = make_sweep(name, clogs=request.param)
+        if name in CONTACT:
+            ds.attrs["engine_settings"] = json.dumps(CONTACT[name])
+        io.write_dataset(ds, root / f"sweeps/{name}.nc")
     for name in probes.PROBES:
         io.write_dataset(
             make_probe(name, clogs=request.param), root / f"probes/{name}.nc", fill_integers=False
@@ -211,10 +223,13 @@ def test_registry_covers_the_issue():
         "figS6b",
         "clog_movie",
     }
-    assert set(figures.FIGURES) == wanted
+    assert set(figures.FIGURES) == wanted | {"contact_model"}  # and one study beyond the paper
+    assert figures.FIGURES["contact_model"].study
     outs = figures.all_outputs()
     assert "figures/clog_movie.gif" in outs
     assert all(f"figures/{f}.{e}" in outs for f in wanted - {"clog_movie"} for e in ("png", "pdf"))
+    assert figures.left_out({"sweeps": {}}).keys() == wanted - {"fig3b", "fig3c", "figS3",
+                                                                "clog_movie"}
     for fid, fig in figures.FIGURES.items():
         assert callable(fig.plot) and fig.plot.__name__ == f"plot_{fid}"
         assert len(figures.caption(fid).strip()) > 40

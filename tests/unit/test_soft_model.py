@@ -43,3 +43,28 @@ def test_chunk_records_the_model():
                         SoftSettings(stiffness=1.0e7, settle_seconds=0.5, discharge_seconds=0.3))
     assert json.loads(ds.attrs["engine_settings"])["model"] == "soft"
     assert set(np.unique(ds.outcome.values)) <= {0, 1, 2} and ds.healthy.dims == ("trial",)
+
+
+def _sweep(outcome, settings):
+    import xarray as xr
+
+    o = np.asarray(outcome, float).reshape(2, 1, 1, -1)
+    ds = xr.Dataset(
+        {"outcome": (("D_over_d", "mu", "N", "trial"), o),
+         "healthy": (("D_over_d", "mu", "N", "trial"), np.ones_like(o))},
+        coords={"D_over_d": [2.5, 2.6], "mu": [0.4], "N": [25], "trial": np.arange(o.shape[-1]),
+                "d": 0.01})
+    ds.attrs["engine_settings"] = json.dumps(settings)
+    return ds
+
+
+def test_contact_study_table_counts_discordant_pairs():
+    from pipeclog.contact_study import table
+
+    warm = _sweep([[1, 1, 0, 0], [1, 0, 0, 0]], {})
+    soft = _sweep([[1, 0, 0, 1], [1, 0, 0, 2]], {"model": "soft", "stiffness": 1e7,
+                                                 "restitution": 0.1})
+    md = table([warm, soft], ["rigid_warm", "soft_k1e7"])
+    assert "| 2.5 | 0.50 [" in md and "soft, k_n = 1e+07 N/m^2, e = 0.1" in md
+    # pairs decided in both: 4 at 2.5 (2 differ), 3 at 2.6 (none differ): 2 of 7
+    assert "| soft, k_n = 1e+07 N/m^2, e = 0.1 | 0.29 [" in md and "of 7 |" in md

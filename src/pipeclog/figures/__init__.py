@@ -30,6 +30,7 @@ class Figure:
     function: str  # "module:function" within pipeclog.figures
     inputs: tuple[str, ...]
     formats: tuple[str, ...] = ("png", "pdf")
+    study: str = ""  # a study beyond the paper: the config that makes it (not reported missing)
 
     @property
     def plot(self):
@@ -69,6 +70,10 @@ FIGURES = {
         _f("figS6a", "arches", _D10),
         _f("figS6b", "arches", _MU),
         _f("clog_movie", "networks", "probes/movie", formats=("gif",)),
+        Figure("contact_model", "contact:plot_contact_model",
+               tuple(f"sweeps/{s}" for s in ("rigid_warm", "rigid_cold", "soft_k1e7",
+                                             "soft_k3e7", "soft_k1e8")),
+               study="config/contact_model.yaml"),
     )
 }
 
@@ -106,13 +111,13 @@ def configured(config: dict) -> list[str]:
 
 
 def left_out(config: dict) -> dict[str, list[str]]:
-    """The paper figures this config cannot draw, each with the sweeps it lacks (the
-    workflow reports them: a figure is never dropped silently)."""
+    """The paper figures (not the studies beyond it) this config cannot draw, each with the
+    sweeps it lacks (the workflow reports them: a figure is never dropped silently)."""
     sweeps = config.get("sweeps", {})
     return {
         fid: [s for s in sweeps_of(fid) if s not in sweeps]
         for fid in FIGURES
-        if not all(s in sweeps for s in sweeps_of(fid))
+        if not FIGURES[fid].study and not all(s in sweeps for s in sweeps_of(fid))
     }
 
 

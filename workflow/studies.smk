@@ -1,0 +1,35 @@
+# Studies beyond the paper, each made by its own config (pipeclog.figures FIGURES entries with
+# `study`): their tables. The contact-model study (config/contact_model.yaml):
+#
+#   snakemake -c2 contact_model --configfile config/contact_model.yaml
+#       results/contact_model/figures/contact_model.png, .../paper_checks/contact_model.md
+
+_CONTACT_SWEEPS = _figs.sweeps_of("contact_model")
+CONTACT = (
+    [f"{RESULTS}/figures/contact_model.png", f"{RESULTS}/paper_checks/contact_model.md"]
+    if all(s in config["sweeps"] for s in _CONTACT_SWEEPS)
+    else []
+)
+
+
+rule contact_model_table:
+    input:
+        [f"{RESULTS}/sweeps/{s}.nc" for s in _CONTACT_SWEEPS],
+    output:
+        f"{RESULTS}/paper_checks/contact_model.md",
+    log:
+        f"{RESULTS}/logs/studies/contact_model.log",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.contact_study --sweeps {input} --out {output} > {log} 2>&1"
+
+
+rule contact_model:
+    localrule: True
+    input:
+        CONTACT,
