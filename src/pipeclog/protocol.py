@@ -191,7 +191,7 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
 
 
 class ConvergenceWarning(UserWarning):
-    """Gauss-Seidel stopped at its iteration cap, or the bed did not settle, in some trials."""
+    """The contact solver stopped at its iteration cap, or the bed did not settle, in trials."""
 
 
 def _warn_unhealthy(point, settings, stats):
@@ -201,8 +201,9 @@ def _warn_unhealthy(point, settings, stats):
     if capped:
         warnings.warn(
             f"{capped} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "
-            f"N={point.N}: Gauss-Seidel hit its cap of {settings.max_iter} sweeps during the "
-            f"discharge without reaching tol={settings.tol} (flagged in cap_hits; a trial "
+            f"N={point.N}: the contact solver ({settings.solver}) hit its cap of "
+            f"{settings.max_iter} sweeps during the discharge without reaching its tolerance "
+            f"(tol={settings.tol}; flagged in cap_hits; a trial "
             "whose deciding last step stopped there is unhealthy)",
             ConvergenceWarning, stacklevel=3)
     if unsettled:
