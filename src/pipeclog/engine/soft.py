@@ -387,7 +387,9 @@ def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, d
     stats[REMAINING] = nalive
     stats[H_P_F] = _top(order, nalive, y, rad)
     stats[MAX_PEN] = pen
-    stats[OVERFLOW] = 1.0 if overflow or m > cont.shape[0] else 0.0
+    # a contact list too long for ``cont`` is an overflow only when the caller keeps the
+    # contacts (a one-row ``cont`` is the batch's placeholder when it does not)
+    stats[OVERFLOW] = 1.0 if overflow or (cont.shape[0] > 1 and m > cont.shape[0]) else 0.0
     stats[N_CONTACTS] = min(m, cont.shape[0])
     stats[MAX_SPEED_END] = _max_speed(order, nalive, vx, vy, w, rad)
     stats[TOTAL_STEPS] = settle + ds
