@@ -300,11 +300,13 @@ $defs:
         default: [core]
         description: "observable groups recorded (core always; arch and bulk keep the final state)"
         items: {type: string, enum: [core, arch, bulk]}
+      sweep_figure:
+        type: boolean
+        description: "(default true) draw this sweep's J(D/d) figure (results/<name>/figures/sweep_<sweep>.png) in `snakemake figures`; false for a sweep only the checks read (config.yaml's onset refinement sweeps), which figures then does not simulate"
       model:
         type: string
         enum: [rigid, soft]
-        default: rigid
-        description: "contact model: rigid (non-smooth contact dynamics, the paper's) or soft (spring-dashpot DEM, pipeclog.soft_model; its settings in `soft`)"
+        description: "(default rigid) contact model: rigid (non-smooth contact dynamics, the paper's) or soft (spring-dashpot DEM, pipeclog.soft_model; its settings in `soft`)"
       soft:
         type: object
         additionalProperties: false

@@ -75,6 +75,7 @@ sweeps:
     chunk: 128
     observables: [core]
     accuracy: fast
+    sweep_figure: false  # run by paper_checks only, not by `snakemake figures`
   onset_mu01:
     description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.960 at mu = 0.1, N = 50"
     d: 0.01
@@ -85,6 +86,7 @@ sweeps:
     chunk: 128
     observables: [core]
     accuracy: fast
+    sweep_figure: false  # run by paper_checks only, not by `snakemake figures`
   onset_mu025:
     description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.765 at mu = 0.25, N = 50"
     d: 0.01
@@ -95,6 +97,7 @@ sweeps:
     chunk: 128
     observables: [core]
     accuracy: fast
+    sweep_figure: false  # run by paper_checks only, not by `snakemake figures`
   onset_mu03:
     description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.670 at mu = 0.3, N = 50"
     d: 0.01
@@ -105,6 +108,7 @@ sweeps:
     chunk: 128
     observables: [core]
     accuracy: fast
+    sweep_figure: false  # run by paper_checks only, not by `snakemake figures`
   onset_mu05:
     description: "paper_checks: the onset of clogging near Eq. 8's edge (3 - mu^2)/(1 + mu^2) = 2.200 at mu = 0.5, N = 50"
     d: 0.01
@@ -115,6 +119,7 @@ sweeps:
     chunk: 128
     observables: [core]
     accuracy: fast
+    sweep_figure: false  # run by paper_checks only, not by `snakemake figures`
 # The decide loop (`pipeclog decide`, paper_checks/README.md): more trials where a claim is
 # undecided, at most 3 looks (every interval of the checks at 1 - 0.05/3 = 98.3%).
 decide:

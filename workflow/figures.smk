@@ -21,7 +21,9 @@ _FIGURE_IDS = _figs.configured(config)
 _FIGURE_DIR = f"{RESULTS}/figures"
 # the paper figures, then one J(D/d) figure per sweep
 FIGURES = _figs.all_outputs(_FIGURE_DIR, ids=_FIGURE_IDS) + [
-    f"{_FIGURE_DIR}/sweep_{name}.png" for name in config["sweeps"]
+    f"{_FIGURE_DIR}/sweep_{name}.png"
+    for name, sweep in config["sweeps"].items()
+    if sweep.get("sweep_figure", True)
 ]
 for _fid, _lacks in _figs.left_out(config).items():
     logger.warning(f"figure {_fid} left out: the config has no sweep {', '.join(_lacks)}")

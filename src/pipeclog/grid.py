@@ -414,11 +414,13 @@ def sweep_paths(config: dict, suffix=".nc") -> list[str]:
     return [SWEEP.format(cfg=run_name(config), sweep=name) + suffix for name in config["sweeps"]]
 
 
+PRESENTATION_KEYS = ("sweep_figure",)  # sweep keys that change no number (not in its hash)
+
+
 def sweep_json(config: dict, name: str) -> str:
     """The sweep's config block and the seed, as canonical JSON (sweep file provenance)."""
-    return canonical_json(
-        {"sweep": name, "seed": config.get("seed", DEFAULT_SEED), **config["sweeps"][name]}
-    )
+    block = {k: v for k, v in config["sweeps"][name].items() if k not in PRESENTATION_KEYS}
+    return canonical_json({"sweep": name, "seed": config.get("seed", DEFAULT_SEED), **block})
 
 
 def engine_json(config: dict, name: str) -> str:

@@ -5,9 +5,10 @@ the config's ``publish`` key), with a manifest naming what made them.
 The workflow never writes the showcase itself: the rules write under ``results/<name>/``
 and only this step (``snakemake publish``) copies, so a fresh clone reruns everything, a
 small config cannot overwrite the showcase, and a run of a clean checkout records a clean
-commit. The manifest (``PUBLISHED.md`` in each destination folder) lists every file with its
-SHA-256, the run name, the config files, and the commits recorded by the datasets the files
-come from; publishing refuses datasets made from a dirty tree unless ``--allow-dirty``.
+commit. The manifest (``PUBLISHED.md`` in each destination folder) lists every file with the
+run, the config files and the commit recorded by the datasets it comes from, and its SHA-256;
+publishing one run keeps the rows of the others' files. Publishing refuses datasets made
+from a dirty tree unless ``--allow-dirty``.
 
     python -m pipeclog.publish --name default --configs config/config.yaml \\
         --datasets results/default/sweeps/*.nc --pairs SRC DEST [SRC DEST ...]
@@ -87,25 +88,42 @@ def publish(pairs, name, configs, datasets, allow_dirty=False) -> list[Path]:
         os.replace(tmp, dest)
         folders.setdefault(dest.parent, []).append((src, dest))
     written = []
+    config_text = ", ".join(f"`{c}`" for c in configs) or "-"
+    commit_text = ", ".join(f"`{c}`" for c in commits) or "-"
     for folder, files in folders.items():
-        lines = [
-            "# Published outputs",
-            "",
-            f"Copied by `snakemake publish` from the run `{name}` (config: "
-            + ", ".join(f"`{c}`" for c in configs)
-            + "), made by pipeclog at commit "
-            + ", ".join(f"`{c}`" for c in commits)
-            + " (the datasets' `git_commit`).",
-            "",
-            "| file | from | sha256 |",
-            "|---|---|---|",
-            *(f"| `{d.name}` | `{s.as_posix()}` | `{sha256(d)}` |" for s, d in sorted(files)),
-            "",
-        ]
         manifest = folder / MANIFEST
-        manifest.write_text("\n".join(lines))
+        rows = _manifest_rows(manifest)  # other runs' files stay listed
+        for src, dest in files:
+            rows[dest.name] = (f"| `{dest.name}` | `{name}` | {config_text} | {commit_text} | "
+                               f"`{src.as_posix()}` | `{sha256(dest)}` |")
+        manifest.write_text("\n".join([*MANIFEST_HEAD, *(rows[k] for k in sorted(rows)), ""]))
         written.append(manifest)
     return written
+
+
+MANIFEST_HEAD = (
+    "# Published outputs",
+    "",
+    "Each file of this folder that `snakemake publish` copied from a finished run: the run,",
+    "its config files, the commit its datasets record (`git_commit`), where it came from and",
+    "its SHA-256. Regenerate one: check out the commit and run the config "
+    "(`snakemake --cores 2 publish --configfile CONFIG`).",
+    "",
+    "| file | run | config | commit | from | sha256 |",
+    "|---|---|---|---|---|---|",
+)
+
+
+def _manifest_rows(path: Path) -> dict[str, str]:
+    """{file name: its row} of an existing manifest (none if absent)."""
+    if not path.exists():
+        return {}
+    rows = {}
+    for line in path.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 6 and cells[0].startswith("`") and cells[0] != "`file`":
+            rows[cells[0].strip("`")] = line
+    return rows
 
 
 def main(argv=None) -> int:

@@ -180,6 +180,13 @@ def test_publish_refuses_dirty_or_missing(tmp_path, sweep_file):
                            allow_dirty=True)
     assert (tmp_path / "out" / "a.png").read_bytes() == b"png"
     assert "abc-dirty" in m.read_text() and "`c.yaml`" in m.read_text()
+    # another run publishing into the same folder keeps the first run's row
+    other = tmp_path / "b.png"
+    other.write_bytes(b"png2")
+    publish.publish([(other, tmp_path / "out" / "b.png")], "y", ["d.yaml"], [dirty],
+                    allow_dirty=True)
+    text = m.read_text()
+    assert "| `a.png` | `x` |" in text and "| `b.png` | `y` |" in text
 
 
 def test_showcase_paths():
