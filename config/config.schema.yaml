@@ -341,6 +341,6 @@ $defs:
       order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
       stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: quad_dv (LMGC90's QuadDV alone, the default) or quad (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)"}
       solver: {type: string, enum: [nlgs, nncg], description: "contact solver: nlgs (nonlinear Gauss-Seidel stopped by stop_test at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps, stopped when the step's complementarity residual is below residual_tol)"}
-      residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual relative to the impulse scale, tested every check_every sweeps (1; default 1e-6)"}
+      residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual relative to the impulse scale, tested every check_every sweeps, default 1e-6 (1)"}
       skip_unchanged: {type: boolean, description: "skip a contact whose last solve changed nothing while its disks stayed unchanged (bitwise the same results; off only to measure it)"}
       g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}
