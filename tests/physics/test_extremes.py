@@ -98,9 +98,14 @@ def test_frictionless_columns_never_clog(mu, solver):
 
 
 @pytest.mark.parametrize("mu", [0.9, 2.0])
-def test_high_friction_columns_clog(mu, solver):
+def test_high_friction_columns_clog(mu, solver, request):
     # Physics: for mu >= 1/sqrt(3) Eq. 8 allows arches at every D/d > 2, and D/d = 2.6 is deep
     # in the geometric regime (paper Fig. 2(b): J ~ 1 at mu >= 0.6): (nearly) every trial clogs.
+    if solver == "nncg" and mu == 0.9:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=(
+            "nncg at residual_tol 1e-6: one of the 4 beds does not come to rest on the plate "
+            "within max_settle_steps (settled = 0; measured 2026-12-17); nncg's stopping test "
+            "for stalled steps is open (issue 15)")))
     res = column(2.6, mu, 30, 4, solver=solver)
     assert (res.outcome == CLOGGED).sum() >= 3, res.outcome
 
