@@ -462,6 +462,26 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
     return it, solves, err, rng
 
 
+@jit_inline
+def natural_map_terms(rn, rt, un, ut, mu, rho, gh):
+    """One contact's share of ``complementarity_residual``: |e|^2 with e = r - P_K(r - rho u~)
+    (u~ = (u_n + mu |u_t|, u_t), K the friction cone), and the scale |r|^2 + (rho g h)^2."""
+    zn = rn - rho * (un + mu * abs(ut))
+    zt = rt - rho * ut
+    if abs(zt) <= mu * zn:  # in K
+        pn = zn
+        pt = zt
+    elif mu * abs(zt) <= -zn:  # in the polar cone: projects to the apex
+        pn = 0.0
+        pt = 0.0
+    else:  # onto the edge of K on z's side
+        pn = (zn + mu * abs(zt)) / (1.0 + mu * mu)
+        pt = mu * pn if zt > 0.0 else -mu * pn
+    en = rn - pn
+    et = rt - pt
+    return en * en + et * et, rn * rn + rt * rt + (rho * gh) * (rho * gh)
+
+
 @jit
 def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
     """How far the step's impulses R[:m] and end velocities (vx, vy, w) are from solving its
@@ -499,21 +519,9 @@ def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
         rn = R[k, 0]
         rt = R[k, 1]
         rho = 1.0 / C[k, 3]
-        zn = rn - rho * (un + mu * abs(ut))
-        zt = rt - rho * ut
-        if abs(zt) <= mu * zn:  # in K
-            pn = zn
-            pt = zt
-        elif mu * abs(zt) <= -zn:  # in the polar cone: projects to the apex
-            pn = 0.0
-            pt = 0.0
-        else:  # onto the edge of K on z's side
-            pn = (zn + mu * abs(zt)) / (1.0 + mu * mu)
-            pt = mu * pn if zt > 0.0 else -mu * pn
-        en = rn - pn
-        et = rt - pt
-        sum_e += en * en + et * et
-        sum_r += rn * rn + rt * rt + (rho * gh) * (rho * gh)
+        e2, r2 = natural_map_terms(rn, rt, un, ut, mu, rho, gh)
+        sum_e += e2
+        sum_r += r2
     if sum_r > 0.0:
         return np.sqrt(sum_e / sum_r)
     return 1.0 if sum_e > 0.0 else 0.0

@@ -29,7 +29,7 @@ contact order on one thread: bitwise the same whatever the chunking and the thre
 import numpy as np
 
 from .._numba import jit
-from .core import ORDER_DETECTION, apply_impulse, pack, solve_contact
+from .core import ORDER_DETECTION, apply_impulse, natural_map_terms, pack, solve_contact
 
 
 @jit
@@ -52,21 +52,9 @@ def _residual_sums(Q, V, IJ, m, gh):
         rn = Q[k, 6]
         rt = Q[k, 7]
         rho = 1.0 / Q[k, 3]
-        zn = rn - rho * (un + mu * abs(ut))
-        zt = rt - rho * ut
-        if abs(zt) <= mu * zn:
-            pn = zn
-            pt = zt
-        elif mu * abs(zt) <= -zn:
-            pn = 0.0
-            pt = 0.0
-        else:
-            pn = (zn + mu * abs(zt)) / (1.0 + mu * mu)
-            pt = mu * pn if zt > 0.0 else -mu * pn
-        en = rn - pn
-        et = rt - pt
-        sum_e += en * en + et * et
-        sum_r += rn * rn + rt * rt + (rho * gh) * (rho * gh)
+        e2, r2 = natural_map_terms(rn, rt, un, ut, mu, rho, gh)
+        sum_e += e2
+        sum_r += r2
     return sum_e, sum_r
 
 
