@@ -63,6 +63,7 @@ from .trial import (
     T_END,
     TOTAL_STEPS,
     UNDECIDED,
+    _keep_in_pipe,
     _max_speed,
     _top,
 )
@@ -354,15 +355,7 @@ def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, d
         pen = max(pen, pk)
         overflow |= of
         ds += 1
-        k = 0
-        for a in range(nalive):  # disks whose top is below the open end have left
-            i = order[a]
-            if y[i] + rad[i] < 0.0:
-                alive[i] = False
-            else:
-                order[k] = i
-                k += 1
-        nalive = k
+        nalive = _keep_in_pipe(order, nalive, y, rad, alive)
         vmax = 0.0
         for a in range(nalive):
             i = order[a]

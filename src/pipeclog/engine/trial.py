@@ -80,6 +80,21 @@ def _max_speed(order, nalive, vx, vy, w, rad):
 
 
 @jit
+def _keep_in_pipe(order, nalive, y, rad, alive):
+    """Drop from ``order[:nalive]`` (and ``alive``) the disks whose top is below the open
+    end: they have left the pipe. Returns the number still in it."""
+    k = 0
+    for a in range(nalive):
+        i = order[a]
+        if y[i] + rad[i] < 0.0:
+            alive[i] = False
+        else:
+            order[k] = i
+            k += 1
+    return k
+
+
+@jit
 def _top(order, nalive, y, rad):
     top = 0.0
     for a in range(nalive):
@@ -243,15 +258,7 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
                                                         p.g)
         stats[MAX_COMPL] = max(stats[MAX_COMPL], compl)
         stats[MAX_COMPL_DISCHARGE] = max(stats[MAX_COMPL_DISCHARGE], compl)
-        # disks whose top is below the open end have left the pipe
-        k = 0
-        for a in range(nalive):
-            i = order[a]
-            if y[i] + rad[i] < 0.0:
-                alive[i] = False
-            else:
-                order[k] = i
-                k += 1
+        k = _keep_in_pipe(order, nalive, y, rad, alive)
         if k < nalive:
             nalive = k
             m = _drop_departed(m, ci, cj, C, R, alive)
