@@ -294,7 +294,7 @@ rules = re.findall(r"^rule (\w+):", log, flags=re.M)  # non-local jobs (group me
 if not groups:
     assert len(sub) == len(rules) == len(ran), f"{len(rules)} jobs, {len(sub)} SLURM jobs"
 sims = {t for t in ran if t.startswith("simulate:")}
-chunks = sorted((tmp / "slurm" / "results" / "chunks").rglob("*.nc"))
+chunks = sorted((tmp / "slurm" / "results" / "ci" / "chunks").rglob("*.nc"))
 assert len(sims) == len(chunks) > 0, f"{len(sims)} simulate jobs, {len(chunks)} chunk files"
 print(
     f"  {len(ran)} jobs ({len(sims)} simulate) ran in {len(sub)} SLURM jobs"
@@ -316,9 +316,9 @@ def load(path):
 
 n = 0
 for sub in ("sweeps", "chunks"):
-    a = sorted(p.relative_to(tmp / "slurm") for p in (tmp / "slurm/results" / sub).rglob("*.nc"))
-    b = sorted(p.relative_to(tmp / "local") for p in (tmp / "local/results" / sub).rglob("*.nc"))
-    assert a == b and a, f"results/{sub}: different files\n  slurm {a}\n  local {b}"
+    a = sorted(p.relative_to(tmp / "slurm") for p in (tmp / "slurm/results/ci" / sub).rglob("*.nc"))
+    b = sorted(p.relative_to(tmp / "local") for p in (tmp / "local/results/ci" / sub).rglob("*.nc"))
+    assert a == b and a, f"results/ci/{sub}: different files\n  slurm {a}\n  local {b}"
     for rel in a:
         x, y = load(tmp / "slurm" / rel), load(tmp / "local" / rel)
         try:
@@ -326,7 +326,7 @@ for sub in ("sweeps", "chunks"):
         except AssertionError as e:
             raise AssertionError(f"{rel} differs between the SLURM and the local run:\n{e}")
         n += 1
-sweeps = [p.name for p in sorted((tmp / "slurm/results/sweeps").glob("*.nc"))]
+sweeps = [p.name for p in sorted((tmp / "slurm/results/ci/sweeps").glob("*.nc"))]
 print(f"  {n} datasets identical to the local run (sweeps {', '.join(sweeps)} and their chunks)")
 EOF
 say "PASS (SLURM run ${t_slurm} s, local run ${t_local} s)"
