@@ -279,7 +279,7 @@ _CHUNK_NAME = re.compile(
 def run_point_costs(results, run_cfg_path, job_s):
     """Measured core-seconds per trial of every grid point of a finished workflow run: the
     cpu_time of each simulate job's Snakemake benchmark file
-    (``results/benchmarks/simulate/<sweep>/<hash>/d.._Dd.._mu.._N.._t<a>-<b>.tsv``), less the
+    (``results/<name>/benchmarks/simulate/<sweep>/<hash>/d.._t<a>-<b>.tsv``), less the
     job start-up `job_s`, over its trials. Returns ({(d, D/d, mu, N): (seconds per trial,
     preset)}, total core-seconds of the jobs, jobs)."""
     root = Path(results) / "benchmarks" / "simulate"
@@ -478,7 +478,7 @@ def main(argv=None):
     ap.add_argument("--from-run", metavar="RESULTS",
                     help="also price config/paper.yaml point by point from a finished workflow "
                          "run: the Snakemake benchmark files of its simulate jobs under "
-                         "RESULTS/benchmarks/simulate (e.g. results)")
+                         "RESULTS/benchmarks/simulate (e.g. results/default)")
     ap.add_argument("--run-config", metavar="FILE",
                     help="the config of that run (default config/config.yaml): gives each "
                          "sweep's preset")
