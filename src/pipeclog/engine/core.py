@@ -233,6 +233,30 @@ def apply_impulse(Q, V, k, i, j, drn, drt):
     V[j, 2] += V[j, 5] * drt
 
 
+@jit_inline
+def update_contact(Q, V, k, i, j):
+    """Solve packed row k alone and apply the change of its impulse to its two bodies;
+    returns the change (drn, drt) (N s). Plain sweeps (bare_sweeps, nncg) use it;
+    gauss_seidel adds its exact-skipping bookkeeping around the same two calls."""
+    rn, rt = solve_contact(Q, V, k, i, j)
+    drn = rn - Q[k, 6]
+    drt = rt - Q[k, 7]
+    if drn != 0.0 or drt != 0.0:
+        apply_impulse(Q, V, k, i, j, drn, drt)
+        Q[k, 6] = rn
+        Q[k, 7] = rt
+    return drn, drt
+
+
+@jit_inline
+def relative_residual(sum_e, sum_r):
+    """sqrt(sum_e / sum_r), the natural-map residual relative to the impulse scale; with no
+    scale (no impulse, g = 0) 0 if nothing is off, else 1."""
+    if sum_r > 0.0:
+        return np.sqrt(sum_e / sum_r)
+    return 1.0 if sum_e > 0.0 else 0.0
+
+
 @jit
 def pack(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, mode):
     """The solver's working rows: bodies V[n + 3, 8] (v_x, v_y, w, stamp, 1/m, R/I, R, 1 for a
@@ -287,13 +311,7 @@ def bare_sweeps(V, Q, IJ, sweeps, repeats):
             for k in range(Q1.shape[0]):
                 i = IJ[k, 0]
                 j = IJ[k, 1]
-                rn, rt = solve_contact(Q1, V1, k, i, j)
-                drn = rn - Q1[k, 6]
-                drt = rt - Q1[k, 7]
-                if drn != 0.0 or drt != 0.0:
-                    apply_impulse(Q1, V1, k, i, j, drn, drt)
-                    Q1[k, 6] = rn
-                    Q1[k, 7] = rt
+                update_contact(Q1, V1, k, i, j)
 
 
 @jit
@@ -522,9 +540,7 @@ def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
         e2, r2 = natural_map_terms(rn, rt, un, ut, mu, rho, gh)
         sum_e += e2
         sum_r += r2
-    if sum_r > 0.0:
-        return np.sqrt(sum_e / sum_r)
-    return 1.0 if sum_e > 0.0 else 0.0
+    return relative_residual(sum_e, sum_r)
 
 
 @jit

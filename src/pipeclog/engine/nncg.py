@@ -29,7 +29,14 @@ contact order on one thread: bitwise the same whatever the chunking and the thre
 import numpy as np
 
 from .._numba import jit
-from .core import ORDER_DETECTION, apply_impulse, natural_map_terms, pack, solve_contact
+from .core import (
+    ORDER_DETECTION,
+    apply_impulse,
+    natural_map_terms,
+    pack,
+    relative_residual,
+    update_contact,
+)
 
 
 @jit
@@ -77,13 +84,7 @@ def nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol
         for k in range(m):
             i = IJ[k, 0]
             j = IJ[k, 1]
-            rn, rt = solve_contact(Q, V, k, i, j)
-            drn = rn - Q[k, 6]
-            drt = rt - Q[k, 7]
-            if drn != 0.0 or drt != 0.0:
-                apply_impulse(Q, V, k, i, j, drn, drt)
-                Q[k, 6] = rn
-                Q[k, 7] = rt
+            drn, drt = update_contact(Q, V, k, i, j)
             D[k, 0] = drn
             D[k, 1] = drt
             gg += drn * drn + drt * drt
@@ -94,10 +95,7 @@ def nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol
         if it % check_every == 0 or it == max_iter:
             # the test reads the sweep's iterate, before any momentum step
             sum_e, sum_r = _residual_sums(Q, V, IJ, m, gh)
-            if sum_r > 0.0:
-                err = np.sqrt(sum_e / sum_r)
-            else:
-                err = 1.0 if sum_e > 0.0 else 0.0
+            err = relative_residual(sum_e, sum_r)
             if err < tol or it == max_iter:
                 break
         if gg_old == 0.0 or gg > gg_old:
