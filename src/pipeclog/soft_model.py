@@ -13,11 +13,9 @@ from __future__ import annotations
 
 import dataclasses
 
-import numba
 import numpy as np
 
 from .engine import soft
-from .engine.trial import NDISK
 from .protocol import (
     DEFAULT_SEED,
     PipePoint,
@@ -68,18 +66,6 @@ class SoftSettings:
         return soft.soft_time_step(self.stiffness, mass, self.restitution, self.dt_fraction)
 
 
-@numba.njit(parallel=True, cache=False)
-def _batch(X0, Y0, RAD, RHO, D, H, k_n, k_t, zeta, mu_p, mu_w, dt, g, settle_speed,
-           settle_max, stop_speed, discharge_max, flow_speed, check_every, stats, disks,
-           conts, keep):
-    for t in numba.prange(X0.shape[0]):
-        d = disks[t] if keep else np.empty((X0.shape[1], NDISK))
-        c = conts[t] if keep else np.empty((1, 6))
-        soft.run_soft_trial(X0[t].copy(), Y0[t].copy(), RAD[t], RHO[t], True, D, H, k_n, k_t,
-                            zeta, mu_p, mu_w, dt, g, settle_speed, settle_max, stop_speed,
-                            discharge_max, flow_speed, check_every, stats[t], d, c)
-
-
 def run_soft_trials(point: PipePoint, trials, settings: SoftSettings | None = None,
                     seed: int = DEFAULT_SEED, keep_state: bool = False,
                     threads: int | None = None) -> TrialResults:
@@ -90,7 +76,7 @@ def run_soft_trials(point: PipePoint, trials, settings: SoftSettings | None = No
     H = pipe_height(point)
     dt = s.time_step(point.density * np.pi * (0.5 * point.d) ** 2)
     mu_w = point.mu if point.mu_w is None else point.mu_w
-    wall, threads = run_timed(threads, lambda: _batch(
+    wall, threads = run_timed(threads, lambda: soft.run_soft_batch(
         X0, Y0, RAD, RHO, point.D, H, s.stiffness, s.kt_ratio * s.stiffness,
         soft.damping_ratio(s.restitution), point.mu, mu_w, dt, s.g, s.settle_speed,
         int(s.settle_seconds / dt), s.stop_speed, int(s.discharge_seconds / dt),

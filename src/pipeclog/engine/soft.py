@@ -36,7 +36,7 @@ import math
 
 import numpy as np
 
-from .._numba import jit
+from .._numba import jit, pjit, prange
 from .core import BASE, WALL_LEFT, WALL_RIGHT
 from .trial import (
     CLOGGED,
@@ -53,6 +53,7 @@ from .trial import (
     MAX_PEN,
     MAX_SPEED_END,
     N_CONTACTS,
+    NDISK,
     OUTCOME,
     OVERFLOW,
     RELEASE_SPEED,
@@ -392,3 +393,17 @@ def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, d
         disk[i, DY] = y[i]
         disk[i, DALIVE] = 1.0 if alive[i] else 0.0
         disk[i, DTF] = last_fast[i]
+
+
+@pjit
+def run_soft_batch(X0, Y0, RAD, RHO, D, H, k_n, k_t, zeta, mu_p, mu_w, dt, g, settle_speed,
+                   settle_max, stop_speed, discharge_max, flow_speed, check_every, stats,
+                   disks, conts, keep):
+    """Independent soft trials in parallel (as trial.run_batch): trial t from X0[t], Y0[t];
+    ``keep``: its final disks and contacts into disks[t], conts[t]."""
+    for t in prange(X0.shape[0]):
+        d = disks[t] if keep else np.empty((X0.shape[1], NDISK))
+        c = conts[t] if keep else np.empty((1, 6))
+        run_soft_trial(X0[t].copy(), Y0[t].copy(), RAD[t], RHO[t], True, D, H, k_n, k_t,
+                       zeta, mu_p, mu_w, dt, g, settle_speed, settle_max, stop_speed,
+                       discharge_max, flow_speed, check_every, stats[t], d, c)
