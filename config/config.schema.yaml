@@ -228,6 +228,34 @@ properties:
         maximum: 1000000
         default: 2000
         description: bootstrap and permutation replicates of the error in J (1)
+  power:
+    type: object
+    additionalProperties: false
+    description: "J with power (pipeclog.power, rule power): candidate settings against a reference setting, paired trials, one job per (setting, scene, chunk); absent keys take pipeclog.power.DEFAULTS. Only a config that sets it runs it (config/speed_accuracy.yaml)"
+    properties:
+      d: {type: number, exclusiveMinimum: 0, maximum: 1, description: "disk diameter (m)"}
+      N: {type: integer, minimum: 2, maximum: 100000, description: "disks per trial"}
+      scenes:
+        type: array
+        minItems: 1
+        description: "pipe points: D/d and mu"
+        items:
+          type: object
+          additionalProperties: false
+          required: [D_over_d, mu]
+          properties:
+            D_over_d: {type: number, exclusiveMinimum: 1, maximum: 100, description: "pipe width over disk diameter (1)"}
+            mu: {type: number, minimum: 0, maximum: 10, description: "friction coefficient (1)"}
+      trials: {type: integer, minimum: 1, maximum: 1000000, description: "trials per scene and setting (the same indices in every setting)"}
+      chunk: {type: integer, minimum: 1, maximum: 1000000, description: "trials per job"}
+      reference: {type: string, description: "id of the reference setting (one of settings)"}
+      target_half_width: {type: number, exclusiveMinimum: 0, maximum: 1, description: "wanted half-width of the 95% interval of J - J_ref per scene (1)"}
+      settings:
+        type: object
+        minProperties: 1
+        description: "id -> {preset (default paper), trials (default power.trials), engine overrides (pipeclog.settings.EngineSettings fields, deposition_dt/tol/check_every/solver included; checked by pipeclog.power.engine_of)}"
+        additionalProperties:
+          type: [object, "null"]
 
 $defs:
   sweep:

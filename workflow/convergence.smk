@@ -74,3 +74,72 @@ rule convergence:
     shell:
         "python -m pipeclog.convergence report --block {params.block:q} --inputs {input}"
         " --nc {output.nc} --figure {output.figure} --table {output.table} > {log} 2>&1"
+
+
+# J with power (pipeclog.power): the presets and candidate settings against a reference, paired,
+# hundreds of trials a scene, one job per (setting, scene, chunk of trials). Only a config with
+# a `power:` block runs it (config/speed_accuracy.yaml):
+#
+#   snakemake -c2 power --configfile config/speed_accuracy.yaml
+#       results/<name>/power/power.nc, results/<name>/paper_checks/speed_accuracy_power.md
+
+from pipeclog import power as _power
+
+_POWER_BLOCK = _power.block_with_defaults(config["power"]) if "power" in config else None
+_POWER_JOBS = {_power.job_id(*j): j for j in _power.jobs(_POWER_BLOCK)} if _POWER_BLOCK else {}
+POWER = (
+    [f"{RESULTS}/power/power.nc", f"{RESULTS}/paper_checks/speed_accuracy_power.md"]
+    if _POWER_BLOCK
+    else []
+)
+
+
+rule power_chunk:
+    output:
+        "results/{cfg}/power/jobs/{job}.nc",
+    log:
+        "results/{cfg}/logs/power/{job}.log",
+    benchmark:
+        "results/{cfg}/benchmarks/power/{job}.tsv"
+    wildcard_constraints:
+        job="|".join(re.escape(i) for i in _POWER_JOBS) or "no-power-study",
+    params:
+        spec=lambda w: json.dumps(
+            _power.spec_of(_POWER_BLOCK, *_POWER_JOBS[w.job], config["seed"])
+        ),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=60,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.power run --spec {params.spec:q}"
+        " --threads {threads} --out {output} > {log} 2>&1"
+
+
+rule power_report:
+    input:
+        [f"{RESULTS}/power/jobs/{j}.nc" for j in _POWER_JOBS],
+    output:
+        nc=f"{RESULTS}/power/power.nc",
+        table=f"{RESULTS}/paper_checks/speed_accuracy_power.md",
+    log:
+        f"{RESULTS}/logs/power/report.log",
+    params:
+        block=json.dumps(_POWER_BLOCK),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.power report --block {params.block:q} --inputs {input}"
+        " --nc {output.nc} --table {output.table} > {log} 2>&1"
+
+
+rule power:
+    localrule: True
+    input:
+        POWER,

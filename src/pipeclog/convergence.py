@@ -104,7 +104,7 @@ DEG = 180.0 / np.pi
 PER_TRIAL = (
     "outcome", "arch_found", "theta_left", "theta_right", "max_penetration", "max_residual",
     "max_residual_discharge", "cap_hits", "cap_hits_settle", "settled", "iterations_mean",
-    "t_end",
+    "t_end", "h_p_i", "phi_b",
 )
 UNITS = {
     "outcome": ("1", "0 flowed, 1 clogged, 2 undecided"),
@@ -119,6 +119,8 @@ UNITS = {
     "settled": ("1", "the bed came to rest before the deposition cap"),
     "iterations_mean": ("1", "Gauss-Seidel sweeps per step, mean over the trial"),
     "t_end": ("s", "discharge time at the end of the trial"),
+    "h_p_i": ("m", "bed height at the plate's removal"),
+    "phi_b": ("1", "packing fraction of the bed at the plate's removal"),
     "cpu_seconds": ("s", "CPU time of the scene's batch (one thread: core-seconds)"),
     "wall_seconds": ("s", "wall time of the scene's batch"),
 }
@@ -228,6 +230,7 @@ def run_setting(spec: dict, threads: int = 1) -> xr.Dataset:
     settings = EngineSettings(**eng)
     scenes = spec["scenes"]
     T = int(spec["trials"])
+    first = int(spec.get("trial_start", 0))  # trial indices first .. first + T - 1
     S = len(scenes)
     data = {name: np.full((S, T), np.nan) for name in PER_TRIAL}
     cpu = np.zeros(S)
@@ -240,7 +243,7 @@ def run_setting(spec: dict, threads: int = 1) -> xr.Dataset:
     for k, (D_over_d, mu) in enumerate(scenes):
         point = PipePoint(float(spec["d"]), float(D_over_d), float(mu), int(spec["N"]))
         c0 = time.process_time()
-        res = run_trials(point, np.arange(T), settings, seed=int(spec["seed"]),
+        res = run_trials(point, np.arange(first, first + T), settings, seed=int(spec["seed"]),
                          keep_state=True, threads=threads)
         obs = compute_observables(res, ["core", "arch"])
         cpu[k] = time.process_time() - c0
@@ -250,7 +253,7 @@ def run_setting(spec: dict, threads: int = 1) -> xr.Dataset:
     ds = xr.Dataset(
         coords={
             "scene": ("scene", np.arange(S)),
-            "trial": ("trial", np.arange(T)),
+            "trial": ("trial", np.arange(first, first + T)),
             "D_over_d": ("scene", np.array([s[0] for s in scenes])),
             "mu": ("scene", np.array([s[1] for s in scenes])),
         }
@@ -369,7 +372,9 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
             raise ValueError(f"convergence: setting {ds.attrs['setting']} has other scenes/trials")
     K = len(sets)
     d = float(first.attrs["d"])
-    out = {name: np.stack([ds[name].values for ds in sets]) for name in PER_TRIAL}
+    # a variable added to PER_TRIAL after a setting's dataset was written is NaN there
+    out = {name: np.stack([ds[name].values if name in ds else np.full((S, T), np.nan)
+                           for ds in sets]) for name in PER_TRIAL}
     outcome = out["outcome"]
     J, k, n = _J(outcome)
     lo, hi = wilson(k, n)
@@ -385,7 +390,7 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
         coords={
             "setting": ("setting", np.array(order, dtype=object)),
             "scene": ("scene", np.arange(S)),
-            "trial": ("trial", np.arange(T)),
+            "trial": ("trial", first.trial.values),
             "D_over_d": ("scene", first.D_over_d.values),
             "mu": ("scene", first.mu.values),
             "knob": ("setting", np.array([ds.attrs["knob"] for ds in sets], dtype=object)),

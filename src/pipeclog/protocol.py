@@ -124,10 +124,18 @@ class TrialResults:
 
 
 def kernel_params(point: PipePoint, settings: EngineSettings):
-    """(wall height H in m, the kernels' parameter tuple) of a point."""
+    """(wall height H in m, the kernels' parameter tuple) of a point (the discharge's)."""
     H = pipe_height(point)
     mu_w = point.mu if point.mu_w is None else point.mu_w
     return H, settings.kernel(point.D, H, point.mu, mu_w)
+
+
+def phase_params(point: PipePoint, settings: EngineSettings):
+    """(H in m, the deposition's parameter tuple, the discharge's) of a point."""
+    H, p = kernel_params(point, settings)
+    if not settings.phased:
+        return H, p, p
+    return H, kernel_params(point, settings.deposition())[1], p
 
 
 def prepare(point: PipePoint, trials, seed=DEFAULT_SEED):
@@ -181,9 +189,9 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
     settings = settings or EngineSettings()
     trials, X0, Y0, seeds, RAD, RHO, stats, disks, conts = batch_arrays(point, trials, seed,
                                                                          keep_state)
-    H, p = kernel_params(point, settings)
+    H, pd, p = phase_params(point, settings)
     wall, threads = run_timed(threads, lambda: engine.run_batch(
-        X0, Y0, RAD, RHO, p, seeds, stats, disks, conts, keep_state))
+        X0, Y0, RAD, RHO, pd, p, seeds, stats, disks, conts, keep_state))
     _warn_unhealthy(point, settings, stats)
     return TrialResults(point, settings, trials, int(seed), stats,
                         disks if keep_state else None, conts if keep_state else None,
@@ -223,7 +231,7 @@ def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = N
     n = point.N
     rad = np.full(n, 0.5 * point.d)
     rho = np.full(n, point.density)
-    H, p = kernel_params(point, settings)
+    H, pd, p = phase_params(point, settings)
     cap = engine.contact_capacity(n)
     steps = np.array(sorted(int(round(t / settings.dt)) for t in snapshot_times), np.int64)
     S = len(steps)
@@ -233,7 +241,7 @@ def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = N
     snap_disk = np.zeros((S, n, 3))
     snap_cont = np.zeros((S, cap, 6))
     snap_nc = np.zeros(S, np.int64)
-    engine.run_trial(X0[0], Y0[0], rad, rho, True, p, seeds[0], stats, disk, cont, steps,
+    engine.run_trial(X0[0], Y0[0], rad, rho, True, pd, p, seeds[0], stats, disk, cont, steps,
                      snap_disk, snap_cont, snap_nc)
     n_contacts = int(stats[engine.STAT_NAMES.index("contacts_final")])
     return dict(stats=stats, disk=disk, contacts=cont[:n_contacts], snap_steps=steps,

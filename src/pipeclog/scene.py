@@ -187,7 +187,7 @@ def load_scene(source) -> dict:
                 description=scene.get("description", ""))
 
 
-def _replay_velocities(disks, has_base, p, settle_steps, discharge_steps):
+def _replay_velocities(disks, has_base, pd, p, settle_steps, discharge_steps):
     """The run again, step by step with the engine's own step (``engine.run_steps``) and the
     protocol's bookkeeping (the plate removed after ``settle_steps``, a disk gone once its top
     is below the open end), to read the velocities the trial kernel does not export. Returns
@@ -208,9 +208,11 @@ def _replay_velocities(disks, has_base, p, settle_steps, discharge_steps):
     rng = np.uint64(0)
     counts = np.zeros(3, np.int64)
     if has_base and settle_steps:
-        rng = engine.run_steps(S, W, order, n, True, p, rng, settle_steps, counts)
+        rng = engine.run_steps(S, W, order, n, True, pd, rng, settle_steps, counts)
     if p.cold_start:
         W[5][:] = 0
+    elif pd.dt != p.dt:
+        engine.rescale_warm_start(W[5], W[7], p.dt / pd.dt)
     nalive = n
     for _ in range(discharge_steps):
         rng = engine.run_steps(S, W, order, nalive, False, p, rng, 1, counts)
@@ -236,18 +238,22 @@ def run_scene(source, settings: EngineSettings | None = None) -> dict:
     base = sc["base"]
     p = s.kernel(sc["D"], sc["H"], sc["mu_p"], sc["mu_w"],
                  mu_b=base["mu"] if base else None, base_y=base["y"] if base else 0.0)
+    # a scene with no plate has no deposition: its settings are never used
+    pd = s.deposition().kernel(sc["D"], sc["H"], sc["mu_p"], sc["mu_w"],
+                               mu_b=base["mu"] if base else None,
+                               base_y=base["y"] if base else 0.0) if s.phased else p
     cap = engine.contact_capacity(n)
     stats = np.zeros(engine.NSTATS)
     disk = np.zeros((n, NDISK))
     cont = np.zeros((cap, 6))
     none = np.zeros(0, np.int64)
     engine.run_trial(disks[:, 0].copy(), disks[:, 1].copy(), 0.5 * disks[:, 2], disks[:, 3].copy(),
-                     bool(base), p, np.uint64(0), stats, disk, cont, none,
+                     bool(base), pd, p, np.uint64(0), stats, disk, cont, none,
                      np.zeros((0, n, 3)), np.zeros((0, cap, 6)), none)
     st = dict(zip(engine.STAT_NAMES, stats.tolist(), strict=True))
     alive = disk[:, DALIVE] > 0
     idx = np.flatnonzero(alive)
-    x, y, vx, vy, w, ridx = _replay_velocities(disks, bool(base), p, int(st["settle_steps"]),
+    x, y, vx, vy, w, ridx = _replay_velocities(disks, bool(base), pd, p, int(st["settle_steps"]),
                                                int(st["discharge_steps"]))
     if not (np.array_equal(ridx, idx) and np.array_equal(x[idx], disk[idx, DX])
             and np.array_equal(y[idx], disk[idx, DY])):

@@ -25,7 +25,11 @@ STOP_TESTS = {"quad_dv": 0, "quad": 1}
 SOLVERS = {"nlgs": 0, "nncg": 1}
 # settings added after results were recorded: left out of as_dict() while at their default,
 # so the settings hash (grid.settings_hash) of every chunk recorded before them stays
-LATER_SETTINGS = ("stop_test", "solver", "residual_tol")
+LATER_SETTINGS = ("stop_test", "solver", "residual_tol", "deposition_dt", "deposition_tol",
+                  "deposition_check_every", "deposition_solver")
+# the settings a deposition may take apart from the discharge's (the deposition only has to
+# produce the packing; the discharge decides whether an arch holds): deposition_<name>
+PHASE_SETTINGS = ("dt", "tol", "check_every", "solver")
 
 # the kernels' view of the settings (a numba-friendly named tuple; floats and ints only)
 KernelParams = namedtuple(
@@ -68,6 +72,13 @@ class EngineSettings:
     # 1, the nncg solver's tolerance on the residual (1e-8 is out of reach of sweep-based
     # iterations on some steps of a hyperstatic bed: see BENCHMARKS.md, 2026-12-18)
     residual_tol: float = 1e-6
+    # the deposition's own dt (s), tol, check_every and solver; None: the discharge's. The
+    # deposition's step cap max_settle_steps counts deposition steps; at the plate's removal
+    # the warm-start impulses are rescaled to the discharge's dt (the same forces)
+    deposition_dt: float | None = None
+    deposition_tol: float | None = None
+    deposition_check_every: int | None = None
+    deposition_solver: str | None = None
 
     BOUNDS = {
         "dt": (1e-6, 1e-2, "s"),
@@ -88,23 +99,47 @@ class EngineSettings:
     def __post_init__(self):
         for name, (lo, hi, unit) in self.BOUNDS.items():
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float) or value != value:
-                raise ValueError(f"engine setting {name}={value!r}: must be a number")
-            if not (lo <= value <= hi) or (name in ("dt", "tol") and value <= 0):
-                raise ValueError(
-                    f"engine setting {name}={value!r} is out of range: allowed "
-                    f"{'(' if name in ('dt', 'tol') else '['}{lo}, {hi}] {unit}"
-                )
+            self._check(name, value, lo, hi, unit)
+        for name in PHASE_SETTINGS:
+            value = getattr(self, f"deposition_{name}")
+            if value is None or name == "solver":
+                continue
+            lo, hi, unit = self.BOUNDS[name]
+            self._check(f"deposition_{name}", value, lo, hi, unit)
         if self.order not in ORDERS:
             raise ValueError(f"engine setting order={self.order!r}: allowed {sorted(ORDERS)}")
         if self.stop_test not in STOP_TESTS:
             raise ValueError(f"engine setting stop_test={self.stop_test!r}: allowed "
                              f"{sorted(STOP_TESTS)}")
-        if self.solver not in SOLVERS:
-            raise ValueError(f"engine setting solver={self.solver!r}: allowed {sorted(SOLVERS)}")
+        for name in ("solver", "deposition_solver"):
+            value = getattr(self, name)
+            if value not in SOLVERS and not (name != "solver" and value is None):
+                raise ValueError(f"engine setting {name}={value!r}: allowed {sorted(SOLVERS)}")
+
+    @staticmethod
+    def _check(name, value, lo, hi, unit):
+        base = name.removeprefix("deposition_")
+        if isinstance(value, bool) or not isinstance(value, int | float) or value != value:
+            raise ValueError(f"engine setting {name}={value!r}: must be a number")
+        if not (lo <= value <= hi) or (base in ("dt", "tol") and value <= 0):
+            raise ValueError(
+                f"engine setting {name}={value!r} is out of range: allowed "
+                f"{'(' if base in ('dt', 'tol') else '['}{lo}, {hi}] {unit}"
+            )
 
     def replace(self, **changes) -> EngineSettings:
         return dataclasses.replace(self, **changes)
+
+    @property
+    def phased(self) -> bool:
+        """The deposition has settings of its own."""
+        return any(getattr(self, f"deposition_{n}") is not None for n in PHASE_SETTINGS)
+
+    def deposition(self) -> EngineSettings:
+        """The settings the deposition runs with (the discharge's where it has none)."""
+        own = {n: getattr(self, f"deposition_{n}") for n in PHASE_SETTINGS}
+        return self.replace(**{n: v for n, v in own.items() if v is not None},
+                            **{f"deposition_{n}": None for n in PHASE_SETTINGS})
 
     def as_dict(self) -> dict:
         out = dataclasses.asdict(self)

@@ -30,7 +30,7 @@ import numpy as np
 
 from . import engine
 from .engine import core, nncg, trial
-from .protocol import DEFAULT_SEED, PipePoint, kernel_params, prepare
+from .protocol import DEFAULT_SEED, PipePoint, phase_params, prepare
 from .settings import EngineSettings
 
 
@@ -146,7 +146,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     n = point.N
     rad = np.full(n, 0.5 * point.d)
     rho = np.full(n, point.density)
-    _, p = kernel_params(point, settings)
+    _, pd, pdis = phase_params(point, settings)
     im, iI = engine.inverse_mass_and_inertia(rad, rho)
     x, y = X0[0].copy(), Y0[0].copy()
     vx, vy, w = np.zeros(n), np.zeros(n), np.zeros(n)
@@ -164,6 +164,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
 
     def one_step(nalive, has_base, index, phase):
         nonlocal rng, total_it, serial
+        p = pd if phase == "deposition" else pdis
         m, _, _ = core.predict(S, W, order, nalive, has_base, p)
         keep = phase in phases and (phase != "discharge" or index >= discharge_after)
         st = _Step(index, phase, m, W, S, order, nalive, rng) if keep else None
@@ -185,7 +186,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
         y[live] += h * ((1.0 - th) * S[11][live] + th * vy[live])
         total_it += it
         if st is not None and m > 0:
-            item = (it, -index, serial, st, R[:m].copy(), err, compl)
+            item = (it, -index, serial, st, R[:m].copy(), err, compl, p)
             serial += 1
             if len(kept) < count:
                 heapq.heappush(kept, item)
@@ -194,13 +195,16 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
 
     nalive = n
     settle = 0
-    while settle < p.max_settle_steps:
+    while settle < pd.max_settle_steps:
         one_step(nalive, True, settle, "deposition")
         settle += 1
-        if trial._max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
+        if trial._max_speed(order, nalive, vx, vy, w, rad) < pd.settle_speed:
             break
+    p = pdis
     if p.cold_start:
         ws_cnt[:] = 0
+    elif pd.dt != p.dt:
+        engine.rescale_warm_start(ws_cnt, ws_r, p.dt / pd.dt)
     alive = np.ones(n, bool)
     outcome = trial.UNDECIDED
     ds = 0
@@ -226,7 +230,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
             break
 
     problems = []
-    for it, _, _, st, r_ours, err, compl in sorted(kept, key=lambda t: (-t[0], -t[1])):
+    for it, _, _, st, r_ours, err, compl, p in sorted(kept, key=lambda t: (-t[0], -t[1])):
         prob = local_problem(st.m, st.ci, st.cj, st.C, st.R, st.vx, st.vy, st.w, rad, im, iI,
                              p.dt)
         prob.update(r_ours=r_ours.reshape(-1), sweeps=it, err=err, residual_engine=compl,

@@ -110,6 +110,43 @@ def newcombe_difference(k1, n1, k2, n2, z=Z95):
     )
 
 
+def paired_counts(a, b):
+    """Counts of paired binary outcomes a, b (1/0; other values, e.g. undecided, drop the
+    pair): (both 1, a only, b only, both 0)."""
+    a = np.asarray(a)
+    b = np.asarray(b)
+    ok = np.isin(a, (0, 1)) & np.isin(b, (0, 1))
+    a, b = a[ok], b[ok]
+    return (int(np.sum((a == 1) & (b == 1))), int(np.sum((a == 1) & (b == 0))),
+            int(np.sum((a == 0) & (b == 1))), int(np.sum((a == 0) & (b == 0))))
+
+
+def newcombe_paired_difference(e, f, g, h, z=Z95):
+    """Difference p1 - p2 of two proportions measured on the same units, with Newcombe's
+    hybrid score interval for paired data.
+
+    Newcombe (1998, Stat. Med. 17, 2635), method 10. Counts: e both, f first only, g second
+    only, h neither; n = e + f + g + h, p1 = (e + f)/n, p2 = (e + g)/n, d = (f - g)/n. With
+    the Wilson limits (l_i, u_i) of each margin and the phi coefficient of the 2x2 table
+    (0 when a margin is empty), low = d - sqrt(dl1^2 - 2 phi dl1 du2 + du2^2) with dl1 =
+    p1 - l1, du2 = u2 - p2, and high = d + sqrt(du1^2 - 2 phi du1 dl2 + dl2^2). Returns
+    (d, low, high); nans if n is 0.
+    """
+    n = e + f + g + h
+    if n <= 0:
+        return float("nan"), float("nan"), float("nan")
+    p1, p2 = (e + f) / n, (e + g) / n
+    l1, u1 = wilson(e + f, n, z)
+    l2, u2 = wilson(e + g, n, z)
+    denom = float(e + f) * (g + h) * (e + g) * (f + h)
+    phi = (e * h - f * g) / np.sqrt(denom) if denom > 0 else 0.0
+    d = (f - g) / n
+    dl1, du1, dl2, du2 = p1 - l1, u1 - p1, p2 - l2, u2 - p2
+    low = d - np.sqrt(max(dl1 * dl1 - 2 * phi * dl1 * du2 + du2 * du2, 0.0))
+    high = d + np.sqrt(max(du1 * du1 - 2 * phi * du1 * dl2 + dl2 * dl2, 0.0))
+    return float(d), float(max(low, -1.0)), float(min(high, 1.0))
+
+
 @dataclasses.dataclass(frozen=True)
 class Crossing:
     """A threshold estimate on a grid.

@@ -43,12 +43,13 @@ def run_disks(x, y, D, mu, base=True, rho=None, H=1.0, mu_w=None, mu_b=None, **s
     s = EngineSettings(**settings)
     mu_w = mu if mu_w is None else mu_w
     p = s.kernel(D, H, mu, mu_w, mu_b=mu if mu_b is None else mu_b, base_y=0.0)
+    pd = s.deposition().kernel(D, H, mu, mu_w, mu_b=mu if mu_b is None else mu_b, base_y=0.0)
     cap = engine.contact_capacity(n)
     stats = np.zeros(engine.NSTATS)
     disk = np.zeros((n, 5))
     cont = np.zeros((cap, 6))
     none = np.zeros(0, np.int64)
-    engine.run_trial(x, y, rad, rho, base, p, np.uint64(7), stats, disk, cont, none,
+    engine.run_trial(x, y, rad, rho, base, pd, p, np.uint64(7), stats, disk, cont, none,
                      np.zeros((0, n, 3)), np.zeros((0, cap, 6)), none)
     st = dict(zip(engine.STAT_NAMES, stats, strict=True))
     return st, disk, cont[: int(st["contacts_final"])]

@@ -59,6 +59,7 @@ def run_arch(D_over_d, mu):
         np.full(3, RHO),
         True,
         p,
+        p,
         np.uint64(1),
         st,
         disk,

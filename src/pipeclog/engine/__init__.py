@@ -11,6 +11,7 @@ from .trial import (
     STAT_NAMES,
     UNDECIDED,
     contact_capacity,
+    rescale_warm_start,
     run_batch,
     run_steps,
     run_trial,
@@ -19,6 +20,6 @@ from .trial import (
 __all__ = [
     "BASE", "WALL_LEFT", "WALL_RIGHT", "CLOGGED", "FLOWED", "UNDECIDED", "NSTATS",
     "OUTCOME_NAMES", "PROFILE_BINS", "PROFILE_PHASES", "STAT_NAMES", "contact_capacity",
-    "inverse_mass_and_inertia",
+    "inverse_mass_and_inertia", "rescale_warm_start",
     "run_batch", "run_steps", "run_trial",
 ]

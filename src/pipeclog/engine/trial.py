@@ -95,6 +95,16 @@ def _keep_in_pipe(order, nalive, y, rad, alive):
 
 
 @jit
+def rescale_warm_start(ws_cnt, ws_r, ratio):
+    """Warm-start impulses times ``ratio``: the same contact forces at a new time step
+    (impulse = force x dt), for a deposition run at a dt of its own."""
+    for i in range(ws_cnt.shape[0]):
+        for s in range(ws_cnt[i]):
+            ws_r[i, s, 0] *= ratio
+            ws_r[i, s, 1] *= ratio
+
+
+@jit
 def _top(order, nalive, y, rad):
     top = 0.0
     for a in range(nalive):
@@ -182,10 +192,12 @@ def run_steps(S, W, order, nalive, has_base, p, rng, steps, counts):
 
 
 @jit
-def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps, snap_disk,
+def run_trial(x0, y0, rad, rho, has_base, pd, p, rng, stats, disk, cont, snap_steps, snap_disk,
               snap_cont, snap_nc):
     """One trial of the protocol. ``has_base``: settle on the plate first (pipe protocol);
-    without it the discharge starts at once (a scene with no plate)."""
+    without it the discharge starts at once (a scene with no plate). ``pd``: the kernel
+    parameters of the deposition, ``p`` the discharge's (the same tuple when the phases share
+    their settings)."""
     n = x0.shape[0]
     x = x0.copy()
     y = y0.copy()
@@ -214,14 +226,14 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
     # ---- deposition on the plate
     settle = 0
     settled = not has_base
-    while has_base and settle < p.max_settle_steps:
-        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, True, p, rng)
+    while has_base and settle < pd.max_settle_steps:
+        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, True, pd, rng)
         settle += 1
-        _account(stats, CAP_HITS_SETTLE, m, it, solves, err, pen, of, p.max_iter)
+        _account(stats, CAP_HITS_SETTLE, m, it, solves, err, pen, of, pd.max_iter)
         stats[MAX_COMPL] = max(stats[MAX_COMPL],
-                               complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt,
-                                                        p.g))
-        if _max_speed(order, nalive, vx, vy, w, rad) < p.settle_speed:
+                               complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, pd.dt,
+                                                        pd.g))
+        if _max_speed(order, nalive, vx, vy, w, rad) < pd.settle_speed:
             settled = True
             break
     stats[SETTLE_STEPS] = settle
@@ -234,6 +246,8 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
         disk[i, DYREL] = y[i]
     if p.cold_start:
         ws_cnt[:] = 0
+    elif pd.dt != p.dt:
+        rescale_warm_start(ws_cnt, ws_r, p.dt / pd.dt)
 
     # ---- discharge: the plate is gone
     outcome = UNDECIDED
@@ -298,10 +312,11 @@ def run_trial(x0, y0, rad, rho, has_base, p, rng, stats, disk, cont, snap_steps,
 
 
 @pjit
-def run_batch(X0, Y0, RAD, RHO, p, seeds, stats, disks, conts, keep):
+def run_batch(X0, Y0, RAD, RHO, pd, p, seeds, stats, disks, conts, keep):
     """Independent trials in parallel (one trial per prange iteration; every array a trial
-    writes is its own). ``keep``: write the final disks and contacts of trial t into
-    disks[t], conts[t]; otherwise they are dropped and those arrays may have length 1."""
+    writes is its own; ``pd``, ``p``: the deposition's and the discharge's parameters).
+    ``keep``: write the final disks and contacts of trial t into disks[t], conts[t];
+    otherwise they are dropped and those arrays may have length 1."""
     T, n = X0.shape
     cap = contact_capacity(n)
     no_snap = np.zeros(0, np.int64)
@@ -312,6 +327,6 @@ def run_batch(X0, Y0, RAD, RHO, p, seeds, stats, disks, conts, keep):
         else:
             d_out = np.empty((n, NDISK))
             c_out = np.empty((cap, 6))
-        run_trial(X0[t], Y0[t], RAD[t], RHO[t], True, p, np.uint64(seeds[t]), stats[t], d_out,
+        run_trial(X0[t], Y0[t], RAD[t], RHO[t], True, pd, p, np.uint64(seeds[t]), stats[t], d_out,
                   c_out, no_snap, np.empty((0, n, 3)), np.empty((0, cap, 6)),
                   np.empty(0, np.int64))

@@ -1,0 +1,39 @@
+# The speed/accuracy study with power (issue "Speed against accuracy, with the power to tell
+# settings apart"): the knob screening of config.yaml's `convergence:` block, plus the presets
+# and per-phase candidates against a converged reference, paired on 512 trials a scene.
+# Layered on config.yaml (its sweeps and knob screening stay):
+#   snakemake --cores 2 power --configfile config/config.yaml config/speed_accuracy.yaml
+#   snakemake --cores 2 publish --configfile config/config.yaml config/speed_accuracy.yaml
+# Cost (measured at D/d = 2.6, mu = 0.4, N = 50, 16 trials, one thread; core-s per trial):
+# reference 0.91, converged 0.43, converged_dep_fast 0.46, paper 0.18, dep_fast 0.12, fast
+# 0.04, fine 1.68: about 6000 core-s in all, ~50 min on 2 free cores.
+name: speed_accuracy
+seed: 20250101
+power:
+  d: 0.01
+  N: 50
+  scenes:
+    - {D_over_d: 2.5, mu: 0.4}
+    - {D_over_d: 2.6, mu: 0.4}
+    - {D_over_d: 2.8, mu: 0.4}
+    - {D_over_d: 2.7, mu: 0.3}   # just above its Eq. 8 boundary, (3 - mu^2)/(1 + mu^2) = 2.67
+  trials: 512
+  chunk: 256
+  target_half_width: 0.03
+  reference: reference
+  settings:
+    # converged contact problems (nncg to a complementarity residual of 1e-6) at half the
+    # paper's time step, in both phases
+    reference: {solver: nncg, residual_tol: 1.0e-6, dt: 2.5e-4}
+    paper: {preset: paper}
+    fast: {preset: fast}
+    fine: {preset: fine, trials: 256}
+    # converged contact problems at the paper's time step
+    converged: {solver: nncg, residual_tol: 1.0e-6}
+    # the paper's discharge after the fast preset's deposition (dt 1e-3 s, tol 1e-3)
+    dep_fast: {deposition_dt: 1.0e-3, deposition_tol: 1.0e-3, deposition_check_every: 10}
+    # converged discharge after the fast preset's deposition (the same packings as fast's
+    # and dep_fast's: the three differ only in the discharge)
+    converged_dep_fast: {solver: nncg, residual_tol: 1.0e-6, deposition_solver: nlgs,
+                         deposition_dt: 1.0e-3, deposition_tol: 1.0e-3,
+                         deposition_check_every: 10}

@@ -1,0 +1,381 @@
+"""J with power: candidate settings against a reference, paired, hundreds of trials a scene.
+
+The knob study (pipeclog.convergence) screens every knob on 24 trials a scene, where sampling
+alone moves J by ~0.07. This study (config block ``power:``, schema in
+config/config.schema.yaml; the study config config/speed_accuracy.yaml) measures the few
+settings a user would choose between (the presets, and candidates built from per-phase
+settings) with enough trials to tell them apart:
+
+* scenes: pipe points at one N; every setting runs the same trial indices (the same initial
+  columns: a trial's seed depends only on its point and index), ``trials`` of them, or its
+  own ``trials`` (a costly setting may run fewer: it is paired on the indices it has);
+* settings: a ``preset`` (default ``paper``) with engine overrides, the per-phase ones
+  (``deposition_dt``, ``deposition_tol``, ``deposition_check_every``,
+  ``deposition_solver``) included; unless overridden, the discharge's step cap is scaled
+  with dt and the deposition's with the deposition's dt, so every setting simulates the
+  preset's durations; ``reference``: the id of the finest setting;
+* jobs: one per (setting, scene, chunk of ``chunk`` trials), so a campaign can stop and go
+  on, and its cost (CPU time of the batch, one thread) is measured per chunk.
+
+Measured per (setting, scene), against the reference on the pairs of trials both decided:
+J with its Wilson 95% interval; dJ = J - J_ref with Newcombe's paired interval
+(stats.newcombe_paired_difference); the discordant share (pairs whose outcomes differ) with
+its Wilson interval and the exact McNemar p-value of "no change in J"; two-sample
+Kolmogorov-Smirnov statistics and p-values of the packing fraction phi_b, the bed height
+h_p_i and the arch angle theta (clogged trials with an arch) against the reference's; the
+cost in core-seconds per trial. A setting meets the precision target at a scene when the
+half-width of its dJ interval is at most ``target_half_width``; the trials it would need
+there follow from its discordant share (n ~ s (z / w)^2, s the discordant share: the
+variance of a paired difference of outcomes is s - dJ^2).
+
+Entry points: ``jobs(block)``, ``spec_of(block, setting, scene, chunk, seed)`` (the rule
+``power_chunk``), ``run(spec)``, ``summarize(datasets, block)`` (results/<name>/power/
+power.nc), ``table(summary)``; ``python -m pipeclog.power {run,report}``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import warnings
+
+import numpy as np
+import xarray as xr
+from scipy import stats as sps
+
+from . import convergence, io
+from .protocol import DEFAULT_SEED
+from .settings import PHASE_SETTINGS, EngineSettings, preset
+from .stats import Z95, newcombe_paired_difference, paired_counts, wilson
+
+DEFAULTS = {
+    "d": 0.01,
+    "N": 50,
+    "scenes": [
+        {"D_over_d": 2.5, "mu": 0.4},
+        {"D_over_d": 2.6, "mu": 0.4},
+        {"D_over_d": 2.8, "mu": 0.4},
+        {"D_over_d": 2.7, "mu": 0.3},
+    ],
+    "trials": 512,
+    "chunk": 256,
+    "reference": "reference",
+    "settings": {
+        "reference": {"solver": "nncg", "dt": 2.5e-4},
+        "paper": {},
+        "fast": {"preset": "fast"},
+    },
+    "target_half_width": 0.03,
+}
+DEG = 180.0 / np.pi
+DISTRIBUTIONS = ("phi_b", "h_p_i", "theta")
+
+
+def block_with_defaults(block: dict | None) -> dict:
+    out = json.loads(json.dumps(DEFAULTS))
+    out.update(block or {})
+    if out["reference"] not in out["settings"]:
+        raise ValueError(f"power.reference={out['reference']!r}: not one of power.settings "
+                         f"{sorted(out['settings'])}")
+    for sid in out["settings"]:
+        if not sid.replace("_", "").replace("-", "").isalnum():
+            raise ValueError(f"power.settings.{sid}: a setting id is letters, digits, _ and -")
+        engine_of(out, sid)  # every setting builds (an unknown key or a bad value says so)
+    return out
+
+
+def engine_of(block: dict, sid: str) -> EngineSettings:
+    """A setting's engine settings: its preset, its overrides, step caps scaled with dt."""
+    spec = dict(block["settings"][sid] or {})
+    spec.pop("trials", None)
+    base = preset(spec.pop("preset", "paper"))
+    fields = EngineSettings.__dataclass_fields__
+    unknown = sorted(k for k in spec if k not in fields)
+    if unknown:
+        raise ValueError(f"power.settings.{sid}: unknown engine settings {unknown}")
+    s = base.replace(**spec)
+    if "max_discharge_steps" not in spec:
+        s = s.replace(max_discharge_steps=max(1, round(base.max_discharge_steps * base.dt / s.dt)))
+    if "max_settle_steps" not in spec:
+        dep = s.deposition().dt
+        s = s.replace(max_settle_steps=round(base.max_settle_steps
+                                             * base.deposition().dt / dep))
+    return s
+
+
+def trials_of(block: dict, sid: str) -> int:
+    return int((block["settings"][sid] or {}).get("trials", block["trials"]))
+
+
+def jobs(block: dict) -> list[tuple[str, int, int]]:
+    """(setting, scene index, chunk index) of every job, chunk by chunk."""
+    block = block_with_defaults(block)
+    chunk = int(block["chunk"])
+    out = []
+    for sid in block["settings"]:
+        T = trials_of(block, sid)
+        for c in range(math.ceil(T / chunk)):
+            for k in range(len(block["scenes"])):
+                out.append((sid, k, c))
+    return out
+
+
+def job_id(sid: str, scene: int, chunk: int) -> str:
+    return f"{sid}/scene{scene}-chunk{chunk}"
+
+
+def spec_of(block: dict, sid: str, scene: int, chunk: int, seed: int = DEFAULT_SEED) -> dict:
+    """What decides one job's dataset (the rule's params: a change reruns only it)."""
+    block = block_with_defaults(block)
+    size = int(block["chunk"])
+    T = trials_of(block, sid)
+    start = chunk * size
+    if not (0 <= start < T):
+        raise ValueError(f"power: setting {sid} has no chunk {chunk} ({T} trials)")
+    sc = block["scenes"][scene]
+    overrides = dict(block["settings"][sid] or {})
+    overrides.pop("trials", None)
+    return {
+        "setting": {"id": sid, "knob": "power", "value": sid, "overrides": overrides},
+        "engine": engine_of(block, sid).as_dict(),
+        "d": float(block["d"]),
+        "N": int(block["N"]),
+        "scenes": [[float(sc["D_over_d"]), float(sc["mu"])]],
+        "scene_index": int(scene),
+        "trial_start": int(start),
+        "trials": int(min(size, T - start)),
+        "seed": int(seed),
+    }
+
+
+def run(spec: dict, threads: int = 1) -> xr.Dataset:
+    """One job: one setting, one scene, one chunk of trials (pipeclog.convergence.run_setting
+    with the trial indices from ``trial_start``)."""
+    ds = convergence.run_setting(spec, threads=threads)
+    ds = ds.assign_coords(scene=("scene", [int(spec["scene_index"])]))
+    ds.attrs["title"] = f"pipeclog power study: setting {spec['setting']['id']}"
+    return ds
+
+
+# ------------------------------------------------------------------ statistics
+def _per_trial(datasets, block):
+    """{setting: {scene: {variable: values by trial index}}}, cost per (setting, scene)."""
+    data: dict = {}
+    cpu: dict = {}
+    for ds in datasets:
+        sid = ds.attrs["setting"]
+        for k in ds.scene.values:
+            k = int(k)
+            row = data.setdefault(sid, {}).setdefault(k, {})
+            sel = ds.sel(scene=k)
+            trials = sel.trial.values.astype(int)
+            for name in ("outcome", "phi_b", "h_p_i", "theta_left", "theta_right",
+                         "arch_found", "max_penetration", "max_residual_discharge"):
+                vals = sel[name].values if name in sel else np.full(len(trials), np.nan)
+                row.setdefault(name, {}).update(zip(trials.tolist(), vals.tolist(),
+                                                    strict=True))
+            c = cpu.setdefault(sid, {}).setdefault(k, [0.0, 0])
+            c[0] += float(sel["cpu_seconds"].values)
+            c[1] += len(trials)
+    for sid in block["settings"]:
+        for k in range(len(block["scenes"])):
+            have = len(data.get(sid, {}).get(k, {}).get("outcome", {}))
+            want = trials_of(block, sid)
+            if have != want:
+                raise ValueError(f"power: setting {sid}, scene {k}: {have} trials of {want}")
+    return data, cpu
+
+
+def _theta(row, idx):
+    th = 0.5 * (np.array([row["theta_left"][i] for i in idx])
+                + np.array([row["theta_right"][i] for i in idx])) * DEG
+    ok = (np.array([row["outcome"][i] for i in idx]) == 1) & (
+        np.array([row["arch_found"][i] for i in idx]) == 1) & np.isfinite(th)
+    return th[ok]
+
+
+def _ks(a, b):
+    a = np.asarray(a, float)
+    b = np.asarray(b, float)
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    if len(a) < 2 or len(b) < 2:
+        return float("nan"), float("nan")
+    r = sps.ks_2samp(a, b)
+    return float(r.statistic), float(r.pvalue)
+
+
+def summarize(datasets, block: dict | None = None) -> xr.Dataset:
+    """The study dataset: per (setting, scene) J, dJ against the reference with its paired
+    interval, the discordant share, McNemar's p, KS statistics, cost (module docstring)."""
+    block = block_with_defaults(block)
+    data, cpu = _per_trial(datasets, block)
+    sids = list(block["settings"])
+    S = len(block["scenes"])
+    ref = block["reference"]
+    z = Z95
+    w = float(block["target_half_width"])
+    names = ("n_pairs", "J", "J_low", "J_high", "J_ref", "dJ", "dJ_low", "dJ_high",
+             "half_width", "discordant", "discordant_low", "discordant_high", "mcnemar_p",
+             "trials_needed", "cost", "max_penetration", "undecided")
+    out = {n: np.full((len(sids), S), np.nan) for n in names}
+    ks = {(n, m): np.full((len(sids), S), np.nan) for n in DISTRIBUTIONS for m in ("D", "p")}
+    for a, sid in enumerate(sids):
+        for k in range(S):
+            row, rrow = data[sid][k], data[ref][k]
+            idx = sorted(set(row["outcome"]) & set(rrow["outcome"]))
+            oa = np.array([row["outcome"][i] for i in idx])
+            ob = np.array([rrow["outcome"][i] for i in idx])
+            e, f, g, h = paired_counts(oa, ob)
+            n = e + f + g + h
+            allo = np.array(list(row["outcome"].values()))
+            dec = np.isin(allo, (0, 1))
+            kk, nn = int(np.sum(allo == 1)), int(dec.sum())
+            out["J"][a, k] = kk / nn if nn else np.nan
+            out["J_low"][a, k], out["J_high"][a, k] = wilson(kk, nn)
+            out["J_ref"][a, k] = (e + g) / n if n else np.nan
+            d, lo, hi = newcombe_paired_difference(e, f, g, h)
+            out["n_pairs"][a, k] = n
+            out["dJ"][a, k], out["dJ_low"][a, k], out["dJ_high"][a, k] = d, lo, hi
+            out["half_width"][a, k] = 0.5 * (hi - lo)
+            s = (f + g) / n if n else np.nan
+            out["discordant"][a, k] = s
+            out["discordant_low"][a, k], out["discordant_high"][a, k] = wilson(f + g, n)
+            out["mcnemar_p"][a, k] = (float(sps.binomtest(f, f + g, 0.5).pvalue)
+                                      if f + g > 0 else 1.0)
+            out["trials_needed"][a, k] = math.ceil(max(s - d * d, 0.0) * (z / w) ** 2)
+            c, t = cpu[sid][k]
+            out["cost"][a, k] = c / t
+            out["max_penetration"][a, k] = np.nanmax(list(row["max_penetration"].values()))
+            out["undecided"][a, k] = float(np.mean(allo == 2))
+            for name in ("phi_b", "h_p_i"):
+                va = [row[name][i] for i in row[name]]
+                vb = [rrow[name][i] for i in rrow[name]]
+                ks[(name, "D")][a, k], ks[(name, "p")][a, k] = _ks(va, vb)
+            ks[("theta", "D")][a, k], ks[("theta", "p")][a, k] = _ks(
+                _theta(row, sorted(row["outcome"])), _theta(rrow, sorted(rrow["outcome"])))
+    sc = block["scenes"]
+    res = xr.Dataset(coords={
+        "setting": ("setting", np.array(sids, dtype=object)),
+        "scene": ("scene", np.arange(S)),
+        "D_over_d": ("scene", np.array([float(s["D_over_d"]) for s in sc])),
+        "mu": ("scene", np.array([float(s["mu"]) for s in sc])),
+    })
+    for name, arr in out.items():
+        res[name] = (("setting", "scene"), arr)
+    for (name, m), arr in ks.items():
+        res[f"ks_{name}_{m}"] = (("setting", "scene"), arr)
+    res["engine_settings"] = ("setting", np.array(
+        [json.dumps(engine_of(block, s).as_dict(), sort_keys=True) for s in sids], dtype=object))
+    _units(res)
+    res.attrs = io.provenance_attrs(
+        "pipeclog power study: candidate settings against a reference, paired trials",
+        reference=ref, N=int(block["N"]), d=float(block["d"]),
+        target_half_width=w, block=block,
+        job_commits=sorted({ds.attrs.get("git_commit", "") for ds in datasets}),
+    )
+    return res
+
+
+UNITS = {
+    "n_pairs": ("1", "pairs of trials decided in both the setting and the reference"),
+    "J": ("1", "clogging probability (clogged / decided)"),
+    "J_low": ("1", "Wilson 95% lower limit of J"),
+    "J_high": ("1", "Wilson 95% upper limit of J"),
+    "J_ref": ("1", "the reference's J on the same pairs"),
+    "dJ": ("1", "J - J_ref on the paired trials"),
+    "dJ_low": ("1", "Newcombe paired 95% lower limit of dJ"),
+    "dJ_high": ("1", "Newcombe paired 95% upper limit of dJ"),
+    "half_width": ("1", "half the width of the dJ interval"),
+    "discordant": ("1", "share of pairs whose outcomes differ"),
+    "discordant_low": ("1", "Wilson 95% lower limit of the discordant share"),
+    "discordant_high": ("1", "Wilson 95% upper limit of the discordant share"),
+    "mcnemar_p": ("1", "exact McNemar p-value of dJ = 0"),
+    "trials_needed": ("1", "pairs needed for the target half-width at this discordance"),
+    "cost": ("s", "CPU time per trial, one thread (core-seconds per trial)"),
+    "max_penetration": ("m", "largest interpenetration over the trials"),
+    "undecided": ("1", "share of the setting's trials left undecided"),
+}
+
+
+def _units(ds):
+    for name, (u, ln) in UNITS.items():
+        ds[name].attrs.update(units=u, long_name=ln)
+    for name in DISTRIBUTIONS:
+        ds[f"ks_{name}_D"].attrs.update(units="1", long_name=f"two-sample KS statistic of "
+                                        f"{name} against the reference")
+        ds[f"ks_{name}_p"].attrs.update(units="1", long_name=f"KS p-value of {name}")
+    ds["D_over_d"].attrs.update(units="1", long_name="pipe width over disk diameter")
+    ds["mu"].attrs.update(units="1", long_name="friction coefficient")
+
+
+# ------------------------------------------------------------------ the table
+def _scene_label(ds, k):
+    return f"D/d={ds.D_over_d.values[k]:g}, mu={ds.mu.values[k]:g}"
+
+
+def table(ds: xr.Dataset) -> str:
+    """Markdown: one row per setting and scene, the reference's J beside each."""
+    ref = ds.attrs["reference"]
+    w = float(ds.attrs["target_half_width"])
+    lines = [
+        f"Reference: `{ref}`. N = {ds.attrs['N']}, d = {ds.attrs['d']} m. Paired on the "
+        "trials decided in both. Columns: **J** [Wilson 95%]; **dJ** = J - J_ref "
+        "[Newcombe paired 95%]; **disc.**: discordant share [Wilson 95%]; **p**: exact "
+        "McNemar; **n**: pairs; **need**: pairs for a half-width of "
+        f"{w:g} at this discordance; **KS p** of phi_b / theta against the reference; "
+        "**cost**: core-s per trial.",
+        "",
+        "| setting | scene | J | dJ | disc. | p | n | need | KS p phi_b / theta | cost |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for a, sid in enumerate(ds.setting.values):
+        for k in range(ds.sizes["scene"]):
+            v = {n: float(ds[n].values[a, k]) for n in ds.data_vars
+                 if ds[n].dims == ("setting", "scene") and ds[n].dtype.kind == "f"}
+            ok = v["half_width"] <= w + 1e-12
+            lines.append(
+                f"| {sid} | {_scene_label(ds, k)} | {v['J']:.3f} [{v['J_low']:.3f}, "
+                f"{v['J_high']:.3f}] | {v['dJ']:+.3f} [{v['dJ_low']:+.3f}, "
+                f"{v['dJ_high']:+.3f}]{'' if ok else ' (wide)'} | {v['discordant']:.3f} "
+                f"[{v['discordant_low']:.3f}, {v['discordant_high']:.3f}] | "
+                f"{v['mcnemar_p']:.3g} | {int(v['n_pairs'])} | {int(v['trials_needed'])} | "
+                f"{v['ks_phi_b_p']:.2g} / {v['ks_theta_p']:.2g} | {v['cost']:.3f} |")
+    return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------ command line
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.power", description=__doc__.split(
+        "\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="one job (setting, scene, chunk) -> per-trial dataset")
+    r.add_argument("--spec", required=True, help="JSON spec (pipeclog.power.spec_of)")
+    r.add_argument("--threads", type=int, default=1, help="numba threads (1: cost = CPU time)")
+    r.add_argument("--out", required=True, help="netCDF file to write")
+    p = sub.add_parser("report", help="job datasets -> study dataset and table")
+    p.add_argument("--block", required=True, help="JSON of the config's power block")
+    p.add_argument("--inputs", nargs="+", required=True, help="job datasets (.nc)")
+    p.add_argument("--nc", required=True, help="study dataset to write (.nc)")
+    p.add_argument("--table", required=True, help="markdown table to write")
+    a = ap.parse_args(argv)
+    if a.cmd == "run":
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # cap hits and loud beds are in the data
+            ds = run(json.loads(a.spec), threads=a.threads)
+        convergence.write_netcdf(ds, a.out)
+        return 0
+    block = json.loads(a.block)
+    sets = [xr.load_dataset(f) for f in a.inputs]
+    res = summarize(sets, block)
+    convergence.write_netcdf(res, a.nc)
+    io.write_text(table(res), a.table)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+
+
+__all__ = ["DEFAULTS", "PHASE_SETTINGS", "jobs", "spec_of", "run", "summarize", "table"]
