@@ -246,7 +246,12 @@ properties:
           properties:
             D_over_d: {type: number, exclusiveMinimum: 1, maximum: 100, description: "pipe width over disk diameter (1)"}
             mu: {type: number, minimum: 0, maximum: 10, description: "friction coefficient (1)"}
+            N: {type: integer, minimum: 2, maximum: 100000, description: "disks per trial at this scene (default power.N)"}
+            trials: {type: integer, minimum: 1, maximum: 1000000, description: "at most this many trials per setting at this scene"}
+            settings: {type: array, minItems: 1, items: {type: string}, description: "the settings run at this scene (default all)"}
+            reference: {type: string, description: "this scene's reference setting (default power.reference)"}
       trials: {type: integer, minimum: 1, maximum: 1000000, description: "trials per scene and setting (the same indices in every setting)"}
+      equivalence_margin: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a setting is equivalent to the reference when every scene's 95% interval of J - J_ref lies inside +-this (1)"}
       chunk: {type: integer, minimum: 1, maximum: 1000000, description: "trials per job"}
       reference: {type: string, description: "id of the reference setting (one of settings)"}
       target_half_width: {type: number, exclusiveMinimum: 0, maximum: 1, description: "wanted half-width of the 95% interval of J - J_ref per scene (1)"}

@@ -1,23 +1,28 @@
 # The speed/accuracy study with power (issue "Speed against accuracy, with the power to tell
 # settings apart"): the knob screening of config.yaml's `convergence:` block, plus the presets
-# and per-phase candidates against a converged reference, paired on 512 trials a scene.
+# and per-phase candidates against a converged reference, paired on 512-1024 trials a scene,
+# and an N = 500 scene for the presets.
 # Layered on config.yaml (its sweeps and knob screening stay):
 #   snakemake --cores 2 power --configfile config/config.yaml config/speed_accuracy.yaml
 #   snakemake --cores 2 publish --configfile config/config.yaml config/speed_accuracy.yaml
-# Cost (measured at D/d = 2.6, mu = 0.4, N = 50, 16 trials, one thread; core-s per trial):
-# reference 0.91, converged 0.43, converged_dep_fast 0.46, paper 0.18, dep_fast 0.12, fast
-# 0.04, fine 1.68: about 6000 core-s in all, ~50 min on 2 free cores.
+# Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
+# 10,000 core-s in all, ~1.5 h on 2 free cores.
 name: speed_accuracy
 seed: 20250101
 power:
   d: 0.01
   N: 50
   scenes:
-    - {D_over_d: 2.5, mu: 0.4}
+    - {D_over_d: 2.5, mu: 0.4, trials: 512}
     - {D_over_d: 2.6, mu: 0.4}
-    - {D_over_d: 2.8, mu: 0.4}
+    - {D_over_d: 2.8, mu: 0.4, trials: 512}
     - {D_over_d: 2.7, mu: 0.3}   # just above its Eq. 8 boundary, (3 - mu^2)/(1 + mu^2) = 2.67
-  trials: 512
+    # the paper's largest N, the campaign's main cost: the presets and the cheap deposition,
+    # against the paper preset (a converged reference costs ~50 core-s a trial there); J is
+    # about 0.25 at D/d = 2.46 and 0.9 at 2.5 (8 fast trials each)
+    - {D_over_d: 2.48, mu: 0.4, N: 500, trials: 64, settings: [paper, fast, dep_fast],
+       reference: paper}
+  trials: 1024   # the scenes where J is near 1/2 (most discordance); 512 where it is not
   chunk: 256
   target_half_width: 0.03
   reference: reference

@@ -52,7 +52,10 @@ rule convergence_setting:
 
 rule convergence:
     input:
-        expand(f"{RESULTS}/convergence/settings/{{setting}}.nc", setting=_CONV_IDS),
+        settings=expand(f"{RESULTS}/convergence/settings/{{setting}}.nc", setting=_CONV_IDS),
+        # with a power study, its results open the report and the figure
+        power=f"{RESULTS}/power/power.nc" if "power" in config else [],
+        accuracy=f"{RESULTS}/power/accuracy.json" if "power" in config else [],
     output:
         nc=CONVERGENCE[0],
         figure=report(
@@ -65,6 +68,9 @@ rule convergence:
         f"{RESULTS}/logs/convergence/report.log",
     params:
         block=json.dumps(_CONV_BLOCK),
+        power=lambda w, input: (
+            f"--power {input.power} --accuracy {input.accuracy}" if input.power else ""
+        ),
     threads: 1
     resources:
         mem_mb=2000,
@@ -72,23 +78,30 @@ rule convergence:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.convergence report --block {params.block:q} --inputs {input}"
-        " --nc {output.nc} --figure {output.figure} --table {output.table} > {log} 2>&1"
+        "python -m pipeclog.convergence report --block {params.block:q}"
+        " --inputs {input.settings} --nc {output.nc} --figure {output.figure}"
+        " --table {output.table} {params.power} > {log} 2>&1"
 
 
 # J with power (pipeclog.power): the presets and candidate settings against a reference, paired,
 # hundreds of trials a scene, one job per (setting, scene, chunk of trials). Only a config with
 # a `power:` block runs it (config/speed_accuracy.yaml):
 #
-#   snakemake -c2 power --configfile config/speed_accuracy.yaml
-#       results/<name>/power/power.nc, results/<name>/paper_checks/speed_accuracy_power.md
+#   snakemake -c2 power --configfile config/config.yaml config/speed_accuracy.yaml
+#       results/<name>/power/power.nc, accuracy.json (pipeclog.accuracy: errors that need no
+#       sampling), results/<name>/paper_checks/speed_accuracy_power.md; with it the
+#       `convergence` rule's table and figure open with this study
 
 from pipeclog import power as _power
 
 _POWER_BLOCK = _power.block_with_defaults(config["power"]) if "power" in config else None
 _POWER_JOBS = {_power.job_id(*j): j for j in _power.jobs(_POWER_BLOCK)} if _POWER_BLOCK else {}
 POWER = (
-    [f"{RESULTS}/power/power.nc", f"{RESULTS}/paper_checks/speed_accuracy_power.md"]
+    [
+        f"{RESULTS}/power/power.nc",
+        f"{RESULTS}/power/accuracy.json",
+        f"{RESULTS}/paper_checks/speed_accuracy_power.md",
+    ]
     if _POWER_BLOCK
     else []
 )
@@ -137,6 +150,24 @@ rule power_report:
     shell:
         "python -m pipeclog.power report --block {params.block:q} --inputs {input}"
         " --nc {output.nc} --table {output.table} > {log} 2>&1"
+
+
+rule power_accuracy:
+    output:
+        f"{RESULTS}/power/accuracy.json",
+    log:
+        f"{RESULTS}/logs/power/accuracy.log",
+    params:
+        block=json.dumps(_POWER_BLOCK),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "NUMBA_NUM_THREADS=1 python -m pipeclog.accuracy --block {params.block:q}"
+        " --out {output} > {log} 2>&1"
 
 
 rule power:

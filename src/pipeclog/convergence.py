@@ -528,12 +528,23 @@ def _summary_units(ds):
 
 
 # ------------------------------------------------------------------ figure and table
-def plot(ds: xr.Dataset, out):
-    """Cost against error in J, one labelled point per setting, Pareto front marked."""
+def plot(ds: xr.Dataset, out, power_ds: xr.Dataset | None = None, accuracy: dict | None = None):
+    """Cost against error in J, one labelled point per setting, Pareto front marked. With the
+    power study (pipeclog.power) and its errors without sampling (pipeclog.accuracy): those
+    two panels first, the knob screening below."""
     from .figures import style
 
-    fig, axes = style.figure(style.PAGE, 4.6)
-    ax = axes[0, 0]
+    if power_ds is None:
+        fig, axes = style.figure(style.PAGE, 4.6)
+        ax = axes[0, 0]
+    else:
+        from . import power
+
+        fig = style.plt.figure(figsize=(style.PAGE, 8.2))
+        grid = fig.add_gridspec(2, 2, height_ratios=[1.0, 1.15], hspace=0.35, wspace=0.28)
+        power.plot_panels(power_ds, accuracy, [fig.add_subplot(grid[0, 0]),
+                                               fig.add_subplot(grid[0, 1])])
+        ax = fig.add_subplot(grid[1, :])
     cost = ds["cost"].values
     err = ds["error"].values
     lo = np.clip(err - ds["error_low"].values, 0, None)
@@ -552,22 +563,18 @@ def plot(ds: xr.Dataset, out):
     ax.step(cost[front][o], err[front][o], where="post", color="k", lw=0.8, ls="--",
             label="Pareto front")
     ax.plot(cost[front], err[front], "o", mfc="none", mec="k", ms=9, mew=0.8)
-    # labels: alternate above and below, in order of cost, so neighbours do not overprint
-    offsets = [(4, 4), (4, -9), (-4, 10), (4, 16), (4, -16)]
-    for rank, i in enumerate(np.argsort(cost)):
-        dx, dy = offsets[rank % len(offsets)]
-        ax.annotate(str(ds["label"].values[i]), (cost[i], err[i]), xytext=(dx, dy),
-                    textcoords="offset points", fontsize=5, ha="left" if dx > 0 else "right",
-                    arrowprops=dict(arrowstyle="-", lw=0.3, color="0.5"))
     ax.set_xscale("log")
+    ax.set_xlim(np.nanmin(cost) / 1.6, np.nanmax(cost) * 2.5)
+    ax.set_ylim(0, max(np.nanmax(err + hi), floor) * 1.35)
     ax.set_xlabel("cost (core-seconds per trial)")
     ax.set_ylabel(r"error in $J$: mean over scenes of $|J - J_{\rm ref}|$")
     ref = json.loads(ds.attrs["block"])["reference"]
-    ax.set_title(f"speed against accuracy: N = {ds.attrs.get('N', '')}, {ds.sizes['scene']} "
+    ax.set_title(("(c) knob screening" if power_ds is not None else "speed against accuracy")
+                 + f": N = {ds.attrs.get('N', '')}, {ds.sizes['scene']} "
                  f"scenes x {ds.sizes['trial']} trials; reference "
                  + ", ".join(f"{k} = {_fmt(v)}" for k, v in ref.items()))
-    ax.set_ylim(bottom=0)
-    ax.legend(loc="upper right", ncol=2)
+    ax.legend(loc="upper right", ncol=3)
+    style.place_labels(ax, cost, err, [str(v) for v in ds["label"].values])
     return style.save(fig, out)
 
 
@@ -773,6 +780,8 @@ def main(argv=None) -> int:
     p.add_argument("--nc", required=True)
     p.add_argument("--figure", required=True)
     p.add_argument("--table", required=True)
+    p.add_argument("--power", help="the power study's dataset (pipeclog.power; optional)")
+    p.add_argument("--accuracy", help="its errors without sampling (pipeclog.accuracy JSON)")
     a = ap.parse_args(argv)
     if a.cmd == "run":
         spec = json.loads(a.spec)
@@ -785,8 +794,17 @@ def main(argv=None) -> int:
     datasets = [xr.load_dataset(path) for path in a.inputs]
     ds = summarize(datasets, block)
     write_netcdf(ds, a.nc)
-    plot(ds, a.figure)
-    io.write_text(table(ds), a.table)
+    power_ds = xr.load_dataset(a.power) if a.power else None
+    accuracy = json.loads(Path(a.accuracy).read_text())["settings"] if a.accuracy else None
+    plot(ds, a.figure, power_ds, accuracy)
+    text = table(ds)
+    if power_ds is not None:
+        from . import power
+
+        head, _, rest = text.partition("\n\n")
+        text = (head + "\n\n" + power.section(power_ds, accuracy) + "\n## Knob screening\n\n"
+                + rest.replace("\n## ", "\n### "))
+    io.write_text(text, a.table)
     print(f"wrote {a.nc}, {a.figure}, {a.table}")
     return 0
 

@@ -68,6 +68,7 @@ DEFAULTS = {
         "fast": {"preset": "fast"},
     },
     "target_half_width": 0.03,
+    "equivalence_margin": 0.05,
 }
 DEG = 180.0 / np.pi
 DISTRIBUTIONS = ("phi_b", "h_p_i", "theta")
@@ -79,6 +80,11 @@ def block_with_defaults(block: dict | None) -> dict:
     if out["reference"] not in out["settings"]:
         raise ValueError(f"power.reference={out['reference']!r}: not one of power.settings "
                          f"{sorted(out['settings'])}")
+    for k, sc in enumerate(out["scenes"]):
+        for sid in [sc.get("reference", out["reference"])] + list(sc.get("settings") or []):
+            if sid not in out["settings"]:
+                raise ValueError(f"power.scenes[{k}]: setting {sid!r} is not one of "
+                                 f"power.settings {sorted(out['settings'])}")
     for sid in out["settings"]:
         if not sid.replace("_", "").replace("-", "").isalnum():
             raise ValueError(f"power.settings.{sid}: a setting id is letters, digits, _ and -")
@@ -105,8 +111,28 @@ def engine_of(block: dict, sid: str) -> EngineSettings:
     return s
 
 
-def trials_of(block: dict, sid: str) -> int:
-    return int((block["settings"][sid] or {}).get("trials", block["trials"]))
+def trials_of(block: dict, sid: str, scene: int | None = None) -> int:
+    """A setting's trials (its own count, else the block's), capped by the scene's count."""
+    T = int((block["settings"][sid] or {}).get("trials", block["trials"]))
+    if scene is not None and "trials" in block["scenes"][scene]:
+        T = min(T, int(block["scenes"][scene]["trials"]))
+    return T
+
+
+def scene_settings(block: dict, scene: int) -> list[str]:
+    """The settings run at a scene (its ``settings`` list, else every one), reference first."""
+    sc = block["scenes"][scene]
+    ids = list(sc.get("settings") or block["settings"])
+    ref = reference_of(block, scene)
+    return [ref] + [i for i in ids if i != ref]
+
+
+def reference_of(block: dict, scene: int) -> str:
+    return block["scenes"][scene].get("reference", block["reference"])
+
+
+def scene_N(block: dict, scene: int) -> int:
+    return int(block["scenes"][scene].get("N", block["N"]))
 
 
 def jobs(block: dict) -> list[tuple[str, int, int]]:
@@ -115,10 +141,10 @@ def jobs(block: dict) -> list[tuple[str, int, int]]:
     chunk = int(block["chunk"])
     out = []
     for sid in block["settings"]:
-        T = trials_of(block, sid)
-        for c in range(math.ceil(T / chunk)):
+        for c in range(math.ceil(trials_of(block, sid) / chunk)):
             for k in range(len(block["scenes"])):
-                out.append((sid, k, c))
+                if sid in scene_settings(block, k) and c * chunk < trials_of(block, sid, k):
+                    out.append((sid, k, c))
     return out
 
 
@@ -130,7 +156,7 @@ def spec_of(block: dict, sid: str, scene: int, chunk: int, seed: int = DEFAULT_S
     """What decides one job's dataset (the rule's params: a change reruns only it)."""
     block = block_with_defaults(block)
     size = int(block["chunk"])
-    T = trials_of(block, sid)
+    T = trials_of(block, sid, scene)
     start = chunk * size
     if not (0 <= start < T):
         raise ValueError(f"power: setting {sid} has no chunk {chunk} ({T} trials)")
@@ -141,7 +167,7 @@ def spec_of(block: dict, sid: str, scene: int, chunk: int, seed: int = DEFAULT_S
         "setting": {"id": sid, "knob": "power", "value": sid, "overrides": overrides},
         "engine": engine_of(block, sid).as_dict(),
         "d": float(block["d"]),
-        "N": int(block["N"]),
+        "N": scene_N(block, scene),
         "scenes": [[float(sc["D_over_d"]), float(sc["mu"])]],
         "scene_index": int(scene),
         "trial_start": int(start),
@@ -179,10 +205,10 @@ def _per_trial(datasets, block):
             c = cpu.setdefault(sid, {}).setdefault(k, [0.0, 0])
             c[0] += float(sel["cpu_seconds"].values)
             c[1] += len(trials)
-    for sid in block["settings"]:
-        for k in range(len(block["scenes"])):
+    for k in range(len(block["scenes"])):
+        for sid in scene_settings(block, k):
             have = len(data.get(sid, {}).get(k, {}).get("outcome", {}))
-            want = trials_of(block, sid)
+            want = trials_of(block, sid, k)
             if have != want:
                 raise ValueError(f"power: setting {sid}, scene {k}: {have} trials of {want}")
     return data, cpu
@@ -213,7 +239,6 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
     data, cpu = _per_trial(datasets, block)
     sids = list(block["settings"])
     S = len(block["scenes"])
-    ref = block["reference"]
     z = Z95
     w = float(block["target_half_width"])
     names = ("n_pairs", "J", "J_low", "J_high", "J_ref", "dJ", "dJ_low", "dJ_high",
@@ -223,7 +248,9 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
     ks = {(n, m): np.full((len(sids), S), np.nan) for n in DISTRIBUTIONS for m in ("D", "p")}
     for a, sid in enumerate(sids):
         for k in range(S):
-            row, rrow = data[sid][k], data[ref][k]
+            if sid not in scene_settings(block, k):
+                continue  # not run at this scene: NaN
+            row, rrow = data[sid][k], data[reference_of(block, k)][k]
             idx = sorted(set(row["outcome"]) & set(rrow["outcome"]))
             oa = np.array([row["outcome"][i] for i in idx])
             ob = np.array([rrow["outcome"][i] for i in idx])
@@ -261,6 +288,9 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
         "scene": ("scene", np.arange(S)),
         "D_over_d": ("scene", np.array([float(s["D_over_d"]) for s in sc])),
         "mu": ("scene", np.array([float(s["mu"]) for s in sc])),
+        "N": ("scene", np.array([scene_N(block, k) for k in range(S)])),
+        "reference": ("scene", np.array([reference_of(block, k) for k in range(S)],
+                                        dtype=object)),
     })
     for name, arr in out.items():
         res[name] = (("setting", "scene"), arr)
@@ -271,8 +301,9 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
     _units(res)
     res.attrs = io.provenance_attrs(
         "pipeclog power study: candidate settings against a reference, paired trials",
-        reference=ref, N=int(block["N"]), d=float(block["d"]),
-        target_half_width=w, block=block,
+        reference=block["reference"], N=int(block["N"]), d=float(block["d"]),
+        target_half_width=w, equivalence_margin=float(block["equivalence_margin"]),
+        block=block,
         job_commits=sorted({ds.attrs.get("git_commit", "") for ds in datasets}),
     )
     return res
@@ -312,7 +343,11 @@ def _units(ds):
 
 # ------------------------------------------------------------------ the table
 def _scene_label(ds, k):
-    return f"D/d={ds.D_over_d.values[k]:g}, mu={ds.mu.values[k]:g}"
+    N = int(ds.N.values[k]) if "N" in ds.coords else int(ds.attrs["N"])
+    own = "" if N == int(ds.attrs["N"]) else f", N={N}"
+    ref = str(ds.reference.values[k]) if "reference" in ds.coords else ds.attrs["reference"]
+    vs = "" if ref == ds.attrs["reference"] else f" (against {ref})"
+    return f"D/d={ds.D_over_d.values[k]:g}, mu={ds.mu.values[k]:g}{own}{vs}"
 
 
 def table(ds: xr.Dataset) -> str:
@@ -332,6 +367,8 @@ def table(ds: xr.Dataset) -> str:
     ]
     for a, sid in enumerate(ds.setting.values):
         for k in range(ds.sizes["scene"]):
+            if not np.isfinite(ds["J"].values[a, k]):
+                continue  # not run at this scene
             v = {n: float(ds[n].values[a, k]) for n in ds.data_vars
                  if ds[n].dims == ("setting", "scene") and ds[n].dtype.kind == "f"}
             ok = v["half_width"] <= w + 1e-12
@@ -343,6 +380,235 @@ def table(ds: xr.Dataset) -> str:
                 f"{v['mcnemar_p']:.3g} | {int(v['n_pairs'])} | {int(v['trials_needed'])} | "
                 f"{v['ks_phi_b_p']:.2g} / {v['ks_theta_p']:.2g} | {v['cost']:.3f} |")
     return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------ verdicts and report
+def is_preset(ds, sid) -> bool:
+    """A shipped preset as it is (no override)."""
+    spec = json.loads(ds.attrs["block"])["settings"][sid] or {}
+    return set(spec) <= {"preset", "trials"}
+
+
+def verdict(ds, a) -> str:
+    """'equivalent': at every scene the 95% interval of dJ lies inside +-margin; 'differs': at
+    some scene McNemar's p is below 0.05 / scenes (Bonferroni over the scenes); otherwise
+    'not resolved' (the intervals are too wide to say either)."""
+    margin = float(ds.attrs["equivalence_margin"])
+    if str(ds.setting.values[a]) == ds.attrs["reference"]:
+        return "reference"
+    m = compared(ds, a)
+    if not m.any():
+        return "not compared"
+    if np.any(ds["mcnemar_p"].values[a][m] < 0.05 / m.sum()):
+        return "differs"
+    if np.all((ds["dJ_low"].values[a][m] >= -margin) & (ds["dJ_high"].values[a][m] <= margin)):
+        return "equivalent"
+    return "not resolved"
+
+
+def compared(ds, a) -> np.ndarray:
+    """The scenes where setting a ran against a reference other than itself."""
+    sid = str(ds.setting.values[a])
+    refs = (ds.reference.values if "reference" in ds.coords
+            else np.full(ds.sizes["scene"], ds.attrs["reference"]))
+    return np.isfinite(ds["dJ"].values[a]) & (np.array([str(r) for r in refs]) != sid)
+
+
+def order(ds) -> list[int]:
+    """Presets first (in the config's order), then the candidates, the reference last."""
+    sids = [str(s) for s in ds.setting.values]
+    ref = ds.attrs["reference"]
+    return ([i for i, s in enumerate(sids) if is_preset(ds, s) and s != ref]
+            + [i for i, s in enumerate(sids) if not is_preset(ds, s) and s != ref]
+            + [sids.index(ref)])
+
+
+def _min(x) -> float:
+    x = np.asarray(x, float)
+    return float(np.min(x[np.isfinite(x)])) if np.isfinite(x).any() else float("nan")
+
+
+def _worst(ds, a):
+    """Index of the compared scene with the largest |dJ|."""
+    return int(np.argmax(np.where(compared(ds, a), np.abs(ds["dJ"].values[a]), -1.0)))
+
+
+def _cost(ds, a, N=None) -> float:
+    """Mean cost (core-s per trial) of setting a over its scenes at N (default the block's)."""
+    N = int(ds.attrs["N"]) if N is None else N
+    Ns = ds.N.values if "N" in ds.coords else np.full(ds.sizes["scene"], int(ds.attrs["N"]))
+    c = ds["cost"].values[a][Ns == N]
+    c = c[np.isfinite(c)]
+    return float(c.mean()) if len(c) else float("nan")
+
+
+def _other_Ns(ds) -> list[int]:
+    Ns = ds.N.values if "N" in ds.coords else [int(ds.attrs["N"])]
+    return sorted({int(n) for n in Ns} - {int(ds.attrs["N"])})
+
+
+def summary_table(ds, acc: dict | None) -> str:
+    """Markdown: one row per setting, presets first: cost, dJ at its worst scene, the widest
+    half-width, discordance, KS, overlap, the deterministic errors and the verdict."""
+    from .accuracy import _arch_text
+
+    d = float(ds.attrs["d"])
+    others = _other_Ns(ds)
+    cost_cols = "".join(f" cost (N = {n}) |" for n in others)
+    lines = [f"| setting | cost (core-s, N = {ds.attrs['N']}) |{cost_cols} worst dJ [95%] "
+             "(scene) | widest half-width | discordant | min KS p phi_b / theta | "
+             "overlap / d | arch threshold error | step velocity error | verdict |",
+             "|---|---|" + "---|" * len(others) + "---|---|---|---|---|---|---|---|"]
+    for a in order(ds):
+        sid = str(ds.setting.values[a])
+        m = compared(ds, a)
+        r = (acc or {}).get(sid)
+        det = (f"{_arch_text(r)} | {r['step_velocity']:.1e}" if r else "– | –")
+        costs = "".join(f" {_cost(ds, a, n):.2f} |" for n in others)
+        if m.any():
+            k = _worst(ds, a)
+            hw, disc = ds["half_width"].values[a][m], ds["discordant"].values[a][m]
+            errs = (f"{ds['dJ'].values[a][k]:+.3f} [{ds['dJ_low'].values[a][k]:+.3f}, "
+                    f"{ds['dJ_high'].values[a][k]:+.3f}] ({_scene_label(ds, k)}) | "
+                    f"{np.max(hw):.3f} | {np.min(disc):.2f}-{np.max(disc):.2f} | "
+                    f"{_min(ds['ks_phi_b_p'].values[a][m]):.2g} / "
+                    f"{_min(ds['ks_theta_p'].values[a][m]):.2g}")
+        else:
+            errs = "– | – | – | –"
+        pen = np.nanmax(ds["max_penetration"].values[a]) / d
+        lines.append(
+            f"| {'**' + sid + '**' if is_preset(ds, sid) else sid} | {_cost(ds, a):.3f} |"
+            f"{costs} {errs} | {pen:.1e} | {det} | {verdict(ds, a)} |")
+    return "\n".join(lines) + "\n"
+
+
+def section(ds, acc: dict | None) -> str:
+    """The power study's part of paper_checks/speed_accuracy.md."""
+    block = json.loads(ds.attrs["block"])
+    w = float(ds.attrs["target_half_width"])
+    margin = float(ds.attrs["equivalence_margin"])
+    S = ds.sizes["scene"]
+    met = [str(ds.setting.values[a]) for a in order(ds) if compared(ds, a).any()
+           and np.all(ds["half_width"].values[a][compared(ds, a)] <= w + 1e-12)]
+    settings_text = "; ".join(
+        f"`{sid}`: " + (", ".join(f"{k} = {v}" for k, v in (spec or {}).items()) or
+                        "preset paper") for sid, spec in block["settings"].items())
+    out = [
+        "## Presets and candidates, with power",
+        "",
+        f"Generated by `snakemake -c2 power` (`pipeclog.power`, `pipeclog.accuracy`, git "
+        f"{ds.attrs.get('git_commit', '?')[:10]}; jobs from git "
+        f"{', '.join(c[:10] for c in json.loads(ds.attrs['job_commits']))}). "
+        f"N = {ds.attrs['N']}, d = {ds.attrs['d']} m; scenes "
+        + ", ".join(_scene_label(ds, k) for k in range(S))
+        + f"; trials per scene: {block['trials']} (or the setting's or the scene's own "
+        "count), the same "
+        "trial indices (the same initial columns) in every setting. Settings: "
+        + settings_text + ". Step caps scale with dt so every setting simulates the same "
+        "durations.",
+        "",
+        f"Verdicts (fixed before the run): **equivalent**: at every scene the 95% interval of "
+        f"dJ = J - J_ref lies inside +-{margin:g}; **differs**: at some scene the exact "
+        "McNemar p < 0.05/m (m: the scenes where the setting was compared; Bonferroni); "
+        "otherwise **not resolved**. A scene may have its own N, trials, settings and "
+        "reference (named in its label). "
+        f"Precision target: half-width <= {w:g} at every scene, met by: "
+        + (", ".join(f"`{m}`" for m in met) if met else "none") + ".",
+        "",
+        summary_table(ds, acc),
+        "Columns: cost is the mean over the scenes at that N of the CPU time per trial (one "
+        "thread); "
+        "worst dJ is at the scene where |dJ| is largest, with Newcombe's paired interval; "
+        "discordant: the range over the scenes of the share of paired trials whose outcomes "
+        "differ; KS p: the smallest over the scenes of the two-sample Kolmogorov-Smirnov "
+        "p-value against the reference (phi_b over every trial, theta over the clogged "
+        "trials with an arch; uncorrected for the scenes); overlap: the largest "
+        "interpenetration over every trial; arch threshold error and step velocity error: "
+        "below (no sampling).",
+        "",
+        "### Per scene",
+        "",
+        table(ds),
+    ]
+    if acc:
+        from .accuracy import COLUMNS
+        from .accuracy import table as acc_table
+
+        out += [
+            "### Errors that need no sampling",
+            "",
+            "`pipeclog.accuracy`: " + "; ".join(f"**{k}**: {v}" for k, v in COLUMNS.items())
+            + ". Recorded steps: the paper preset's hardest steps (most sweeps) of an N = 50 "
+            "trial (deposition and discharge) and an N = 200 deposition at D/d = 2.6, "
+            "mu = 0.4, each solved again from its warm start with the setting's solver "
+            "settings at the recording's dt, against our Gauss-Seidel to tol = 1e-10. The "
+            "impulses of a hyperstatic bed are not unique (several force networks give the "
+            "same motion): their error can be large where the velocities agree.",
+            "",
+            acc_table(acc),
+        ]
+    return "\n".join(out) + "\n"
+
+
+def plot_panels(ds, acc, axes):
+    """Two panels: cost against the worst |dJ| (interval), and against the step velocity
+    error; presets filled, candidates open, Pareto fronts dashed."""
+    from .figures import style
+
+    idx = [a for a in order(ds) if compared(ds, a).any()]
+    cost = np.array([_cost(ds, a) for a in idx])
+    names = [str(ds.setting.values[a]) for a in idx]
+    pre = np.array([is_preset(ds, n) for n in names])
+    ax = axes[0]
+    worst = [_worst(ds, a) for a in idx]
+    dj = np.array([ds["dJ"].values[a][k] for a, k in zip(idx, worst, strict=True)])
+    lo = np.array([ds["dJ_low"].values[a][k] for a, k in zip(idx, worst, strict=True)])
+    hi = np.array([ds["dJ_high"].values[a][k] for a, k in zip(idx, worst, strict=True)])
+    margin = float(ds.attrs["equivalence_margin"])
+    ax.axhspan(-margin, margin, color="0.92", zorder=0,
+               label=f"equivalence margin (+-{margin:g})")
+    for m, face in ((pre, "k"), (~pre, "none")):
+        ax.errorbar(cost[m], dj[m], yerr=[dj[m] - lo[m], hi[m] - dj[m]], fmt="o",
+                    mfc=face, mec="k", color="k", ms=4, elinewidth=0.6, capsize=1.5,
+                    label="preset" if face == "k" else "candidate")
+    # the front of the worst-case bound: the interval's limit farthest from 0
+    _front(ax, cost, np.maximum(np.abs(lo), np.abs(hi)))
+    ax.set_xscale("log")
+    ax.set_xlim(cost.min() / 2, cost.max() * 3)
+    ax.set_ylim(min(-margin, np.min(lo)) - 0.02, max(margin, np.max(np.abs(hi)),
+                                                      np.max(np.abs(lo))) + 0.06)
+    ax.axhline(0, color="0.5", lw=0.5)
+    ax.set_xlabel(f"cost (core-s per N = {ds.attrs['N']} trial)")
+    ax.set_ylabel(r"$J - J_{\rm ref}$ at the scene where it is largest (95% paired)")
+    ax.set_title("(a) error in J, paired against the reference")
+    style.plain_log_ticks(ax)
+    style.place_labels(ax, cost, dj, names)
+    ax.legend(loc="upper left", fontsize=5.5, ncol=2)
+    ax = axes[1]
+    if acc:
+        err = np.array([max(acc[n]["step_velocity"], 1e-16) for n in names])
+        ax.plot(cost[pre], err[pre], "o", color="k", ms=4, label="preset")
+        ax.plot(cost[~pre], err[~pre], "o", mfc="none", mec="k", ms=4, label="candidate")
+        _front(ax, cost, err)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(cost.min() / 2, cost.max() * 3)
+        ax.set_ylim(err.min() / 5, err.max() * 8)
+        ax.set_xlabel(f"cost (core-s per N = {ds.attrs['N']} trial)")
+        ax.set_ylabel("velocity error on recorded hard steps")
+        ax.set_title("(b) error without sampling")
+        style.plain_log_ticks(ax)
+        style.place_labels(ax, cost, err, names)
+        ax.legend(loc="lower left", fontsize=5.5)
+
+
+def _front(ax, cost, err):
+    """Dashed Pareto front of (cost, err): the points no other is both cheaper and better."""
+    keep = [i for i in range(len(cost)) if not any(
+        (cost[j] <= cost[i] and err[j] < err[i]) or (cost[j] < cost[i] and err[j] <= err[i])
+        for j in range(len(cost)))]
+    o = sorted(keep, key=lambda i: cost[i])
+    ax.step(cost[o], err[o], where="post", color="0.4", lw=0.7, ls="--", label="Pareto front")
 
 
 # ------------------------------------------------------------------ command line

@@ -128,7 +128,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
                seed: int = DEFAULT_SEED, count: int = 3, phases=("deposition", "discharge"),
                tight_tol: float | None = None, tight_max_iter: int = 200000,
                discharge_after: int = 0, nncg_tol: float | None = None,
-               nncg_max_iter: int = 200000):
+               nncg_max_iter: int = 200000, keep_states: bool = False):
     """Run one trial of the protocol and return its ``count`` hardest steps (most sweeps) of
     the given phases as problems, hardest first: dicts with W, q, mu, r_warm, r_ours, sweeps,
     err, gh (g h, m/s, the residual's floor), residual_engine (core.complementarity_residual
@@ -140,7 +140,8 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     (engine/nncg.py) from the same warm start to that residual, tested every 10 sweeps.
     ``discharge_after``: discharge steps before this one are not kept (the plate's
     removal is the hardest discharge step of a column that clogs at once; an arch that comes
-    to rest after a flow is found later)."""
+    to rest after a flow is found later). ``keep_states``: each problem also holds
+    ``state`` (what its solve starts from, for ``solve_again``) and ``bodies`` (rad, im, iI)."""
     settings = settings or EngineSettings()
     X0, Y0, seeds = prepare(point, [trial_index], seed)
     n = point.N
@@ -248,10 +249,23 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
                                    check_every=10, solver=core.SOLVER_NNCG)
             prob.update(r_nncg=R4.reshape(-1), sweeps_nncg=it4, err_nncg=err4,
                         nncg_tol=nncg_tol)
+        if keep_states:
+            prob.update(state=st, bodies=(rad, im, iI))
         problems.append(prob)
     counts = dict(outcome=outcome, total_iterations=total_it, settle_steps=settle,
                   discharge_steps=ds)
     return problems, counts
+
+
+def solve_again(prob: dict, p):
+    """Solve a problem kept with ``hard_steps(..., keep_states=True)`` from its warm start
+    with the solver settings of kernel parameters ``p`` (its solver, tol or residual_tol,
+    max_iter, check_every, order, stop_test; the step's own dt): (r[2m], sweeps)."""
+    rad, im, iI = prob["bodies"]
+    st = prob["state"]
+    tol = p.residual_tol if p.solver == core.SOLVER_NNCG else p.tol
+    R, it, _ = _solve(st, rad, im, iI, p, tol=tol, solver=p.solver)
+    return R.reshape(-1), it
 
 
 def save_problem(path, prob: dict) -> Path:

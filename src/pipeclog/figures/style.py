@@ -126,3 +126,47 @@ def legend(ax, **kw):
     """A legend if the panel has labelled artists (an empty panel gets none)."""
     if ax.get_legend_handles_labels()[0]:
         ax.legend(**kw)
+
+
+def plain_log_ticks(ax):
+    """A log x axis over a narrow range: major labels only (the minor ones overprint)."""
+    from matplotlib.ticker import NullFormatter
+
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+# offsets (points) tried around a marker, nearest first
+_LABEL_OFFSETS = [(dx * r, dy * r) for r in (1.0, 1.8, 2.8)
+                  for dx, dy in ((5, 3), (5, -9), (-5, 3), (-5, -9), (0, 8), (0, -14))]
+
+
+def place_labels(ax, xs, ys, texts, fontsize=5.5):
+    """Label the points (xs[i], ys[i]) so no two labels overlap: each takes the nearest
+    offset (of a fixed list, in order) whose box meets no label placed before it and stays
+    inside the axes; the points are labelled from left to right. A point with no free place
+    gets its nearest offset and a leader line. Deterministic (no randomness)."""
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    inside = ax.get_window_extent(renderer)
+    placed = []
+    for i in np.argsort(np.asarray(xs, float), kind="stable"):
+        best = None
+        for dx, dy in _LABEL_OFFSETS:
+            t = ax.annotate(texts[i], (xs[i], ys[i]), xytext=(dx, dy),
+                            textcoords="offset points", fontsize=fontsize,
+                            ha="left" if dx > 0 else ("right" if dx < 0 else "center"))
+            box = t.get_window_extent(renderer).expanded(1.05, 1.15)
+            free = not any(box.overlaps(b) for b in placed) and (
+                inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0
+                and box.y1 <= inside.y1)
+            if free:
+                best = (t, box)
+                break
+            t.remove()
+        if best is None:
+            dx, dy = _LABEL_OFFSETS[-1]
+            t = ax.annotate(texts[i], (xs[i], ys[i]), xytext=(dx, dy),
+                            textcoords="offset points", fontsize=fontsize, ha="left",
+                            arrowprops=dict(arrowstyle="-", lw=0.3, color="0.5"))
+            best = (t, t.get_window_extent(renderer))
+        placed.append(best[1])

@@ -1,0 +1,178 @@
+"""The power study (pipeclog.power) and the errors without sampling (pipeclog.accuracy)."""
+
+import warnings
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from pipeclog import accuracy, power
+from pipeclog.settings import preset
+from pipeclog.stats import newcombe_paired_difference, paired_counts
+
+TINY = {
+    "N": 10, "trials": 6, "chunk": 4,
+    "scenes": [{"D_over_d": 2.6, "mu": 0.4}, {"D_over_d": 2.7, "mu": 0.3},
+               # a scene of its own: another N, fewer trials, two settings, its own reference
+               {"D_over_d": 2.6, "mu": 0.4, "N": 14, "trials": 3, "settings": ["fast"],
+                "reference": "paper"}],
+    "reference": "ref",
+    "settings": {"ref": {"solver": "nncg"}, "paper": {}, "fast": {"preset": "fast", "trials": 4},
+                 "dep_fast": {"deposition_dt": 1e-3, "deposition_tol": 1e-3}},
+}
+
+
+@pytest.mark.parametrize("p1, p2, rho, n", [(0.5, 0.45, 0.0, 300), (0.7, 0.7, 0.5, 200),
+                                            (0.15, 0.05, 0.3, 400)])
+def test_paired_interval_covers_the_true_difference_95_percent_of_the_time(p1, p2, rho, n):
+    # correlated paired outcomes with known margins (a latent Gaussian pair): the interval of
+    # Newcombe's method 10 must cover p1 - p2 in about 95% of the replicates; a wrong
+    # formula (phi's sign, the Wilson limits swapped) falls far outside [0.92, 0.975]
+    from scipy.stats import norm
+
+    rng = np.random.default_rng(7)
+    reps = 2000
+    za, zb = norm.ppf(p1), norm.ppf(p2)
+    cover = 0
+    for _ in range(reps):
+        u = rng.standard_normal(n)
+        v = rho * u + np.sqrt(1 - rho * rho) * rng.standard_normal(n)
+        a = (u < za).astype(int)
+        b = (v < zb).astype(int)
+        d, lo, hi = newcombe_paired_difference(*paired_counts(a, b))
+        cover += lo <= p1 - p2 <= hi
+    assert 0.92 <= cover / reps <= 0.975, cover / reps
+
+
+def test_paired_counts_drop_undecided_pairs():
+    assert paired_counts([1, 1, 0, 0, 2], [1, 0, 1, 0, 1]) == (1, 1, 1, 1)
+    d, lo, hi = newcombe_paired_difference(30, 0, 0, 70)
+    assert d == 0 and lo < 0 < hi and hi - lo < 0.1  # no discordance: a narrow interval
+
+
+def test_block_errors_name_the_setting():
+    with pytest.raises(ValueError, match="power.reference='nope'"):
+        power.block_with_defaults({**TINY, "reference": "nope"})
+    with pytest.raises(ValueError, match=r"power.settings.bad: unknown engine settings \['dtt'\]"):
+        power.block_with_defaults({**TINY, "settings": {**TINY["settings"], "bad": {"dtt": 1}}})
+    with pytest.raises(ValueError, match="deposition_dt=0.5 is out of range"):
+        power.block_with_defaults({**TINY, "settings": {**TINY["settings"],
+                                                        "bad": {"deposition_dt": 0.5}}})
+
+
+def test_chunks_cover_each_settings_trials_once_and_caps_follow_each_phase_dt():
+    b = power.block_with_defaults(TINY)
+    for sid in b["settings"]:
+        idx = []
+        for s, k, c in power.jobs(b):
+            if s == sid and k == 0:
+                sp = power.spec_of(b, s, k, c)
+                idx += range(sp["trial_start"], sp["trial_start"] + sp["trials"])
+        assert idx == list(range(power.trials_of(b, sid)))
+    e = power.engine_of(b, "dep_fast")
+    assert e.max_discharge_steps == 2000 and e.max_settle_steps == 3000  # 3 s at 1e-3 s
+    with pytest.raises(ValueError, match="no chunk 2"):
+        power.spec_of(b, "paper", 0, 2)
+
+
+@pytest.fixture(scope="module")
+def tiny_study():
+    b = power.block_with_defaults(TINY)
+    with warnings.catch_warnings():  # capped trials at N = 10 are flagged and kept in the data
+        warnings.simplefilter("ignore")
+        sets = [power.run(power.spec_of(b, *j)) for j in power.jobs(b)]
+    return b, sets, power.summarize(sets, b)
+
+
+def test_summary_pairs_on_shared_trials_and_the_reference_matches_itself(tiny_study):
+    b, sets, res = tiny_study
+    ref = list(res.setting.values).index("ref")
+    assert np.all(res["dJ"].values[ref][:2] == 0) and np.all(res["discordant"].values[ref][:2] == 0)
+    assert np.isnan(res["J"].values[ref][2])  # not run at the third scene
+    fast = list(res.setting.values).index("fast")
+    assert np.all(res["n_pairs"].values[fast] <= 4)  # paired on its 4 trials only
+    # J recomputed by hand from the job datasets
+    o = np.concatenate([ds.outcome.values[0] for ds in sets
+                        if ds.attrs["setting"] == "paper" and int(ds.scene.values[0]) == 0])
+    assert res["J"].values[list(res.setting.values).index("paper"), 0] == pytest.approx(
+        np.mean(o[np.isin(o, (0, 1))] == 1))
+
+
+def test_a_scene_runs_its_own_settings_trials_n_and_reference(tiny_study):
+    b, sets, res = tiny_study
+    own = [power.spec_of(b, *j) for j in power.jobs(b) if j[1] == 2]
+    assert sorted(sp["setting"]["id"] for sp in own) == ["fast", "paper"]
+    assert all(sp["N"] == 14 and sp["trials"] == 3 for sp in own)
+    names = list(res.setting.values)
+    assert np.isnan(res["J"].values[names.index("dep_fast"), 2])
+    assert res.reference.values[2] == "paper" and int(res.N.values[2]) == 14
+    # paper is the reference there: its verdict rests on the other two scenes only
+    assert list(power.compared(res, names.index("paper"))) == [True, True, False]
+    assert list(power.compared(res, names.index("fast"))) == [True, True, True]
+    with pytest.raises(ValueError, match=r"power.scenes\[0\]: setting 'nope'"):
+        power.block_with_defaults({**TINY, "scenes": [{"D_over_d": 2.6, "mu": 0.4,
+                                                       "settings": ["nope"]}]})
+
+
+def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
+    b, sets, res = tiny_study
+    path = tmp_path / "p.nc"
+    res.to_netcdf(path)
+    res = xr.load_dataset(path)
+    acc = {sid: {"arch_bare_2.5": 1e-6, "arch_loaded_2.5": np.inf, "free_fall": 0.0,
+                 "rest_speed": 0.0, "step_impulse_n": 0.1, "step_impulse_t": 0.1,
+                 "step_velocity": 1e-3 * (i + 1), "step_sweeps": 10}
+           for i, sid in enumerate(b["settings"])}
+    text = power.section(res, acc)
+    rows = [ln for ln in text.splitlines() if ln.startswith("| **") or ln.startswith("| dep")]
+    assert rows[0].startswith("| **paper**") and rows[1].startswith("| **fast**")
+    assert "never holds below 1.3 mu_c (1 of 4 arches)" in text
+    assert "cost (N = 14)" in text and "N=14 (against paper)" in text
+    from pipeclog.convergence import plot  # the knob panel needs a knob study: power alone here
+    from pipeclog.figures import style
+
+    fig = style.plt.figure()
+    axes = [fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)]
+    power.plot_panels(res, acc, axes)
+    fig.savefig(tmp_path / "f.png")
+    fig.savefig("/tmp/tiny_power.png")
+    assert plot  # imported: the combined figure's entry point exists
+
+
+def test_labels_placed_do_not_overlap():
+    from pipeclog.figures import style
+
+    fig, axes = style.figure(3.4, 2.5)
+    ax = axes[0, 0]
+    x = np.array([1.0, 1.05, 1.1, 1.15, 2.0])
+    y = np.array([0.5, 0.5, 0.51, 0.5, 0.2])
+    ax.plot(x, y, "o")
+    ax.set_xlim(0.5, 3)
+    ax.set_ylim(0, 1)
+    style.place_labels(ax, x, y, [f"setting {i}" for i in range(5)])
+    r = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(r) for t in ax.texts]
+    assert len(boxes) == 5
+    assert not any(boxes[i].overlaps(boxes[j]) for i in range(5) for j in range(i + 1, 5))
+
+
+def test_arch_threshold_of_a_converged_setting_is_the_static_balance():
+    # the bisection lands on mu_c = 3 sin th / (1 + 3 cos th) (bare) and on the loaded arch's
+    # threshold within 1e-4: a wrong friction law or torque moves it by far more
+    s = preset("paper", tol=1e-6)
+    for x, k in ((2.5, 1.0), (2.8, 5.0)):
+        th = np.arccos(0.5 * x - 0.5)
+        exact = accuracy.bare_threshold(th) if k == 1 else accuracy.loaded_threshold(th, k)
+        assert accuracy.arch_threshold(s, x, k) == pytest.approx(exact, rel=1e-4)
+
+
+def test_free_fall_is_exact_at_theta_half_and_lags_g_h_t_over_2_at_theta_one():
+    assert accuracy.free_fall_error(preset("paper")) < 1e-9
+    s = preset("paper", theta=1.0)
+    expected = s.g * s.dt * accuracy.FALL_TIME / 2 / accuracy.D_DISK
+    assert accuracy.free_fall_error(s) == pytest.approx(expected, rel=1e-6)
+
+
+def test_disk_on_the_plate_stays_at_rest():
+    v, e = accuracy.at_rest(preset("fast"))
+    assert v < 1e-12 and e < 1e-20
