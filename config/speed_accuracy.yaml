@@ -4,10 +4,17 @@
 # and an N = 500 scene for the presets.
 # Layered on config.yaml (its sweeps and knob screening stay):
 #   snakemake --cores 2 power --configfile config/config.yaml config/speed_accuracy.yaml
-#   snakemake --cores 2 publish --configfile config/config.yaml config/speed_accuracy.yaml
+#   snakemake --cores 2 convergence --configfile config/config.yaml config/speed_accuracy.yaml
+#   snakemake --cores 2 publish_convergence --configfile config/config.yaml config/speed_accuracy.yaml
+# (`convergence` is the knob screening with this study's results first: the table
+# paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
 # 10,000 core-s in all, ~1.5 h on 2 free cores.
 name: speed_accuracy
+publish:
+  figures: figures
+  checks: paper_checks
+  files: [speed_accuracy]   # this study's outputs only
 seed: 20250101
 power:
   d: 0.01

@@ -45,7 +45,7 @@ rule publish_convergence:
     localrule: True
     input:
         outputs=list(_PUB_CONV),
-        datasets=CONVERGENCE[:1] if _PUB_CONV else [],
+        datasets=(CONVERGENCE[:1] + POWER[:1]) if _PUB_CONV else [],
     output:
         list(_PUB_CONV.values()),
     log:

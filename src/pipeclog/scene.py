@@ -13,6 +13,8 @@ two walls x = 0 and x = D from y = 0, its open end, to y = H):
                          OVERLAP_TOL
     dt, max_steps, tol, max_iter, gravity    optional engine settings (s, steps, 1, sweeps,
                          m/s^2); max_steps caps the discharge
+    deposition_dt, deposition_tol   optional: the deposition on the plate at its own time
+                         step (s) and tolerance (1); a scene with no plate has no deposition
     description          optional text (what the scene shows)
 
 Shipped scenes (``pipeclog scene --list``; run one by name, e.g. ``pipeclog scene
@@ -32,7 +34,7 @@ from .engine.trial import DALIVE, DX, DY, NDISK
 from .settings import STEEL_DENSITY, EngineSettings
 
 KEYS = {"D", "H", "mu", "mu_p", "mu_w", "base", "disks", "dt", "max_steps", "tol", "max_iter",
-        "gravity", "description"}
+        "gravity", "description", "deposition_dt", "deposition_tol"}
 OVERLAP_TOL = 1e-9  # m, overlaps smaller than this count as touching
 OBSTACLES = {engine.WALL_LEFT: "left wall", engine.WALL_RIGHT: "right wall",
              engine.BASE: "base"}
@@ -47,8 +49,10 @@ def _g(v):
     return f"{v:.6g}" if isinstance(v, int | float) and not isinstance(v, bool) else repr(v)
 
 
-def _num(scene, key, lo, hi, unit, default=None, open_low=False):
+def _num(scene, key, lo, hi, unit, default=None, open_low=False, optional=False):
     value = scene.get(key, default)
+    if optional and key not in scene:
+        return None
     if isinstance(value, bool) or not isinstance(value, int | float) or value != value:
         raise SceneError(f"scene key {key!r}={value!r}: must be a number ({unit})")
     if (value <= lo if open_low else value < lo) or value > hi:
@@ -182,6 +186,10 @@ def load_scene(source) -> dict:
         max_discharge_steps=int(_num(scene, "max_steps", 1, 1e8, "steps",
                                      default=EngineSettings.max_discharge_steps)),
         g=_num(scene, "gravity", 0.0, 100.0, "m/s^2", default=EngineSettings.g),
+        deposition_dt=_num(scene, "deposition_dt", 0.0, 1e-2, "s", open_low=True,
+                           optional=True),
+        deposition_tol=_num(scene, "deposition_tol", 0.0, 1.0, "1", open_low=True,
+                            optional=True),
     )
     return dict(D=D, H=H, mu_p=mu_p, mu_w=mu_w, base=base, disks=arr, settings=settings,
                 description=scene.get("description", ""))

@@ -84,6 +84,7 @@ def test_kernels_as_plain_python_match_compiled(tmp_path, mu):
         ({"disks": [[0.012, 0.05, 0.01], [0.015, 0.05, 0.01]]}, "overlap"),
         ({"base": "yes"}, "'base'"),
         ({"colour": 1}, "unknown scene key"),
+        ({"deposition_dt": 0.5}, "'deposition_dt'=0.5 is out of range: allowed (0, 0.01] s"),
     ],
 )
 def test_scene_bad_input_names_the_key(tmp_path, change, message):
@@ -174,3 +175,21 @@ def test_simulate_bad_option_names_it(args, message):
     out = pipeclog("simulate", *[x for kv in base.items() for x in kv])
     assert out.returncode == 2
     assert message in out.stderr
+
+
+def test_a_scene_pays_only_for_the_phases_it_has():
+    # no plate, no deposition: its settings change no number of the run; with a plate, a
+    # deposition at its own (coarser) time step settles in fewer steps and the arch holds
+    from pipeclog.scene import run_scene
+
+    free = {**arch_scene(0.7), "base": False, "max_steps": 200}
+    a = run_scene(free)
+    b = run_scene({**free, "deposition_dt": 1e-3, "deposition_tol": 1e-2})
+    assert json.dumps(a, sort_keys=True, default=str) == json.dumps(b, sort_keys=True,
+                                                                    default=str)
+    plated = {**arch_scene(0.7), "max_steps": 3000}
+    plated["disks"] = [[x, y + 0.002, dd] for x, y, dd in plated["disks"]]  # 2 mm to fall
+    fine = run_scene({**plated, "dt": 1e-4})
+    cheap = run_scene({**plated, "dt": 1e-4, "deposition_dt": 1e-3})
+    assert fine["outcome"] == cheap["outcome"] == "clogged"
+    assert cheap["stats"]["settle_steps"] < fine["stats"]["settle_steps"]
