@@ -1,9 +1,10 @@
 """The dataset contract on disk: the variable registry, atomic netCDF writes, provenance.
 
 Every netCDF attribute of a variable (``units``, ``long_name``, ``flag_values``,
-``flag_meanings``, ``sample_dimension``) comes from ``variables.yaml`` through
-:func:`registry`; :func:`annotate` refuses a variable the registry does not know, so a
-written variable can never lack units. Dimensionless quantities carry ``units = "1"``.
+``flag_meanings``, the ragged arrays' ``ragged_sample_dimension``) comes from
+``variables.yaml`` through :func:`registry`; :func:`annotate` refuses a variable the
+registry does not know, so a written variable can never lack units. Dimensionless
+quantities carry ``units = "1"``.
 
 Two kinds of file share the registry:
 
@@ -13,9 +14,10 @@ Two kinds of file share the registry:
   ``(D_over_d, mu, N, trial)``, cost and aggregate variables over ``(D_over_d, mu, N)``;
   ``d`` stays a scalar coordinate.
 
-Ragged per-trial samples (the contacts of an arch, the bulk contacts) are CF contiguous
-ragged arrays: a count variable over the instance dims with attribute ``sample_dimension``,
-the samples along that flat dimension in C order of the instances, and a
+Ragged per-trial samples (the contacts of an arch, the bulk contacts) are contiguous ragged
+arrays in CF's layout (CF 9.3.3) without its discrete-sampling attributes (see RAGGED_ATTR):
+a count variable over the instance dims with attribute ``ragged_sample_dimension``, the
+samples along that flat dimension in C order of the instances, and a
 ``<sample_dimension>_instance`` variable holding each sample's flat C-order instance index
 (``numpy.unravel_index(idx, count.shape)`` gives its position).
 
@@ -52,7 +54,14 @@ import yaml
 
 from . import __version__
 
-CONVENTIONS = "CF-1.10"
+# CF-1.8: the newest version the CF checker (cfchecker 4.1) knows; the files use nothing of
+# 1.9 or later (tests/cf runs the checker on a chunk and a sweep file)
+CONVENTIONS = "CF-1.8"
+# the attribute naming a count variable's sample dimension. Not CF's ``sample_dimension``:
+# CF keeps that for discrete sampling geometries, whose feature types (point, timeSeries,
+# trajectory, profile, ...) do not describe the contacts of a trial, and its checker rejects
+# the attribute in a file without ``featureType`` (CF 9.4)
+RAGGED_ATTR = "ragged_sample_dimension"
 REFERENCES = (
     "Y. Zhou, M. Li, Y. Guan, Y. Wang, Y. Liu, Z. Zou, 'Clogging-flowing transition of "
     "granular media in a two-dimensional vertical pipe' (simulations: supplement, Table II)"
@@ -85,6 +94,8 @@ class VarSpec:
         extra = dict(self.extra)
         if "flag_values" in extra:  # CF: flag_values of the variable's own type
             extra["flag_values"] = np.asarray(extra["flag_values"], dtype=np.dtype(self.dtype))
+        if "sample_dimension" in extra:
+            extra[RAGGED_ATTR] = extra.pop("sample_dimension")
         return {"units": self.units, "long_name": self.long_name, **extra}
 
     @property
@@ -145,7 +156,8 @@ def data_dictionary() -> str:
         "`src/pipeclog/variables.yaml` by `pipeclog variables --write` (a test keeps the two",
         "equal). Dims are those of a chunk file (one grid point); in a sweep file a per-trial",
         "variable is over (D_over_d, mu, N, trial) and a per-chunk scalar over (D_over_d, mu,",
-        "N). Ragged groups: the count variable names its `sample_dimension`; the",
+        "N). Ragged groups: the count variable names its sample dimension (attribute",
+        "`ragged_sample_dimension`); the",
         "`<sample_dimension>_instance` variable gives each sample's flat C-order index into",
         "the count's dims (`pipeclog.load_sweep(...).samples(...)` unpacks them).",
         "",

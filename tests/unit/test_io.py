@@ -67,7 +67,7 @@ def test_write_sets_registry_attributes(tmp_path):
         "numba_version",
     ):
         assert ds.attrs[key]
-    assert ds.attrs["Conventions"] == "CF-1.10"
+    assert ds.attrs["Conventions"] == "CF-1.8"
 
 
 def test_unknown_variable_is_refused_and_nothing_written(tmp_path):

@@ -87,7 +87,8 @@ def test_flag_values_have_the_variable_dtype(sweep_file):
         v = nc["outcome"]
         assert v.flag_values.dtype == v.dtype == np.int8
         assert list(v.flag_values) == [0, 1, 2]
-        assert nc["arch_contact_count"].sample_dimension == "arch_contact"
+        assert nc["arch_contact_count"].ragged_sample_dimension == "arch_contact"
+        assert "sample_dimension" not in nc["arch_contact_count"].ncattrs()  # CF DSG only
 
 
 def test_provenance_prints_a_command_that_pastes(sweep_file, capsys):

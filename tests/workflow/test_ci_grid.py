@@ -101,7 +101,7 @@ def test_every_sweep_dataset(run, config):
         decided = ds.n_clogged + ds.n_flowed
         J = ds.J.where(decided > 0)
         assert ((ds.J_low <= J + 1e-12) & (J <= ds.J_high + 1e-12)).where(decided > 0, True).all()
-        assert ds.attrs["Conventions"] == "CF-1.10" and ds.attrs["config_hash"]
+        assert ds.attrs["Conventions"] == "CF-1.8" and ds.attrs["config_hash"]
         assert ds.attrs["sweep"] == name and "pipeclog" in ds.attrs["source"]
         if "arch" in sweep["observables"]:
             assert "arch_contact_count" in ds and "arch_contact_instance" in ds

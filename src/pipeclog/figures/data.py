@@ -161,7 +161,8 @@ def fraction_grid(ds, var, predicate, where=clogged, **sel):
 # ---------------------------------------------------------------- ragged samples
 def count_variable(ds, sample_dim) -> str | None:
     for name in ds.variables:
-        if ds[name].attrs.get("sample_dimension") == sample_dim:
+        attrs = ds[name].attrs  # files written before the attribute's rename carry CF's name
+        if attrs.get("ragged_sample_dimension", attrs.get("sample_dimension")) == sample_dim:
             return str(name)
     guess = {"arch_contact": "arch_contact_count", "bulk_contact": "bulk_contact_count"}
     return guess.get(sample_dim) if guess.get(sample_dim) in ds else None
