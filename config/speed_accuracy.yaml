@@ -1,6 +1,6 @@
 # The speed/accuracy study with power (issue "Speed against accuracy, with the power to tell
 # settings apart"): the knob screening of config.yaml's `convergence:` block, plus the presets
-# and per-phase candidates against a converged reference, paired on 512-1024 trials a scene,
+# and per-phase candidates against a converged reference, paired on 512-1536 trials a scene,
 # and an N = 500 scene for the presets.
 # Layered on config.yaml (its sweeps and knob screening stay):
 #   snakemake --cores 2 power --configfile config/config.yaml config/speed_accuracy.yaml
@@ -9,7 +9,7 @@
 # (`convergence` is the knob screening with this study's results first: the table
 # paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
-# 10,000 core-s in all, ~1.5 h on 2 free cores.
+# 12,000 core-s in all, ~1.7 h on 2 free cores.
 name: speed_accuracy
 publish:
   figures: figures
@@ -29,7 +29,8 @@ power:
     # about 0.25 at D/d = 2.46 and 0.9 at 2.5 (8 fast trials each)
     - {D_over_d: 2.48, mu: 0.4, N: 500, trials: 64, settings: [paper, fast, dep_fast],
        reference: paper}
-  trials: 1024   # the scenes where J is near 1/2 (most discordance); 512 where it is not
+  trials: 1536   # the scenes where J is near 1/2 (most discordance: ~0.37 at 256 pairs,
+                 # so ~1600 pairs for a half-width of 0.03); 512 where it is not
   chunk: 256
   target_half_width: 0.03
   reference: reference
