@@ -375,5 +375,9 @@ $defs:
       stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: quad_dv (LMGC90's QuadDV alone, the default) or quad (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)"}
       solver: {type: string, enum: [nlgs, nncg], description: "contact solver: nlgs (nonlinear Gauss-Seidel stopped by stop_test at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps, stopped when the step's complementarity residual is below residual_tol)"}
       residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual relative to the impulse scale, tested every check_every sweeps, default 1e-6 (1)"}
+      deposition_dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e-2, description: "the deposition's own time step (s); unset: dt. max_settle_steps counts deposition steps"}
+      deposition_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0, description: "the deposition's own Gauss-Seidel tolerance (1); unset: tol"}
+      deposition_check_every: {type: integer, minimum: 1, maximum: 1000000, description: "the deposition's own sweeps between convergence tests (1); unset: check_every"}
+      deposition_solver: {type: string, enum: [nlgs, nncg], description: "the deposition's own contact solver; unset: solver"}
       skip_unchanged: {type: boolean, description: "skip a contact whose last solve changed nothing while its disks stayed unchanged (bitwise the same results; off only to measure it)"}
       g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}

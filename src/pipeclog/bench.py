@@ -96,6 +96,32 @@ def time_trials(point, trials, settings, threads=1):
 
 
 SOLVER_NAMES = ("nlgs", "nncg")
+SOFT_STIFFNESSES = (1.0e7, 1.0e8)  # N/m^2, the ends of the contact-model study's range
+
+
+def time_soft(point, trials, stiffnesses=SOFT_STIFFNESSES, rigid=None):
+    """The soft contact model (pipeclog.soft_model: spring-dashpot, explicit steps at a
+    fraction of the contact time) on the same trials, one by one on one core, at each
+    stiffness: median core-seconds per trial, steps per trial, and its ratio to the rigid
+    model's (``rigid``: the rigid engine's seconds per trial on these trials, if given)."""
+    from .soft_model import SoftSettings, run_soft_trials
+
+    run_soft_trials(PipePoint(0.01, 2.6, 0.4, 4), 1, SoftSettings(), threads=1)  # compile
+    out = {}
+    for k in stiffnesses:
+        s = SoftSettings(stiffness=k)
+        per, steps = [], []
+        for t in trials:
+            c0 = time.process_time()
+            res = run_soft_trials(point, [int(t)], s, threads=1)
+            per.append(time.process_time() - c0)
+            steps.append(float(res.stat("settle_steps")[0] + res.stat("discharge_steps")[0]))
+        sec = statistics.median(per)
+        out[f"{k:.0e}"] = dict(stiffness=k, seconds_per_trial=sec,
+                               dt=s.time_step(point.density * np.pi * (0.5 * point.d) ** 2),
+                               steps_per_trial=statistics.median(steps), trials=len(per),
+                               ratio_to_rigid=sec / rigid if rigid else None)
+    return out
 
 
 def compare_solvers(point, trials, settings, solvers=SOLVER_NAMES):
@@ -378,6 +404,10 @@ def _measure(quick, accuracy, from_run, run_config):
     st["peak_memory_mb"] = _peak_mb()
     workloads = [dict(name="trial_N50", **w50), dict(name="trial_N500", **w500),
                  dict(name="static_N200", **st)]
+    # the soft contact model on the contact-model study's scene size (N = 25)
+    n25 = range(2 if quick else 4)
+    rigid25 = time_trials(PipePoint(0.01, 2.6, 0.4, 25), n25, s)["seconds_per_trial"]
+    soft = time_soft(PipePoint(0.01, 2.6, 0.4, 25), n25, rigid=rigid25)
     # the contact solvers side by side on the trial workloads (the same trials)
     solvers = {
         "trial_N50": compare_solvers(PipePoint(0.01, 2.6, 0.4, 50), range(n50), s),
@@ -414,6 +444,7 @@ def _measure(quick, accuracy, from_run, run_config):
         from_run=from_run_out,
         workloads=workloads,
         solvers=solvers,
+        soft_N25=dict(rigid_seconds_per_trial=rigid25, by_stiffness=soft),
         compile_seconds=compile_s,
         cost_per_trial_by_N=cost,
         cost_per_trial_by_N_and_preset=costs,
@@ -540,6 +571,14 @@ def main(argv=None):
             print(f"  {wname:<12}{sname:<7}{r['seconds_per_trial']:>9.4f}"
                   f"{r['iterations_per_step']:>13.1f}{r['max_complementarity']:>11.1e}"
                   f"{r['cap_hits']:>10d}{r['clogged']:>6d}/{r['trials']}")
+    so = out["soft_N25"]
+    print(f"soft contact model, N = 25 at D/d = 2.6, mu = 0.4 (rigid, "
+          f"{out['settings'].get('dt', '')} s steps: "
+          f"{so['rigid_seconds_per_trial']:.3f} s per trial): " + "; ".join(
+              f"k_n = {v['stiffness']:.0e} N/m^2: {v['seconds_per_trial']:.2f} s per trial "
+              f"({v['ratio_to_rigid']:.0f}x), dt = {v['dt']:.1e} s, "
+              f"{v['steps_per_trial']:.0f} steps"
+              for v in so["by_stiffness"].values()))
     print(f"speedup 1 -> {m['numba_threads']} cores: {out['parallel_speedup']:.2f} "
           f"(efficiency {100 * out['parallel_efficiency']:.0f}%)")
     for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items()):

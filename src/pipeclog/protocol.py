@@ -202,6 +202,12 @@ class ConvergenceWarning(UserWarning):
     """The contact solver stopped at its iteration cap, or the bed did not settle, in trials."""
 
 
+def _tolerance(settings) -> str:
+    if settings.solver == "nncg":
+        return f"residual_tol={settings.residual_tol}"
+    return f"tol={settings.tol}"
+
+
 def _warn_unhealthy(point, settings, stats):
     capped = int((stats[:, engine.STAT_NAMES.index("cap_hits")] > 0).sum())
     # a disk may roll on the plate for ever (no rolling resistance): only a loud bed counts
@@ -211,7 +217,7 @@ def _warn_unhealthy(point, settings, stats):
             f"{capped} of {len(stats)} trials at D/d={point.D_over_d}, mu={point.mu}, "
             f"N={point.N}: the contact solver ({settings.solver}) hit its cap of "
             f"{settings.max_iter} sweeps during the discharge without reaching its tolerance "
-            f"(tol={settings.tol}; flagged in cap_hits; a trial "
+            f"({_tolerance(settings)}; flagged in cap_hits; a trial "
             "whose deciding last step stopped there is unhealthy)",
             ConvergenceWarning, stacklevel=3)
     if unsettled:

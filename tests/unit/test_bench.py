@@ -21,6 +21,16 @@ def test_trial_figures_are_consistent():
     assert w["ns_per_contact_update"] >= w["ns_per_contact_visit"]
 
 
+def test_soft_model_figures_are_consistent():
+    out = bench.time_soft(PipePoint(0.01, 2.6, 0.4, 6), range(1), stiffnesses=(1e7, 4e7),
+                          rigid=0.01)
+    lo, hi = out["1e+07"], out["4e+07"]
+    assert lo["seconds_per_trial"] > 0 and lo["ratio_to_rigid"] > 0
+    # the time step follows the contact time (dt ~ k^-1/2): 4x the stiffness, half the step
+    assert hi["dt"] / lo["dt"] == pytest.approx(0.5, rel=1e-9)
+    assert hi["steps_per_trial"] > 0
+
+
 def test_solver_floor_and_static_column():
     f = bench.solver_floor(N=20, sweeps=5, repeats=2, samples=1)
     assert f["contacts"] > 20
