@@ -526,6 +526,14 @@ def section(ds, acc: dict | None) -> str:
         "interpenetration over every trial; arch threshold error and step velocity error: "
         "below (no sampling).",
         "",
+        "### What follows (rules fixed before the run)",
+        "",
+        f"A setting may be used for J when its verdict is **equivalent** and it passes the "
+        f"deterministic checks: every arch threshold within {ARCH_TOLERANCE:g} (relative) of "
+        f"its static balance, overlaps below {OVERLAP_LIMIT:.0%} of d, no undecided trial.",
+        "",
+        *recommend(ds, acc),
+        "",
         "### Per scene",
         "",
         table(ds),
@@ -548,6 +556,55 @@ def section(ds, acc: dict | None) -> str:
             acc_table(acc),
         ]
     return "\n".join(out) + "\n"
+
+
+ARCH_TOLERANCE = 1e-3  # largest |mu_sim - mu_c| / mu_c a recommended setting may have
+OVERLAP_LIMIT = 0.01  # largest interpenetration over d a recommended setting may have
+
+
+def passes_deterministic(ds, acc, a) -> tuple[bool, str]:
+    """(passes, why not): every arch threshold within ARCH_TOLERANCE of its static balance,
+    overlaps below OVERLAP_LIMIT d, no undecided trial."""
+    from .accuracy import arch_error
+
+    sid = str(ds.setting.values[a])
+    why = []
+    if acc and sid in acc and not arch_error(acc[sid]) <= ARCH_TOLERANCE:
+        why.append("an arch threshold off its static balance")
+    if np.nanmax(ds["max_penetration"].values[a]) / float(ds.attrs["d"]) >= OVERLAP_LIMIT:
+        why.append(f"overlaps of {OVERLAP_LIMIT:.0%} of d or more")
+    if np.nanmax(ds["undecided"].values[a]) > 0:
+        why.append("undecided trials")
+    return not why, ", ".join(why)
+
+
+def recommend(ds, acc) -> list[str]:
+    """The rules (fixed before the run) applied: per setting, whether it may be used for J,
+    and the cheapest candidate to ship as a preset: a setting that is not a preset, whose
+    verdict is 'equivalent', that passes the deterministic checks (passes_deterministic) and
+    costs less than the paper preset."""
+    lines = []
+    paper_cost = next((_cost(ds, a) for a in range(ds.sizes["setting"])
+                       if str(ds.setting.values[a]) == "paper"), np.inf)
+    ship = []
+    for a in order(ds):
+        sid = str(ds.setting.values[a])
+        if sid == ds.attrs["reference"]:
+            continue
+        v = verdict(ds, a)
+        ok, why = passes_deterministic(ds, acc, a)
+        lines.append(f"- `{sid}` ({_cost(ds, a):.3f} core-s per trial): J {v}"
+                     + ("" if ok else f"; fails the deterministic checks: {why}") + ".")
+        if not is_preset(ds, sid) and v == "equivalent" and ok and _cost(ds, a) < paper_cost:
+            ship.append((_cost(ds, a), sid))
+    if ship:
+        lines.append(f"- Shipped as a preset: `{min(ship)[1]}` (the cheapest candidate that is "
+                     "equivalent to the reference, passes the deterministic checks and costs "
+                     "less than `paper`).")
+    else:
+        lines.append("- No candidate is equivalent to the reference, passes the deterministic "
+                     "checks and costs less than `paper`: no new preset.")
+    return lines
 
 
 def plot_panels(ds, acc, axes):

@@ -128,6 +128,10 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
     assert rows[0].startswith("| **paper**") and rows[1].startswith("| **fast**")
     assert "never holds below 1.3 mu_c (1 of 4 arches)" in text
     assert "cost (N = 14)" in text and "N=14 (against paper)" in text
+    # the recommendation applies its rules: an arch that never holds disqualifies every
+    # setting here (each has one in acc), so nothing is shipped
+    assert "fails the deterministic checks: an arch threshold off its static balance" in text
+    assert "no new preset" in text
     from pipeclog.convergence import plot  # the knob panel needs a knob study: power alone here
     from pipeclog.figures import style
 
