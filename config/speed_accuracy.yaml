@@ -50,3 +50,10 @@ power:
     converged_dep_fast: {solver: nncg, residual_tol: 1.0e-6, deposition_solver: nlgs,
                          deposition_dt: 1.0e-3, deposition_tol: 1.0e-3,
                          deposition_check_every: 10}
+    # converged discharge after a deposition at dt = 1e-3 s with the paper's tolerance: added
+    # when the errors without sampling (pipeclog.accuracy) showed that the fast deposition's
+    # solver settings (tol 1e-3 tested every 10 sweeps) release a bare three-disk arch from a
+    # bed still moving at ~6e-6 m/s, after which it falls even at 1.3 times its threshold
+    # friction, whatever the discharge's solver
+    converged_dep_dt: {solver: nncg, residual_tol: 1.0e-6, deposition_solver: nlgs,
+                       deposition_dt: 1.0e-3}
