@@ -243,7 +243,8 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
     w = float(block["target_half_width"])
     names = ("n_pairs", "J", "J_low", "J_high", "J_ref", "dJ", "dJ_low", "dJ_high",
              "half_width", "discordant", "discordant_low", "discordant_high", "mcnemar_p",
-             "trials_needed", "cost", "max_penetration", "undecided")
+             "trials_needed", "cost", "max_penetration", "undecided", "theta_shift",
+             "phi_b_shift")
     out = {n: np.full((len(sids), S), np.nan) for n in names}
     ks = {(n, m): np.full((len(sids), S), np.nan) for n in DISTRIBUTIONS for m in ("D", "p")}
     for a, sid in enumerate(sids):
@@ -280,8 +281,13 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
                 va = [row[name][i] for i in row[name]]
                 vb = [rrow[name][i] for i in rrow[name]]
                 ks[(name, "D")][a, k], ks[(name, "p")][a, k] = _ks(va, vb)
-            ks[("theta", "D")][a, k], ks[("theta", "p")][a, k] = _ks(
-                _theta(row, sorted(row["outcome"])), _theta(rrow, sorted(rrow["outcome"])))
+            ta, tb = _theta(row, sorted(row["outcome"])), _theta(rrow, sorted(rrow["outcome"]))
+            ks[("theta", "D")][a, k], ks[("theta", "p")][a, k] = _ks(ta, tb)
+            if len(ta) and len(tb):
+                out["theta_shift"][a, k] = float(np.mean(ta) - np.mean(tb))
+            pa = np.array([row["phi_b"][i] for i in idx], float)
+            pb = np.array([rrow["phi_b"][i] for i in idx], float)
+            out["phi_b_shift"][a, k] = float(np.nanmean(pa) - np.nanmean(pb))
     sc = block["scenes"]
     res = xr.Dataset(coords={
         "setting": ("setting", np.array(sids, dtype=object)),
@@ -327,6 +333,9 @@ UNITS = {
     "cost": ("s", "CPU time per trial, one thread (core-seconds per trial)"),
     "max_penetration": ("m", "largest interpenetration over the trials"),
     "undecided": ("1", "share of the setting's trials left undecided"),
+    "theta_shift": ("degree", "mean arch angle minus the reference's (clogged trials with an "
+                    "arch)"),
+    "phi_b_shift": ("1", "mean packing fraction minus the reference's (paired trials)"),
 }
 
 
@@ -428,6 +437,13 @@ def _min(x) -> float:
     return float(np.min(x[np.isfinite(x)])) if np.isfinite(x).any() else float("nan")
 
 
+def _maxabs(x) -> float:
+    """The entry of largest magnitude (sign kept); NaN if none is finite."""
+    x = np.asarray(x, float)
+    x = x[np.isfinite(x)]
+    return float(x[np.argmax(np.abs(x))]) if len(x) else float("nan")
+
+
 def _worst(ds, a):
     """Index of the compared scene with the largest |dJ|."""
     return int(np.argmax(np.where(compared(ds, a), np.abs(ds["dJ"].values[a]), -1.0)))
@@ -471,8 +487,10 @@ def summary_table(ds, acc: dict | None) -> str:
             errs = (f"{ds['dJ'].values[a][k]:+.3f} [{ds['dJ_low'].values[a][k]:+.3f}, "
                     f"{ds['dJ_high'].values[a][k]:+.3f}] ({_scene_label(ds, k)}) | "
                     f"{np.max(hw):.3f} | {np.min(disc):.2f}-{np.max(disc):.2f} | "
-                    f"{_min(ds['ks_phi_b_p'].values[a][m]):.2g} / "
-                    f"{_min(ds['ks_theta_p'].values[a][m]):.2g}")
+                    f"{_maxabs(ds['phi_b_shift'].values[a][m]):+.4f} "
+                    f"({_min(ds['ks_phi_b_p'].values[a][m]):.2g}) | "
+                    f"{_maxabs(ds['theta_shift'].values[a][m]):+.2f} "
+                    f"({_min(ds['ks_theta_p'].values[a][m]):.2g})")
         else:
             errs = "– | – | – | –"
         pen = np.nanmax(ds["max_penetration"].values[a]) / d
@@ -520,9 +538,11 @@ def section(ds, acc: dict | None) -> str:
         "thread); "
         "worst dJ is at the scene where |dJ| is largest, with Newcombe's paired interval; "
         "discordant: the range over the scenes of the share of paired trials whose outcomes "
-        "differ; KS p: the smallest over the scenes of the two-sample Kolmogorov-Smirnov "
-        "p-value against the reference (phi_b over every trial, theta over the clogged "
-        "trials with an arch; uncorrected for the scenes); overlap: the largest "
+        "differ; phi_b and theta shifts: the mean minus the reference's at the scene where "
+        "it is largest in magnitude (phi_b over the paired trials, theta over the clogged "
+        "trials with an arch), with the smallest two-sample Kolmogorov-Smirnov p-value over "
+        "the scenes (uncorrected; at D/d = 2.7 the arch angle spreads over 0.01 deg, so a "
+        "shift of 0.1 deg is a tiny p); overlap: the largest "
         "interpenetration over every trial; arch threshold error and step velocity error: "
         "below (no sampling).",
         "",
