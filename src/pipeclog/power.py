@@ -53,12 +53,8 @@ from .stats import Z95, newcombe_paired_difference, paired_counts, wilson
 DEFAULTS = {
     "d": 0.01,
     "N": 50,
-    "scenes": [
-        {"D_over_d": 2.5, "mu": 0.4},
-        {"D_over_d": 2.6, "mu": 0.4},
-        {"D_over_d": 2.8, "mu": 0.4},
-        {"D_over_d": 2.7, "mu": 0.3},
-    ],
+    # the knob study's scenes but D/d = 2.4, where J = 0 in every setting
+    "scenes": convergence.DEFAULTS["scenes"][1:],
     "trials": 512,
     "chunk": 256,
     "reference": "reference",
