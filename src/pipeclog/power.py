@@ -468,15 +468,17 @@ def summary_table(ds, acc: dict | None) -> str:
     others = _other_Ns(ds)
     cost_cols = "".join(f" cost (N = {n}) |" for n in others)
     lines = [f"| setting | cost (core-s, N = {ds.attrs['N']}) |{cost_cols} worst dJ [95%] "
-             "(scene) | widest half-width | discordant | min KS p phi_b / theta | "
-             "overlap / d | arch threshold error | step velocity error | verdict |",
-             "|---|---|" + "---|" * len(others) + "---|---|---|---|---|---|---|---|"]
+             "(scene) | widest half-width | discordant | phi_b shift (KS p) | "
+             "theta shift, deg (KS p) | overlap / d | undecided | arch threshold error | "
+             "step velocity error | verdict |",
+             "|---|---|" + "---|" * len(others) + "---|---|---|---|---|---|---|---|---|---|"]
     for a in order(ds):
         sid = str(ds.setting.values[a])
         m = compared(ds, a)
         r = (acc or {}).get(sid)
         det = (f"{_arch_text(r)} | {r['step_velocity']:.1e}" if r else "– | –")
-        costs = "".join(f" {_cost(ds, a, n):.2f} |" for n in others)
+        costs = "".join(f" {_cost(ds, a, n):.2f} |" if np.isfinite(_cost(ds, a, n))
+                        else " – |" for n in others)
         if m.any():
             k = _worst(ds, a)
             hw, disc = ds["half_width"].values[a][m], ds["discordant"].values[a][m]
@@ -488,11 +490,12 @@ def summary_table(ds, acc: dict | None) -> str:
                     f"{_maxabs(ds['theta_shift'].values[a][m]):+.2f} "
                     f"({_min(ds['ks_theta_p'].values[a][m]):.2g})")
         else:
-            errs = "– | – | – | –"
+            errs = "– | – | – | – | –"
         pen = np.nanmax(ds["max_penetration"].values[a]) / d
+        und = np.nanmax(ds["undecided"].values[a])
         lines.append(
             f"| {'**' + sid + '**' if is_preset(ds, sid) else sid} | {_cost(ds, a):.3f} |"
-            f"{costs} {errs} | {pen:.1e} | {det} | {verdict(ds, a)} |")
+            f"{costs} {errs} | {pen:.1e} | {und:.3f} | {det} | {verdict(ds, a)} |")
     return "\n".join(lines) + "\n"
 
 
@@ -539,8 +542,8 @@ def section(ds, acc: dict | None) -> str:
         "trials with an arch), with the smallest two-sample Kolmogorov-Smirnov p-value over "
         "the scenes (uncorrected; at D/d = 2.7 the arch angle spreads over 0.01 deg, so a "
         "shift of 0.1 deg is a tiny p); overlap: the largest "
-        "interpenetration over every trial; arch threshold error and step velocity error: "
-        "below (no sampling).",
+        "interpenetration over every trial; undecided: the largest share of undecided trials "
+        "over the scenes; arch threshold error and step velocity error: below (no sampling).",
         "",
         "### What follows (rules fixed before the run)",
         "",

@@ -126,6 +126,8 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
     text = power.section(res, acc)
     rows = [ln for ln in text.splitlines() if ln.startswith("| **") or ln.startswith("| dep")]
     assert rows[0].startswith("| **paper**") and rows[1].startswith("| **fast**")
+    head = next(ln for ln in text.splitlines() if ln.startswith("| setting | cost"))
+    assert all(r.count("|") == head.count("|") for r in rows)  # every row fills the columns
     assert "never holds below 1.3 mu_c (1 of 4 arches)" in text
     assert "cost (N = 14)" in text and "N=14 (against paper)" in text
     # the recommendation applies its rules: an arch that never holds disqualifies every
