@@ -124,7 +124,8 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
                  "step_velocity": 1e-3 * (i + 1), "step_sweeps": 10}
            for i, sid in enumerate(b["settings"])}
     text = power.section(res, acc)
-    rows = [ln for ln in text.splitlines() if ln.startswith("| **") or ln.startswith("| dep")]
+    summary = text.split("Columns:")[0]  # the summary table, before the per-scene one
+    rows = [ln for ln in summary.splitlines() if ln.startswith("| **") or ln.startswith("| dep")]
     assert rows[0].startswith("| **paper**") and rows[1].startswith("| **fast**")
     head = next(ln for ln in text.splitlines() if ln.startswith("| setting | cost"))
     assert all(r.count("|") == head.count("|") for r in rows)  # every row fills the columns
