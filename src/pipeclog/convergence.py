@@ -565,7 +565,7 @@ def plot(ds: xr.Dataset, out, power_ds: xr.Dataset | None = None, accuracy: dict
     ax.plot(cost[front], err[front], "o", mfc="none", mec="k", ms=9, mew=0.8)
     ax.set_xscale("log")
     ax.set_xlim(np.nanmin(cost) / 1.6, np.nanmax(cost) * 2.5)
-    ax.set_ylim(0, max(np.nanmax(err + hi), floor, 0.05) * 1.35)
+    ax.set_ylim(0, max(np.nanmax(err + hi), floor, 0.05) * 1.6)
     ax.set_xlabel("cost (core-seconds per trial)")
     ax.set_ylabel(r"error in $J$: mean over scenes of $|J - J_{\rm ref}|$")
     ref = json.loads(ds.attrs["block"])["reference"]

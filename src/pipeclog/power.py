@@ -637,29 +637,29 @@ def plot_panels(ds, acc, axes):
     pre = np.array([is_preset(ds, n) for n in names])
     ax = axes[0]
     worst = [_worst(ds, a) for a in idx]
-    dj = np.array([ds["dJ"].values[a][k] for a, k in zip(idx, worst, strict=True)])
+    dj = np.array([abs(ds["dJ"].values[a][k]) for a, k in zip(idx, worst, strict=True)])
     lo = np.array([ds["dJ_low"].values[a][k] for a, k in zip(idx, worst, strict=True)])
     hi = np.array([ds["dJ_high"].values[a][k] for a, k in zip(idx, worst, strict=True)])
+    # |dJ| with the range of |J - J_ref| its 95% interval allows: from 0 (if it holds 0) or
+    # its nearer limit, to its farther one (the worst-case error, on which the front is drawn)
+    far = np.maximum(np.abs(lo), np.abs(hi))
+    near = np.where((lo <= 0) & (hi >= 0), 0.0, np.minimum(np.abs(lo), np.abs(hi)))
     margin = float(ds.attrs["equivalence_margin"])
-    ax.axhspan(-margin, margin, color="0.92", zorder=0,
-               label=f"equivalence margin (+-{margin:g})")
+    ax.axhspan(0, margin, color="0.92", zorder=0, label=f"equivalence margin ({margin:g})")
     for m, face in ((pre, "k"), (~pre, "none")):
-        ax.errorbar(cost[m], dj[m], yerr=[dj[m] - lo[m], hi[m] - dj[m]], fmt="o",
+        ax.errorbar(cost[m], dj[m], yerr=[dj[m] - near[m], far[m] - dj[m]], fmt="o",
                     mfc=face, mec="k", color="k", ms=4, elinewidth=0.6, capsize=1.5,
                     label="preset" if face == "k" else "candidate")
-    # the front of the worst-case bound: the interval's limit farthest from 0
-    _front(ax, cost, np.maximum(np.abs(lo), np.abs(hi)))
+    _front(ax, cost, far)
     ax.set_xscale("log")
     ax.set_xlim(cost.min() / 2, cost.max() * 3)
-    ax.set_ylim(min(-margin, np.min(lo)) - 0.02, max(margin, np.max(np.abs(hi)),
-                                                      np.max(np.abs(lo))) + 0.06)
-    ax.axhline(0, color="0.5", lw=0.5)
+    ax.set_ylim(0, max(margin, np.max(far)) * 1.3)
     ax.set_xlabel(f"cost (core-s per N = {ds.attrs['N']} trial)")
-    ax.set_ylabel(r"$J - J_{\rm ref}$ at the scene where it is largest (95% paired)")
+    ax.set_ylabel(r"$|J - J_{\rm ref}|$ at the scene where it is largest (95% paired)")
     ax.set_title("(a) error in J, paired against the reference")
     style.plain_log_ticks(ax)
     style.place_labels(ax, cost, dj, names)
-    ax.legend(loc="upper left", fontsize=5.5, ncol=2)
+    ax.legend(loc="upper right", fontsize=5.5)
     ax = axes[1]
     if acc:
         err = np.array([max(acc[n]["step_velocity"], 1e-16) for n in names])

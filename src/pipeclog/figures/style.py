@@ -136,7 +136,7 @@ def plain_log_ticks(ax):
 
 
 # offsets (points) tried around a marker, nearest first
-_LABEL_OFFSETS = [(dx * r, dy * r) for r in (1.0, 1.8, 2.8)
+_LABEL_OFFSETS = [(dx * r, dy * r) for r in (1.0, 1.8, 2.8, 4.0)
                   for dx, dy in ((5, 3), (5, -9), (-5, 3), (-5, -9), (0, 8), (0, -14))]
 
 
@@ -163,10 +163,21 @@ def place_labels(ax, xs, ys, texts, fontsize=5.5):
                 best = (t, box)
                 break
             t.remove()
-        if best is None:
-            dx, dy = _LABEL_OFFSETS[-1]
+        if best is None:  # no free place: the one inside the axes meeting the fewest labels
+            scored = []
+            for dx, dy in _LABEL_OFFSETS:
+                t = ax.annotate(texts[i], (xs[i], ys[i]), xytext=(dx, dy),
+                                textcoords="offset points", fontsize=fontsize,
+                                ha="left" if dx >= 0 else "right")
+                box = t.get_window_extent(renderer)
+                out = not (inside.x0 <= box.x0 and box.x1 <= inside.x1
+                           and inside.y0 <= box.y0 and box.y1 <= inside.y1)
+                scored.append((100 * out + sum(box.overlaps(b) for b in placed), dx, dy))
+                t.remove()
+            _, dx, dy = min(scored)
             t = ax.annotate(texts[i], (xs[i], ys[i]), xytext=(dx, dy),
-                            textcoords="offset points", fontsize=fontsize, ha="left",
+                            textcoords="offset points", fontsize=fontsize,
+                            ha="left" if dx >= 0 else "right",
                             arrowprops=dict(arrowstyle="-", lw=0.3, color="0.5"))
             best = (t, t.get_window_extent(renderer))
         placed.append(best[1])
