@@ -2,10 +2,12 @@
 # grid (config/paper.yaml has the paper's counts and its dt). Target: `snakemake -c2 figures`
 # in at most 20 minutes on a 2-core laptop.
 #
-# Engine: the `fast` preset (dt = 1e-3 s, tol = 1e-3): paper_checks/speed_accuracy.md
-# measures it at 0.17x the cost of the paper's settings with J indistinguishable from the
-# finest setting (dt = 1.25e-4 s, tol = 1e-6) at 24 trials per scene, so a laptop buys
-# more trials with it; config/paper.yaml keeps the paper's dt = 5e-4 s.
+# Engine: the `fast` preset (dt = 1e-3 s, tol = 1e-3), 0.16x the paper preset's cost, so a
+# laptop buys more trials. paper_checks/speed_accuracy.md (config/speed_accuracy.yaml, 512-1536
+# paired trials a scene) puts its J within -0.044 [-0.075, -0.012] of a converged reference
+# at every N = 50 scene (the paper preset: -0.057 [-0.087, -0.026]), but it cannot hold a bare
+# three-disk arch (its loose solves release the arch from a creeping bed): read its J near
+# the onset with care. config/paper.yaml keeps the paper preset (dt = 5e-4 s).
 # Sizing: `pipeclog bench` measures the fast preset at 0.008, 0.016, 0.024, 0.058, 0.15 and
 # 1.3 core-s per trial for N = 25, 40, 50, 100, 200, 500: ~10 core-minutes of trials here;
 # the ~290 jobs' start-up (~1.7 core-s each) and the figures come on top.
