@@ -53,7 +53,7 @@ def test_the_presets_are_priced_apart():
     paper = grid.trial_cost_seconds(500, "paper", model)
     fine = grid.trial_cost_seconds(500, "fine", model)
     assert fast == 1.22 and paper == 11.1
-    assert fine == pytest.approx(9.65 * paper)  # speed_accuracy.md's ratio at N = 50
+    assert fine == pytest.approx(9.07 * paper)  # speed_accuracy.md's ratio at N = 50
     cfg = paper_config()
     cfg["sweeps"]["n_scan"]["accuracy"] = "fast"
     assert grid.runtime_minutes(cfg, job(500, 0, 250)) == math.ceil(
@@ -106,7 +106,8 @@ def test_the_shipped_costs_are_the_documented_measurement():
     assert (f"seconds per trial {f[25]}, {f[40]}, {f[50]}, {f[100]}, {f[200]}, {f[500]} for "
             "N = 25, 40, 50, 100, 200, 500") in text
     assert f"costs {model['job_overhead_seconds']} core-s besides its trials" in text
-    ratio = re.search(r"cost 1\.605 core-s per trial \((\d+\.\d+)x the baseline",
+    ratio = re.search(r"`preset=fine` = [^:]*: cost \d+\.\d+ core-s per trial "
+                      r"\((\d+\.\d+)x the baseline",
                       (ROOT / "paper_checks" / "speed_accuracy.md").read_text())
     assert float(ratio[1]) == model["ratio_to_paper"]["fine"]
 
@@ -116,10 +117,10 @@ def test_bench_writes_a_cost_model_the_runtimes_read(tmp_path):
            "job_overhead_seconds": 2.0,
            "machine": {"processor": "node", "cores": 64}}
     model = bench.cost_model(out)
-    assert model["ratio_to_paper"] == {"fine": 9.65}  # the shipped ratio, fine not measured
+    assert model["ratio_to_paper"] == {"fine": 9.07}  # the shipped ratio, fine not measured
     f = tmp_path / "mine.yaml"
     f.write_text(yaml.safe_dump(model, sort_keys=False))
     loaded = grid.load_cost_model(f)
     assert grid.trial_cost_seconds(500, "paper", loaded) == 20.0
-    assert grid.trial_cost_seconds(500, "fine", loaded) == pytest.approx(9.65 * 20.0)
+    assert grid.trial_cost_seconds(500, "fine", loaded) == pytest.approx(9.07 * 20.0)
     assert "node" in loaded["source"]
