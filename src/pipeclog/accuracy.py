@@ -144,7 +144,6 @@ def recorded_steps():
                 pr["recording"] = f"N={N} {pr['phase']} step {pr['step']}"
             out.extend(probs)
         _RECORDED["steps"] = out
-        _RECORDED["p"] = {N: rec.kernel(x * D_DISK, 1.0, mu, mu) for N, x, mu, *_ in RECORDINGS}
     return _RECORDED["steps"]
 
 
@@ -152,8 +151,9 @@ def impulse_errors(settings: EngineSettings) -> dict:
     """Largest relative errors over the recorded steps of the normal and tangential impulses
     and of the relative velocities, against the tight solve; and the sweeps it took."""
     worst = {"impulse_n": 0.0, "impulse_t": 0.0, "velocity": 0.0, "sweeps": 0}
+    # the setting's solver settings at the recording's dt (the geometry is the problem's)
+    rec_p = settings.replace(dt=EngineSettings().dt).kernel(1.0, 1.0, 0.4, 0.4)
     for pr in recorded_steps():
-        rec_p = settings.replace(dt=EngineSettings().dt).kernel(1.0, 1.0, 0.4, 0.4)
         r, it = solverdump.solve_again(pr, rec_p)
         ref = np.asarray(pr["r_tight"])
         rn, rt = r[0::2] - ref[0::2], r[1::2] - ref[1::2]
