@@ -5,6 +5,8 @@
 #       results/contact_model/figures/contact_model.png, .../paper_checks/contact_model.md
 
 _CONTACT_SWEEPS = _figs.sweeps_of("contact_model")
+# the table's sweeps beyond the figure's: the soft clog criterion tightened ("at rest")
+_CONTACT_TABLE = _CONTACT_SWEEPS + [s for s in ("soft_k1e8_rest",) if s in config["sweeps"]]
 CONTACT = (
     [f"{RESULTS}/figures/contact_model.png", f"{RESULTS}/paper_checks/contact_model.md"]
     if all(s in config["sweeps"] for s in _CONTACT_SWEEPS)
@@ -14,7 +16,7 @@ CONTACT = (
 
 rule contact_model_table:
     input:
-        [f"{RESULTS}/sweeps/{s}.nc" for s in _CONTACT_SWEEPS],
+        [f"{RESULTS}/sweeps/{s}.nc" for s in _CONTACT_TABLE],
     output:
         f"{RESULTS}/paper_checks/contact_model.md",
     log:

@@ -104,7 +104,8 @@ class Arch:
     D = 0.025
     K_N, E = 1.0e8, 0.3
 
-    def __init__(self):
+    def __init__(self, k_n=None):
+        self.K_N = k_n or self.K_N
         theta = math.acos(0.5 * self.D / (2 * R_DISK) - 0.5)
         self.s = bodies([(R_DISK, R_DISK), (self.D / 2, R_DISK + 2 * R_DISK * math.sin(theta)),
                          (self.D - R_DISK, R_DISK)])
@@ -136,6 +137,35 @@ def test_static_arch_fails_at_the_rigid_threshold():
             break
         mu -= 0.005
     assert MU_C - 0.03 < mu < MU_C + 0.005, mu
+
+
+def _threshold(k_n, steps=18):
+    """The friction below which the held arch (mu = 1.5, plate removed) gives way, by
+    bisection: each trial starts from the same held state, sets mu and runs 0.05 s; it gave
+    way when its top disk dropped more than 1e-5 m (the elastic settling under the new
+    friction is ~m g / k_n, below that from k_n = 1e7 N/m^2)."""
+    def holds(mu):
+        a = Arch(k_n)
+        a.run(1.5, True, 0.02)
+        y0 = a.run(1.5, False, 0.03)[0][1]
+        return y0 - a.run(mu, False, 0.05)[0][1] < 1e-5
+
+    lo, hi = 0.3, 1.0
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if holds(mid) else (mid, hi)
+    return hi
+
+
+def test_arch_threshold_approaches_the_rigid_one_as_the_contacts_stiffen():
+    """Bisected in mu, the soft arch's threshold nears the rigid (static balance) mu_c as k_n
+    grows over two decades (measured: relative errors -6.9e-4, -1.5e-4, -8.9e-5 at k_n =
+    1e7, 1e8, 1e9 N/m^2; the bisection resolves 4e-6): the soft statics converge to the rigid
+    ones, from below (a compliant arch creeps before it fails)."""
+    err = [(_threshold(k) - MU_C) / MU_C for k in (1.0e7, 1.0e8, 1.0e9)]
+    assert all(-2e-3 < e < 1e-5 for e in err), err
+    assert abs(err[0]) > abs(err[1]) > abs(err[2]), err
+    assert abs(err[2]) < 2e-4, err
 
 
 def test_arch_released_from_the_plate_holds_or_falls():

@@ -24,9 +24,10 @@ NS = {"n_scan": [25, 40], "mu_scan": [50], "n40_d10": [40], "n40_d12": [40]}
 CONTACT = {"rigid_warm": {}, "rigid_cold": {"cold_start": True},
            "soft_k1e7": {"model": "soft", "stiffness": 1e7, "restitution": 0.1},
            "soft_k3e7": {"model": "soft", "stiffness": 3e7, "restitution": 0.1},
-           "soft_k1e8": {"model": "soft", "stiffness": 1e8, "restitution": 0.1}}
+           "soft_k1e8": {"model": "soft", "stiffness": 1e8, "restitution": 0.1},
+           "soft_k1e9": {"model": "soft", "stiffness": 1e9, "restitution": 0.1}}
 for _name in CONTACT:
-    MUS[_name], NS[_name] = [0.4], [25]
+    MUS[_name], NS[_name] = [0.4, 0.6], [25]
 DS = {"n40_d12": 0.012}
 T = 12
 G = 6.0  # N/m, about the weight of a 10 mm steel disk

@@ -45,26 +45,47 @@ def test_chunk_records_the_model():
     assert set(np.unique(ds.outcome.values)) <= {0, 1, 2} and ds.healthy.dims == ("trial",)
 
 
-def _sweep(outcome, settings):
+def _sweep(outcome, settings, t_clog=None):
+    """A sweep of 2 D/d x 2 mu x 4 trials (outcome[mu][D/d][trial]; 2 = undecided)."""
     import xarray as xr
 
-    o = np.asarray(outcome, float).reshape(2, 1, 1, -1)
+    o = np.moveaxis(np.asarray(outcome, float), 0, 1)[:, :, None, :]
+    t = np.where(o == 1, 0.1 if t_clog is None else t_clog, np.nan)
+    dims = ("D_over_d", "mu", "N", "trial")
     ds = xr.Dataset(
-        {"outcome": (("D_over_d", "mu", "N", "trial"), o),
-         "healthy": (("D_over_d", "mu", "N", "trial"), np.ones_like(o))},
-        coords={"D_over_d": [2.5, 2.6], "mu": [0.4], "N": [25], "trial": np.arange(o.shape[-1]),
-                "d": 0.01})
+        {"outcome": (dims, o), "healthy": (dims, np.ones_like(o)), "t_clog": (dims, t)},
+        coords={"D_over_d": [2.5, 2.6], "mu": [0.4, 0.6], "N": [25],
+                "trial": np.arange(o.shape[-1]), "d": 0.01})
     ds.attrs["engine_settings"] = json.dumps(settings)
     return ds
+
+
+SOFT7 = {"model": "soft", "stiffness": 1e7, "restitution": 0.1, "stop_speed": 1e-6}
+MU06 = [[0, 0, 0, 0], [0, 0, 0, 0]]
 
 
 def test_contact_study_table_counts_discordant_pairs():
     from pipeclog.contact_study import table
 
-    warm = _sweep([[1, 1, 0, 0], [1, 0, 0, 0]], {})
-    soft = _sweep([[1, 0, 0, 1], [1, 0, 0, 2]], {"model": "soft", "stiffness": 1e7,
-                                                 "restitution": 0.1})
-    md = table([warm, soft], ["rigid_warm", "soft_k1e7"])
-    assert "| 2.5 | 0.50 [" in md and "soft, k_n = 1e+07 N/m^2, e = 0.1" in md
-    # pairs decided in both: 4 at 2.5 (2 differ), 3 at 2.6 (none differ): 2 of 7
-    assert "| soft, k_n = 1e+07 N/m^2, e = 0.1 | 0.29 [" in md and "of 7 |" in md
+    warm = _sweep([[[1, 1, 0, 0], [1, 0, 0, 0]], MU06], {})
+    cold = _sweep([[[0, 0, 0, 0], [0, 0, 0, 0]], MU06], {"cold_start": True})
+    soft = _sweep([[[1, 0, 0, 1], [1, 0, 0, 2]], MU06], SOFT7)
+    stiff = _sweep([[[1, 1, 0, 0], [1, 0, 0, 0]], MU06], {**SOFT7, "stiffness": 1e8})
+    # the soft variant at 1e7 with a stricter clog criterion: one of its clogs flows
+    rest = _sweep([[[1, 0, 0, 0], [1, 0, 0, 2]], MU06], {**SOFT7, "stop_speed": 1e-8},
+                  t_clog=0.3)
+    md = table([rest, soft, warm, stiff, cold], ["rest", "soft", "warm", "stiff", "cold"])
+    assert "## mu = 0.4" in md and "## mu = 0.6" in md
+    assert "| 2.5 | 0.50 [" in md and "soft, k_n = 1e+07 N/m^2, e = 0.1 |" in md
+    # against the warm start, pairs decided in both: 4 at 2.5 (2 differ), 3 at 2.6 (none
+    # differ): 2 of 7, dJ = (1 - 1) / 7; against the cold start 3 of 7 differ, dJ = +3/7
+    row = next(r for r in md.splitlines() if r.startswith("| soft, k_n = 1e+07 N/m^2, e = 0.1 |"))
+    assert "| 0.125 | +0.000 [" in row and "0.29 [" in row and "of 7 |" in row
+    assert "| +0.429 [" in row and "0.43 [" in row
+    # one stiffness up: 1e7 -> 1e8 differ in 2 of 7 pairs, dJ = 0
+    assert "| soft, k_n = 1e+07 N/m^2, e = 0.1 | soft, k_n = 1e+08 N/m^2, e = 0.1 | +0.000 [" in md
+    # at rest: 1 of the 3 clogs of the default criterion flows with the strict one
+    assert "| 1 of 3 | 0.125 | 0.1000 / 0.3000 |" in md
+    # the warm start must be there
+    with pytest.raises(ValueError, match="no rigid warm-start sweep"):
+        table([soft, cold], ["soft", "cold"])

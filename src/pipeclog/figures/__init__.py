@@ -72,7 +72,7 @@ FIGURES = {
         _f("clog_movie", "networks", "probes/movie", formats=("gif",)),
         Figure("contact_model", "contact:plot_contact_model",
                tuple(f"sweeps/{s}" for s in ("rigid_warm", "rigid_cold", "soft_k1e7",
-                                             "soft_k3e7", "soft_k1e8")),
+                                             "soft_k3e7", "soft_k1e8", "soft_k1e9")),
                study="config/contact_model.yaml"),
     )
 }

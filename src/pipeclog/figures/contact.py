@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 
+from ..soft_model import SoftSettings
 from . import data, style
 from .probability import _errorbar, _J_axes
 
@@ -16,28 +17,30 @@ def variant(ds, tex: bool = True) -> str:
     s = json.loads(ds.attrs.get("engine_settings", "{}"))
     if s.get("model") != "soft":
         return "rigid, cold start" if s.get("cold_start") else "rigid, warm start"
+    stop = float(s.get("stop_speed", SoftSettings().stop_speed))
+    rest = "" if stop == SoftSettings().stop_speed else f", at rest below {stop:g} m/s"
     if not tex:
-        return f"soft, k_n = {float(s['stiffness']):.0e} N/m^2, e = {s['restitution']:g}"
+        return f"soft, k_n = {float(s['stiffness']):.0e} N/m^2, e = {s['restitution']:g}{rest}"
     m, e = f"{float(s['stiffness']):.0e}".split("e")
     k = rf"{m} \times 10^{{{int(e)}}}" if m != "1" else rf"10^{{{int(e)}}}"
-    return rf"soft, $k_n = {k}$ N/m$^2$, $e = {s['restitution']:g}$"
+    return rf"soft, $k_n = {k}$ N/m$^2$, $e = {s['restitution']:g}${rest}"
 
 
 def plot_contact_model(*datasets_and_out):
-    """J vs D/d, one curve per dataset (the last argument is the output)."""
+    """J vs D/d, one panel per friction coefficient of the first dataset, one curve per
+    dataset (the last argument is the output)."""
     *datasets, out = datasets_and_out
-    fig, ax = style.figure(height=2.8)
-    ax = ax[0, 0]
+    mus = [float(m) for m in data.coord(datasets[0], "mu")]
+    N = float(data.coord(datasets[0], "N")[0])
+    fig, axes = style.figure(width=style.COLUMN * len(mus), height=2.8, ncols=len(mus))
     colors = ["k", "0.55", *style.colors(max(len(datasets) - 2, 1), "plasma")]
-    for k, ds in enumerate(datasets):
-        mu, N = float(data.coord(ds, "mu")[0]), float(data.coord(ds, "N")[0])
-        x, J, lo, hi = data.j_curve(ds, mu=mu, N=N)
-        if len(x):
-            _errorbar(ax, x, J, lo, hi, color=colors[k], marker=style.MARKERS[k % 10], ms=3,
-                      label=variant(ds))
-    _J_axes(ax)
-    ds0 = datasets[0]
-    ax.set_title(style.params(N=float(data.coord(ds0, "N")[0]),
-                              mu=float(data.coord(ds0, "mu")[0])))
-    style.legend(ax, fontsize=5.5)
+    for ax, mu in zip(axes[0], mus, strict=True):
+        for k, ds in enumerate(datasets):
+            x, J, lo, hi = data.j_curve(ds, mu=mu, N=N)
+            if len(x):
+                _errorbar(ax, x, J, lo, hi, color=colors[k], marker=style.MARKERS[k % 10],
+                          ms=3, label=variant(ds))
+        _J_axes(ax)
+        ax.set_title(style.params(N=N, mu=mu))
+    style.legend(axes[0, 0], fontsize=5.5)
     return style.save(fig, out)
