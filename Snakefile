@@ -64,6 +64,7 @@ wildcard_constraints:
 
 
 include: "workflow/simulate.smk"
+include: "workflow/campaign.smk"
 
 
 include: "workflow/figures.smk"

@@ -88,6 +88,42 @@ properties:
       cost_file:
         type: string
         description: "measured cost model (written by pipeclog bench --save-costs FILE), relative to the repository root; default src/pipeclog/costs.yaml"
+  campaign:
+    type: object
+    additionalProperties: false
+    required: [archive, parts]
+    description: "a long campaign in parts (pipeclog.archive): `snakemake --cores 2 campaign_<part> --configfile ...` simulates one part's chunks and archives them in <archive>/<part>.npz (.json index, .tsv J per point), to commit; a chunk an archive holds is restored from it instead of simulated, on any machine"
+    properties:
+      archive:
+        type: string
+        pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
+        description: "folder of the archives, relative to the repository root (e.g. paper_checks/paper/campaign)"
+      parts:
+        type: object
+        minProperties: 1
+        description: "part name -> its pieces; every grid point in at most one part (checked)"
+        propertyNames:
+          pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+        additionalProperties:
+          type: array
+          minItems: 1
+          description: "the part's pieces: grid points of sweeps"
+          items:
+            type: object
+            additionalProperties: false
+            required: [sweep]
+            properties:
+              sweep: {type: string, description: "a sweep of this config"}
+              select:
+                type: object
+                description: "the sweep's points in this piece: coordinate (D_over_d, mu, N) -> list of its values (absent: every point)"
+                propertyNames: {enum: [D_over_d, mu, N]}
+                additionalProperties: {type: array, items: {type: number}, minItems: 1}
+              bulk_at:
+                type: object
+                description: "points whose bulk contacts the archive keeps (coordinate -> values; absent: none): the force distributions of Fig. S6 read a few points, and bulk contacts elsewhere would be most of the archive"
+                propertyNames: {enum: [D_over_d, mu, N]}
+                additionalProperties: {type: array, items: {type: number}, minItems: 1}
   sweeps:
     type: object
     minProperties: 1

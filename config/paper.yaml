@@ -6,12 +6,22 @@
 #              N in {25, 40, 50, 75, 100, 200, 500}; N_t >= 500 (N <= 200), 300 (N = 500)
 #   d = 12 mm: D = 24, 25.2, 26.4, 27.6, 28.8, 30, 30.6, 31.2, 31.8, 32.76, 33, 34.2, 33.6,
 #              34.8, 35.4, 36 mm; mu = 0.4; N = 40; N_t >= 500
-# Chunks of 250 trials: every simulation job costs ~2 core-s besides its trials (interpreter,
-# imports, kernel cache, file; `pipeclog bench`), so 576 jobs cost 0.3 core-hours of start-up
-# where chunks of 50 (2812 jobs) cost 1.7; the longest job (250 trials of N = 500, paper
-# preset) takes ~40 min. Results do not depend on the chunking.
+# Chunks of 250 trials (100 for n_scan, whose N = 500 trials cost ~11 core-s each): every
+# simulation job costs ~1.5 core-s besides its trials (interpreter, imports, kernel cache,
+# file; `pipeclog bench`). Results do not depend on the chunking.
 # Engine settings: the paper preset (Methods: dt = 5e-4 s, N_s = 2000 discharge steps, clog
-# below 1e-6 m/s). Run: snakemake -c<cores> --configfile config/paper.yaml simulations
+# below 1e-6 m/s) for every sweep: paper_checks/speed_accuracy.md finds no cheaper preset whose
+# J matches a converged reference better (every preset, this one included, is within ~0.05).
+#
+# The campaign (~29 core-hours projected by `pipeclog bench`: ~15 h on 2 cores) runs in parts
+# (`campaign` below), each within ~1 h on 2 cores; a part's chunks are archived in
+# paper_checks/paper/campaign/<part>.npz and committed, so the parts can run in any order, on
+# any machine, and later runs restore them instead of simulating:
+#   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml   # one part; commit
+#       paper_checks/paper/campaign/<part>.{npz,json,tsv}
+#   snakemake --cores 2 campaign_status --configfile config/paper.yaml   # which are archived
+#   snakemake --cores 2 all --configfile config/paper.yaml               # when all are: every
+#       figure and the checks, from the archives (on a cluster: the same, --profile slurm)
 name: paper  # outputs under results/paper/
 publish:
   figures: figures/paper
@@ -29,8 +39,8 @@ sweeps:
     mu: [0.4]
     N: [25, 40, 50, 75, 100, 200, 500]
     trials: {default: 500, 500: 300}
-    chunk: 250
-    observables: [core, arch, bulk]
+    chunk: 100
+    observables: [core, arch]
     accuracy: paper
   mu_scan:
     description: "Fig. 2(b,c), S1, S2, S4-S6: J(D/d) and arches for all mu at N = 50, d = 10 mm"
@@ -61,5 +71,113 @@ sweeps:
     N: [40]
     trials: 500
     chunk: 250
-    observables: [core, arch, bulk]
+    observables: [core, arch]
     accuracy: paper
+  # ---- refinement near the published edges, for paper_checks only (`snakemake figures` does
+  # not run them): points 0.02 apart within 0.1 of (D/d)_c = 2.45 at mu = 0.4 for every N of
+  # Fig. 2(a) up to 200, and of Eq. 8's edge at each mu whose edge lies in 2 < D/d < 3, as in
+  # config/config.yaml; 256 trials a point (0 clogs of 256: J < 0.015 at 95%).
+  onset_N:
+    description: "paper_checks: the onset of clogging near (D/d)_c = 2.45 at mu = 0.4, N = 25 ... 200"
+    d: 0.01
+    D_over_d: [2.35, 2.37, 2.39, 2.41, 2.43, 2.45, 2.47, 2.49, 2.51, 2.53, 2.55]
+    mu: [0.4]
+    N: [25, 40, 50, 75, 100, 200]
+    trials: 256
+    chunk: 128
+    observables: [core]
+    accuracy: paper
+    sweep_figure: false
+  onset_mu01:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge 2.960 at mu = 0.1, N = 50"
+    d: 0.01
+    D_over_d: [2.86, 2.88, 2.90, 2.92, 2.94, 2.96, 2.98, 3.00]
+    mu: [0.1]
+    N: [50]
+    trials: 256
+    chunk: 128
+    observables: [core]
+    accuracy: paper
+    sweep_figure: false
+  onset_mu025:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge 2.765 at mu = 0.25, N = 50"
+    d: 0.01
+    D_over_d: [2.67, 2.69, 2.71, 2.73, 2.75, 2.77, 2.79, 2.81, 2.83, 2.85, 2.87]
+    mu: [0.25]
+    N: [50]
+    trials: 256
+    chunk: 128
+    observables: [core]
+    accuracy: paper
+    sweep_figure: false
+  onset_mu03:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge 2.670 at mu = 0.3, N = 50"
+    d: 0.01
+    D_over_d: [2.57, 2.59, 2.61, 2.63, 2.65, 2.67, 2.69, 2.71, 2.73, 2.75, 2.77]
+    mu: [0.3]
+    N: [50]
+    trials: 256
+    chunk: 128
+    observables: [core]
+    accuracy: paper
+    sweep_figure: false
+  onset_mu05:
+    description: "paper_checks: the onset of clogging near Eq. 8's edge 2.200 at mu = 0.5, N = 50"
+    d: 0.01
+    D_over_d: [2.10, 2.12, 2.14, 2.16, 2.18, 2.20, 2.22, 2.24, 2.26, 2.28, 2.30]
+    mu: [0.5]
+    N: [50]
+    trials: 256
+    chunk: 128
+    observables: [core]
+    accuracy: paper
+    sweep_figure: false
+# The campaign's parts: each a set of grid points, ~0.5-2.8 core-hours (projected with the
+# paper preset's measured cost per N), so that one fits a working session on 2 cores. Bulk
+# contacts are archived only where Fig. S6 reads them (n40_d10 at its D/d family, mu_scan at
+# D/d = 2.7).
+campaign:
+  archive: paper_checks/paper/campaign
+  parts:
+    n40:
+      - {sweep: n40_d10, bulk_at: {D_over_d: [2.5, 2.6, 2.7, 2.8, 2.9]}}
+      - {sweep: n40_d12}
+    mu_a:
+      - {sweep: mu_scan, select: {mu: [0.1, 0.25]}, bulk_at: {D_over_d: [2.7]}}
+      - {sweep: onset_mu01}
+      - {sweep: onset_mu025}
+    mu_b:
+      - {sweep: mu_scan, select: {mu: [0.3, 0.4]}, bulk_at: {D_over_d: [2.7]}}
+      - {sweep: onset_mu03}
+    mu_c:
+      - {sweep: mu_scan, select: {mu: [0.5, 0.6]}, bulk_at: {D_over_d: [2.7]}}
+      - {sweep: onset_mu05}
+    mu_d:
+      - {sweep: mu_scan, select: {mu: [0.75, 0.9]}, bulk_at: {D_over_d: [2.7]}}
+    n_a:
+      - {sweep: n_scan, select: {N: [25, 40, 50]}}
+      - {sweep: onset_N, select: {N: [25, 40, 50]}}
+    n_b:
+      - {sweep: n_scan, select: {N: [75]}}
+      - {sweep: onset_N, select: {N: [75]}}
+    n_c:
+      - {sweep: n_scan, select: {N: [100]}}
+      - {sweep: onset_N, select: {N: [100]}}
+    n_d:
+      - {sweep: n_scan, select: {N: [200], D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6]}}
+    n_e:
+      - {sweep: n_scan, select: {N: [200], D_over_d: [2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]}}
+    n_f:
+      - {sweep: onset_N, select: {N: [200]}}
+    n500_a:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.0, 2.1, 2.2]}}
+    n500_b:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.3, 2.4, 2.5]}}
+    n500_c:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.55, 2.6, 2.65]}}
+    n500_d:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.7, 2.73, 2.75]}}
+    n500_e:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.8, 2.85, 2.9]}}
+    n500_f:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.95, 3.0]}}

@@ -5,7 +5,16 @@
 # there). The rules only call the package.
 
 
+from pipeclog import archive as _archive
+
+# chunks the campaign archive holds (config campaign.archive; pipeclog.archive): restored from
+# it, not simulated. ancient(): an archive written after its chunks does not make them stale.
+_ARCHIVED = _archive.chunk_sources(config["campaign"]["archive"]) if "campaign" in config else {}
+
+
 rule simulate:
+    input:
+        archive=lambda w: [ancient(p) for p in _archive.source_of(_ARCHIVED, w)],
     output:
         chunk="results/{cfg}/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.nc",
     log:
@@ -18,6 +27,9 @@ rule simulate:
         observables=lambda w: " ".join(grid.observables(config["sweeps"][w.sweep])),
         seed=config["seed"],
         mu_w=lambda w: grid.mu_w_option(config["sweeps"][w.sweep]),
+        restore=lambda w: " ".join(
+            f"--from-archive {p}" for p in _archive.source_of(_ARCHIVED, w)
+        ),
     threads: config["jobs"]["threads"]
     resources:
         mem_mb=config["jobs"]["mem_mb"],
@@ -31,7 +43,7 @@ rule simulate:
         " --N {wildcards.N} {params.mu_w} --trials {wildcards.start}:{wildcards.stop}"
         " --accuracy {params.accuracy} --engine {params.engine:q}"
         " --observables {params.observables} --seed {params.seed} --threads {threads}"
-        " --output {output.chunk} > {log} 2>&1"
+        " {params.restore} --output {output.chunk} > {log} 2>&1"
 
 
 rule aggregate:

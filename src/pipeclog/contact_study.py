@@ -48,7 +48,8 @@ def roles(datasets):
     cold = next((ds for ds in rigid if settings(ds).get("cold_start")), None)
     default_stop = SoftSettings().stop_speed
     soft = [ds for ds in datasets if is_soft(ds)]
-    softs = sorted((ds for ds in soft if settings(ds).get("stop_speed", default_stop) == default_stop),
+    softs = sorted((ds for ds in soft
+                    if settings(ds).get("stop_speed", default_stop) == default_stop),
                    key=lambda ds: settings(ds)["stiffness"])
     rests = []
     for ds in soft:

@@ -23,6 +23,7 @@ ones (a last, partial chunk is redone whole).
 from __future__ import annotations
 
 import copy
+import json
 import math
 import re
 import shlex
@@ -299,7 +300,65 @@ def check_config(config: dict) -> dict:
                                   mu_w=sweep.get("mu_w"))
         except ValueError as err:
             raise ConfigError(f"config key {where}: {err}") from None
+    _check_campaign(config)
     return config
+
+
+def _check_campaign(config: dict) -> None:
+    """Each piece of a campaign part names a sweep of the config and values of its grid, and
+    no grid point belongs to two parts (its chunks would be archived twice)."""
+    parts = (config.get("campaign") or {}).get("parts", {})
+    owner = {}
+    for part, pieces in parts.items():
+        for k, piece in enumerate(pieces):
+            where = f"campaign.parts.{part}[{k}]"
+            name = piece["sweep"]
+            if name not in config["sweeps"]:
+                raise ConfigError(f"config key {where}.sweep: {name!r} is not a sweep of the "
+                                  f"config (sweeps: {sorted(config['sweeps'])})")
+            sweep = config["sweeps"][name]
+            for key in ("select", "bulk_at"):
+                for coord, values in (piece.get(key) or {}).items():
+                    grid_values = {_seed_key(v) for v in sweep[coord]}
+                    bad = [v for v in values if _seed_key(v) not in grid_values]
+                    if bad:
+                        raise ConfigError(f"config key {where}.{key}.{coord}: {bad} not in "
+                                          f"sweeps.{name}.{coord} {sweep[coord]}")
+            for point in part_points(sweep, piece.get("select")):
+                key = (name, *(_seed_key(v) for v in point[:2]), int(point[2]))
+                if key in owner:
+                    raise ConfigError(f"config key {where}: the point D_over_d={point[0]}, "
+                                      f"mu={point[1]}, N={point[2]} of sweep {name} is also "
+                                      f"in part {owner[key]}")
+                owner[key] = part
+
+
+def part_points(sweep: dict, select: dict | None):
+    """The sweep's grid points (D_over_d, mu, N) that a part's ``select`` keeps."""
+    keep = {c: {_seed_key(v) for v in values} for c, values in (select or {}).items()}
+    for point in points(sweep):
+        coords = dict(zip(("D_over_d", "mu", "N"), point, strict=True))
+        if all(_seed_key(coords[c]) in values for c, values in keep.items()):
+            yield point
+
+
+def part_bulk_json(config: dict, part: str) -> str:
+    """The part's ``bulk_at`` per sweep, as pipeclog.archive pack's --bulk-at takes it."""
+    return json.dumps({piece["sweep"]: piece["bulk_at"]
+                       for piece in config["campaign"]["parts"][part] if piece.get("bulk_at")},
+                      sort_keys=True)
+
+
+def part_chunks(config: dict, part: str) -> list[tuple[str, dict]]:
+    """(chunk path, bulk_at) for every chunk of a campaign part, in config order."""
+    pieces = config["campaign"]["parts"][part]
+    out = []
+    for piece in pieces:
+        name = piece["sweep"]
+        wanted = set(part_points(config["sweeps"][name], piece.get("select")))
+        for path in chunk_paths(config, name, points_wanted=wanted):
+            out.append((path, piece.get("bulk_at") or {}))
+    return out
 
 
 def engine_settings(sweep: dict):
@@ -387,11 +446,14 @@ def points(sweep: dict):
                 yield float(D_over_d), float(mu), int(N)
 
 
-def chunk_paths(config: dict, name: str) -> list[str]:
+def chunk_paths(config: dict, name: str, points_wanted=None) -> list[str]:
+    """The chunk files of a sweep (of its points in ``points_wanted``, if given)."""
     sweep = config["sweeps"][name]
     h = settings_hash(sweep, config.get("seed", DEFAULT_SEED))
     out = []
     for D_over_d, mu, N in points(sweep):
+        if points_wanted is not None and (D_over_d, mu, N) not in points_wanted:
+            continue
         for a, b in chunk_ranges(sweep, N, D_over_d, mu):
             out.append(
                 CHUNK.format(

@@ -164,14 +164,19 @@ def aggregate(
             )
         owner[(*pos, t)] = i
         where.append((*pos, t))
-    per_trial = [n for n in chunks[0].data_vars if chunks[0][n].dims == ("trial",)]
+    # every per-trial variable of any chunk: a chunk restored from the campaign archive
+    # (pipeclog.archive) lacks the solver diagnostics, and its bulk contacts where the archive
+    # did not keep them; those trials stay at the fill value (not recorded)
+    per_trial = list(dict.fromkeys(n for c in chunks for n in c.data_vars
+                                   if c[n].dims == ("trial",)))
     samples = {s for n, s in io.ragged_pairs().items() if n in per_trial}
     out = xr.Dataset(coords={k: (k, v) for k, v in axes.items()})
     out.coords["d"] = float(chunks[0]["d"])
     for name in per_trial:
         arr = np.full(shape, np.nan)
         for c, w in zip(chunks, where, strict=True):
-            arr[w] = c[name].values
+            if name in c:
+                arr[w] = c[name].values
         out[name] = ((*io.POINT_DIMS, "trial"), arr)
     for sample in samples:
         _gather_samples(out, chunks, where, shape, sample)
@@ -207,13 +212,14 @@ def aggregate(
 
 def _gather_samples(out, chunks, where, shape, sample):
     count = next(n for n, s in io.ragged_pairs().items() if s == sample)
-    names = [
-        n
-        for n in chunks[0].data_vars
-        if chunks[0][n].dims == (sample,) and n != f"{sample}_instance"
-    ]
+    names = list(dict.fromkeys(
+        n for c in chunks for n in c.data_vars
+        if c[n].dims == (sample,) and n != f"{sample}_instance"
+    ))
     inst, cols = [], {n: [] for n in names}
     for c, w in zip(chunks, where, strict=True):
+        if count not in c:
+            continue  # this chunk's samples were not kept (pipeclog.archive)
         flat = np.ravel_multi_index(
             tuple(np.broadcast_to(np.asarray(a), w[3].shape) for a in w), shape
         )

@@ -164,14 +164,17 @@ class EngineSettings:
         )
 
 
-# Measured in paper_checks/speed_accuracy.md (N = 50, five scenes near the transition, 24
-# trials each, against dt = 1.25e-4 s with tol = 1e-6): no preset's J differs detectably from
-# the reference's (error E = mean |J - J_ref| at the sampling floor, ~0.07).
+# Measured in paper_checks/speed_accuracy.md. The knob screening (N = 50, five scenes near the
+# transition, 24 trials each) chose them; the paired study with power (512-1536 trials a scene,
+# against a converged reference: nncg to a residual of 1e-6 at dt = 2.5e-4 s) found that every
+# preset's J differs from the reference's by up to ~0.05 at one scene (paper -0.057, fast -0.044
+# at D/d = 2.7, mu = 0.3; fine -0.059 at 2.8): the rigid problem's non-unique forces, not a
+# preset's error alone.
 #   paper  the paper's dt = 5e-4 s; the 20000-sweep cap leaves 8% of trials with a capped
-#          step instead of 62% with 2000, J unchanged; 0.166 core-s per N = 50 trial
-#   fast   dt = 1e-3 s, tol = 1e-3, tested every 10 sweeps: 0.17x the paper's cost, largest
-#          overlap 0.8% of d, J indistinguishable from the reference (p = 0.89)
-#   fine   dt = 2.5e-4 s, tol = 1e-6: ~10x the paper's cost, overlaps 30x smaller, no gain in J
+#          step instead of 62% with 2000; 0.22 core-s per N = 50 trial
+#   fast   dt = 1e-3 s, tol = 1e-3, tested every 10 sweeps: 0.16x the paper's cost, largest
+#          overlap 3% of d; a bare three-disk arch does not hold even at 1.3 mu_c
+#   fine   dt = 2.5e-4 s, tol = 1e-6: ~8x the paper's cost, overlaps 30x smaller, no gain in J
 PRESETS = {
     "paper": EngineSettings(),
     "fast": EngineSettings(dt=1e-3, tol=1e-3, check_every=10, max_discharge_steps=1000,

@@ -126,7 +126,7 @@ def simulate_parser():
         "--accuracy",
         default="paper",
         choices=["fast", "paper", "fine"],
-        help="engine preset (default: paper; dt 5e-4 s, tol 1e-5)",
+        help="engine preset (default: paper; dt 5e-4 s, tol 1e-4)",
     )
     p.add_argument(
         "--engine",
@@ -162,8 +162,39 @@ def simulate_parser():
         default="",
         help="expected settings hash (the chunk directory): refuse on mismatch",
     )
+    p.add_argument(
+        "--from-archive",
+        default="",
+        help="restore the chunk from this campaign archive (pipeclog.archive, .npz) instead "
+        "of simulating it; refused if the archived chunk's settings, seed or trials differ",
+    )
     p.add_argument("--output", required=True, help="netCDF file to write (atomically)")
     return p
+
+
+def _restore(a, h) -> int:
+    """--from-archive: the archived chunk, checked against the options it would run with."""
+    from . import archive
+
+    try:
+        ds = archive.restore(a.from_archive, a.output)
+    except (archive.ArchiveError, io.DatasetError) as err:
+        print(f"simulate-chunk: {err}", file=sys.stderr)
+        return 1
+    want = {"settings_hash": h, "seed": a.seed, "sweep": a.sweep}
+    got = {k: ds.attrs.get(k) for k in want}
+    trials = [int(t) for t in ds.trial.values]
+    point = [float(ds.d), float(ds.D_over_d), float(ds.mu), int(ds.N)]
+    if (got != want or trials != list(a.trials)
+            or point != [a.d, a.D_over_d, a.mu, a.N]):
+        print(f"simulate-chunk: {a.from_archive} holds this chunk with {got}, trials "
+              f"{trials[0]}..{trials[-1]} at {point}; the options ask for {want}, trials "
+              f"{a.trials[0]}..{a.trials[-1]} at {[a.d, a.D_over_d, a.mu, a.N]}",
+              file=sys.stderr)
+        return 1
+    io.write_dataset(ds, a.output)
+    print(f"{a.output}: {len(trials)} trials restored from {a.from_archive}")
+    return 0
 
 
 def main_simulate_chunk(argv=None) -> int:
@@ -188,6 +219,8 @@ def main_simulate_chunk(argv=None) -> int:
             f"--settings-hash={a.settings_hash}: these options hash to {h}; the chunk "
             "would land in the wrong directory"
         )
+    if a.from_archive:
+        return _restore(a, h)
     from .pipeline import simulate_chunk  # deferred: --help and bad options stay fast
 
     argv = sys.argv[1:] if argv is None else list(argv)

@@ -72,10 +72,30 @@ def test_paper_config_is_table2():
     assert cfg["mu_scan"]["mu"] == TABLE2_MU and cfg["mu_scan"]["N"] == [50]
     for name in ("n40_d10", "n40_d12"):
         assert cfg[name]["mu"] == [0.4] and cfg[name]["N"] == [40]
-    for sweep in cfg.values():  # N_t >= 500 for N <= 200, 300 for N = 500
+    for name, sweep in cfg.items():  # N_t >= 500 for N <= 200, 300 for N = 500
         for N in sweep["N"]:
-            assert grid.trials_for(sweep, N) == (300 if N == 500 else 500)
+            # the onset_* refinement points (ours, for the checks): 256 trials a point
+            want = 256 if name.startswith("onset_") else (300 if N == 500 else 500)
+            assert grid.trials_for(sweep, N) == want
         assert sweep["accuracy"] == "paper"
+
+
+def test_paper_campaign_parts_cover_every_point_once():
+    config = grid.load_config(CONFIGS / "paper.yaml")
+    config["name"] = "paper"
+    in_parts = [p for part in config["campaign"]["parts"]
+                for p, _ in grid.part_chunks(config, part)]
+    every = [p for name in config["sweeps"] for p in grid.chunk_paths(config, name)]
+    assert sorted(in_parts) == sorted(every) and len(set(in_parts)) == len(in_parts)
+    # each part's projected cost fits a session: at most 3 core-hours (paper preset per N)
+    for part in config["campaign"]["parts"]:
+        cost = 0.0
+        for path, _ in grid.part_chunks(config, part):
+            stem = path.rsplit("/", 1)[1]
+            N = int(stem.split("_N")[1].split("_")[0])
+            a, b = (int(v) for v in stem.rsplit("_t", 1)[1][:-3].split("-"))
+            cost += (b - a) * grid.trial_cost_seconds(N, "paper")
+        assert cost < 3 * 3600, (part, cost / 3600)
 
 
 def test_ci_config_is_tiny():

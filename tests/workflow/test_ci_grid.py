@@ -339,3 +339,42 @@ def test_clean_checkout_records_a_clean_commit(run):
         ds = io.open_dataset(path)
         assert ds.attrs["git_commit"] == head, path
         assert ds.attrs["chunk_git_commits"] == head, path
+
+
+def test_campaign_part_archived_then_restored(tmp_path):
+    """A campaign in two parts: the first part's target simulates and archives its chunks;
+    a fresh working directory (another machine) with that archive restores them instead of
+    simulating (their logs say so) and simulates only the other part; the sweep's J is the
+    same as from a run that simulated everything."""
+    cfg = {
+        "name": "camp",
+        "seed": 20250101,
+        "sweeps": {"s": {"d": 0.01, "D_over_d": [2.5, 2.8], "mu": [0.4], "N": [10],
+                         "trials": 3, "chunk": 3, "observables": ["core", "arch"],
+                         "accuracy": "fast"}},
+        "campaign": {"archive": "arch", "parts": {
+            "p1": [{"sweep": "s", "select": {"D_over_d": [2.5]}}],
+            "p2": [{"sweep": "s", "select": {"D_over_d": [2.8]}}]}},
+    }
+    path = tmp_path / "camp.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    first, second, whole = (tmp_path / n for n in ("first", "second", "whole"))
+    for d in (first, second, whole):
+        d.mkdir()
+    snakemake(first, "campaign_p1", "-c2", "--config", "allow_dirty=true", configfile=path)
+    status = snakemake(first, "campaign_status", "-c1", configfile=path).stdout
+    assert "p1: archived, 1 chunks, 3 trials" in status and "p2: not archived" in status
+    table = (first / "arch" / "p1.tsv").read_text().splitlines()
+    assert len(table) == 2 and table[1].startswith("s\t0.01\t2.5\t0.4\t10\t3\t")
+    shutil.copytree(first / "arch", second / "arch")  # the archive, committed and checked out
+    snakemake(second, "simulations", "-c2", configfile=path)
+    logs = {p.name: p.read_text() for p in (second / "results" / "camp" / "logs" / "simulate")
+            .rglob("*.log")}
+    assert len(logs) == 2
+    assert sum("restored from" in text for text in logs.values()) == 1
+    snakemake(whole, "simulations", "-c2", configfile=path)
+    a = xr.open_dataset(second / "results" / "camp" / "sweeps" / "s.nc")
+    b = xr.open_dataset(whole / "results" / "camp" / "sweeps" / "s.nc")
+    for name in ("J", "n_clogged", "n_flowed", "n_unhealthy", "outcome"):
+        np.testing.assert_array_equal(a[name].values, b[name].values)
+    np.testing.assert_allclose(a.theta_left.values, b.theta_left.values, rtol=1e-6)

@@ -1,0 +1,285 @@
+"""The campaign archive: finished chunk files kept compactly in the repository, so a long
+campaign can run in parts, on different machines, and be assembled (figures, checks) without
+simulating again.
+
+A *part* of a campaign (config key ``campaign.parts``) is a set of grid points of one or more
+sweeps. When its chunks are finished, ``pack`` writes one archive for it,
+``<campaign.archive>/<part>.npz``, with an index ``<part>.json`` (the chunk paths it holds, its
+provenance) and a table ``<part>.tsv`` (J per point with its counts, interval and cost). On any
+machine, a chunk the index lists is restored from the archive (``restore``, called by
+``pipeclog simulate-chunk --from-archive``) instead of being simulated: the Snakemake rule
+``simulate`` takes the archive as its input when one holds the chunk.
+
+What an archive keeps of a chunk (``KEEP``): the per-trial variables the figures, the checks and
+the health rule read, and the arch contacts; floating-point values as float32 (7 significant
+digits: 1e-9 rad in an arch angle, 1e-7 relative in a force), integers exactly; bulk contacts
+only at the points the part names (``bulk_at``: the figures' force distributions read a few
+points), since at every point they would be most of the archive. A restored chunk carries its
+original provenance attributes, ``restored_from`` (the archive) and ``archived_as`` (what was
+kept); the solver diagnostics an archive drops (residuals, sweep counts) are absent from it, and
+its sweep dataset has them only for the chunks simulated in place.
+
+    python -m pipeclog.archive pack --part NAME --output DIR/NAME.npz [--bulk-at JSON] CHUNK.nc ...
+    python -m pipeclog.archive status --archive DIR --parts NAME ...
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from . import io
+
+# per-trial variables kept (the rest are solver diagnostics, recorded in the chunk files of the
+# machine that ran them)
+KEEP_TRIAL = (
+    "outcome", "healthy", "settled", "final_converged", "remaining", "cap_hits",
+    "h_p_i", "h_p_f", "phi_b", "t_clog", "t_end", "max_penetration", "release_speed",
+    "max_speed_end", "arch_found", "arch_size", "arch_y", "theta_left", "theta_right", "t_f",
+    "N_f_pp", "N_f_pw", "arch_contact_count", "bulk_contact_count",
+)
+KEEP_SAMPLE = {"arch_contact": ("arch_fn", "arch_ft", "arch_kind", "arch_angle"),
+               "bulk_contact": ("bulk_fn",)}
+COORDS = ("d", "D_over_d", "mu", "N")
+COST = ("wall_seconds", "core_seconds", "cpu_seconds")
+FORMAT = 1
+
+
+class ArchiveError(ValueError):
+    """An archive that is missing, corrupt, or does not hold the chunk asked for."""
+
+
+def _key(chunk_path: str) -> str:
+    """The archive key of a chunk: its path from ``chunks/`` on (the run name stays out, so
+    an archive serves any checkout of the config)."""
+    parts = Path(chunk_path).parts
+    if "chunks" not in parts:
+        raise ArchiveError(f"{chunk_path}: not a chunk path (results/<name>/chunks/...)")
+    return "/".join(parts[parts.index("chunks") + 1:])
+
+
+def _selected(ds, select: dict | None) -> bool:
+    if not select:
+        return False
+    return all(any(np.isclose(float(ds[k]), float(v)) for v in values)
+               for k, values in select.items())
+
+
+def _packed(values: np.ndarray) -> np.ndarray:
+    return values.astype(np.float32) if values.dtype.kind == "f" else values
+
+
+def pack(paths, output, part: str = "", bulk_at: dict | None = None,
+         allow_dirty: bool = False) -> dict:
+    """Write the archive of these chunk files (``output``: the .npz; the .json index and .tsv
+    table beside it); returns the index. ``bulk_at``: {sweep: {coordinate: values}}, the
+    points whose bulk contacts are kept. Chunks made from a checkout with uncommitted changes
+    are refused unless ``allow_dirty``: an archive stands for committed code."""
+    output = Path(output)
+    bulk_at = bulk_at or {}
+    arrays, entries = {}, []
+    for i, path in enumerate(sorted(str(p) for p in paths)):
+        ds = io.open_dataset(path, kind="chunk")
+        commit = str(ds.attrs.get("git_commit", "unknown"))
+        if not allow_dirty and (commit.endswith("-dirty") or commit == "unknown"):
+            raise ArchiveError(f"{path}: made by git {commit}, not a committed checkout "
+                               "(rerun from a clean one, or allow_dirty=true)")
+        keep_bulk = _selected(ds, bulk_at.get(str(ds.attrs.get("sweep", ""))))
+        kept = [n for n in KEEP_TRIAL if n in ds and (keep_bulk or n != "bulk_contact_count")]
+        samples = [s for s in KEEP_SAMPLE if s in ds.sizes
+                   and (keep_bulk or s != "bulk_contact")]
+        for n in kept:
+            arrays[f"{i}/{n}"] = _packed(ds[n].values)
+        for s in samples:
+            for n in KEEP_SAMPLE[s]:
+                if n in ds:
+                    arrays[f"{i}/{n}"] = _packed(ds[n].values)
+        arrays[f"{i}/trial"] = ds["trial"].values
+        entries.append({
+            "key": _key(path),
+            "coords": {k: ds[k].values.item() for k in COORDS},
+            "cost": {k: float(ds[k]) for k in COST if k in ds},
+            "attrs": {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()},
+            "variables": kept + [n for s in samples for n in KEEP_SAMPLE[s] if n in ds],
+            "bulk": keep_bulk,
+        })
+    index = {
+        "format": FORMAT,
+        "part": part,
+        "archive": output.name,
+        "chunks": entries,
+        "bulk_at": bulk_at,
+        "created_by": io.provenance_attrs("pipeclog campaign archive")["source"],
+    }
+    output.parent.mkdir(parents=True, exist_ok=True)
+    tmp = output.with_name(f".{output.name}.part")
+    with open(tmp, "wb") as fh:
+        np.savez_compressed(fh, **arrays)
+    tmp.replace(output)
+    io.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n", output.with_suffix(".json"))
+    io.write_text(points_table(entries, arrays), output.with_suffix(".tsv"))
+    return index
+
+
+def points_table(entries, arrays) -> str:
+    """J per point of the archived chunks (tab-separated, with the header of the sweeps'
+    tables): the part's results at a glance, without restoring anything."""
+    from .stats import outcome_counts, wilson
+
+    per = {}
+    for i, e in enumerate(entries):
+        c = e["coords"]
+        key = (e["attrs"].get("sweep", ""), c["d"], c["D_over_d"], c["mu"], c["N"])
+        o, h = arrays[f"{i}/outcome"], arrays[f"{i}/healthy"]
+        acc = per.setdefault(key, {"o": [], "h": [], "core": 0.0})
+        acc["o"].append(o)
+        acc["h"].append(h)
+        acc["core"] += e["cost"].get("core_seconds", np.nan)
+    cols = ["sweep", "d_m", "D_over_d", "mu", "N", "n_trials", "n_clogged", "n_flowed",
+            "n_undecided", "n_unhealthy", "J", "J_low", "J_high", "core_seconds_per_trial"]
+    out = ["\t".join(cols)]
+    for key in sorted(per):
+        acc = per[key]
+        o, h = np.concatenate(acc["o"]), np.concatenate(acc["h"])
+        n = outcome_counts(o, h)
+        k, dec = int(n["n_clogged"]), int(n["n_clogged"] + n["n_flowed"])
+        lo, hi = wilson(k, dec) if dec else (np.nan, np.nan)
+        row = [key[0], f"{key[1]:g}", f"{key[2]:g}", f"{key[3]:g}", str(key[4]),
+               str(int(n["n_trials"])), str(k), str(int(n["n_flowed"])),
+               str(int(n["n_undecided"])), str(int(n["n_unhealthy"])),
+               f"{float(n['J']):.4f}", f"{float(lo):.4f}", f"{float(hi):.4f}",
+               f"{acc['core'] / len(o):.4f}"]
+        out.append("\t".join(row))
+    return "\n".join(out) + "\n"
+
+
+def load_index(path) -> dict:
+    path = Path(path)
+    try:
+        index = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise ArchiveError(f"{path}: cannot be read as an archive index ({err})") from err
+    if index.get("format") != FORMAT:
+        raise ArchiveError(f"{path}: archive format {index.get('format')!r}, expected {FORMAT}")
+    return index
+
+
+def chunk_sources(archive_dir) -> dict[str, str]:
+    """{chunk key: archive .npz path} over every index in ``archive_dir`` (none if absent)."""
+    out = {}
+    d = Path(archive_dir)
+    if not d.is_dir():
+        return out
+    for jp in sorted(d.glob("*.json")):
+        index = load_index(jp)
+        npz = str(jp.with_name(index["archive"]))
+        for e in index["chunks"]:
+            out[e["key"]] = npz
+    return out
+
+
+def archived(archive_dir, chunk_path) -> str | None:
+    """The archive holding this chunk, or None."""
+    return chunk_sources(archive_dir).get(_key(chunk_path))
+
+
+def source_of(sources: dict, w) -> list[str]:
+    """[the archive] holding the chunk of the Snakemake rule ``simulate``'s wildcards ``w``
+    (``sources`` from chunk_sources), or []."""
+    key = f"{w.sweep}/{w.hash}/d{w.d}_Dd{w.D_over_d}_mu{w.mu}_N{w.N}_t{w.start}-{w.stop}.nc"
+    return [sources[key]] if key in sources else []
+
+
+def restore(archive, chunk_path) -> xr.Dataset:
+    """The chunk dataset at ``chunk_path`` as the archive keeps it."""
+    archive = Path(archive)
+    index = load_index(archive.with_suffix(".json"))
+    key = _key(chunk_path)
+    pos = next((i for i, e in enumerate(index["chunks"]) if e["key"] == key), None)
+    if pos is None:
+        raise ArchiveError(f"{archive}: holds no chunk {key}")
+    e = index["chunks"][pos]
+    try:
+        with np.load(archive) as z:
+            values = {n: z[f"{pos}/{n}"] for n in ["trial", *e["variables"]]}
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as err:
+        raise ArchiveError(f"{archive}: corrupt or incomplete ({type(err).__name__}: {err}); "
+                           "check it out again from git") from err
+    c = e["coords"]
+    ds = xr.Dataset(coords={"d": float(c["d"]), "D_over_d": float(c["D_over_d"]),
+                            "mu": float(c["mu"]), "N": np.int32(c["N"]),
+                            "trial": ("trial", values.pop("trial").astype(np.int32))})
+    for n, v in values.items():
+        spec = io.spec(n)
+        ds[n] = (spec.dims, v.astype(np.dtype(spec.dtype)))
+    for count, sample in io.ragged_pairs().items():
+        if count in ds:
+            ds[f"{sample}_instance"] = (sample, np.repeat(np.arange(ds.sizes["trial"]),
+                                                          ds[count].values.astype(np.int64)))
+    for k, v in e["cost"].items():
+        ds[k] = float(v)
+    kept = "float32 of " + " ".join(e["variables"])
+    ds.attrs = {**e["attrs"], "restored_from": f"{archive.name} (part {index['part']})",
+                "archived_as": kept}
+    return io.annotate(ds)
+
+
+def status(archive_dir, parts) -> str:
+    """A line per part: archived (chunks, trials, core-hours, the commit) or not yet."""
+    lines = []
+    for part in parts:
+        jp = Path(archive_dir) / f"{part}.json"
+        if not jp.exists():
+            lines.append(f"{part}: not archived")
+            continue
+        index = load_index(jp)
+        trials = sum(_trials(e["key"]) for e in index["chunks"])
+        core_h = sum(e["cost"].get("core_seconds", 0.0) for e in index["chunks"]) / 3600
+        lines.append(f"{part}: archived, {len(index['chunks'])} chunks, {trials} trials, "
+                     f"{core_h:.2f} core-hours, made by {index['created_by']}")
+    return "\n".join(lines)
+
+
+def _trials(key: str) -> int:
+    start, stop = Path(key).stem.rsplit("_t", 1)[1].split("-")
+    return int(stop) - int(start)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.archive", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("pack", help="archive finished chunk files")
+    p.add_argument("--part", required=True, help="the part's name (config campaign.parts)")
+    p.add_argument("--output", required=True, help="the archive, DIR/NAME.npz")
+    p.add_argument("--bulk-at", default="{}",
+                   help='points whose bulk contacts are kept, as JSON {sweep: {coordinate: '
+                   'values}}, e.g. {"mu_scan": {"D_over_d": [2.7]}}')
+    p.add_argument("--allow-dirty", action="store_true",
+                   help="archive chunks made from a checkout with uncommitted changes")
+    p.add_argument("chunks", nargs="+", help="chunk netCDF files")
+    s = sub.add_parser("status", help="which parts of a campaign are archived")
+    s.add_argument("--archive", required=True, help="the archive folder")
+    s.add_argument("--parts", nargs="*", default=[], help="the config's parts")
+    a = ap.parse_args(argv)
+    try:
+        if a.cmd == "pack":
+            index = pack(a.chunks, a.output, part=a.part, bulk_at=json.loads(a.bulk_at),
+                         allow_dirty=a.allow_dirty)
+            print(f"wrote {a.output}: {len(index['chunks'])} chunks")
+        else:
+            print(status(a.archive, a.parts))
+    except (ArchiveError, io.DatasetError, json.JSONDecodeError) as err:
+        print(f"archive: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

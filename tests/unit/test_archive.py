@@ -1,0 +1,142 @@
+"""The campaign archive (pipeclog.archive): chunks packed and restored keep what the figures,
+the checks and the health rule read (integers exactly, floats to float32), bulk contacts only
+where asked, and a sweep aggregated from restored chunks gives the same J as from the
+simulated ones; the CLI refuses an archive whose chunk does not match its options."""
+
+import json
+
+import numpy as np
+import pytest
+
+from pipeclog import archive, grid, io
+from pipeclog.pipeline import aggregate, simulate_chunk
+from pipeclog.protocol import PipePoint
+from pipeclog.settings import preset
+from pipeclog.workflow_cli import main_simulate_chunk
+
+FAST = preset("fast", max_settle_steps=600, max_discharge_steps=300)
+SWEEP = {"accuracy": "fast", "observables": ["core", "arch", "bulk"]}
+
+
+@pytest.fixture(scope="module")
+def chunks(tmp_path_factory):
+    """Four chunks of 3 trials (two points, two trial ranges) as the workflow lays them out."""
+    root = tmp_path_factory.mktemp("run") / "results" / "x" / "chunks" / "s" / "h0"
+    root.mkdir(parents=True)
+    paths = []
+    for x in (2.6, 2.8):
+        for a in (0, 3):
+            ds = simulate_chunk(PipePoint(0.01, x, 0.6, 12), range(a, a + 3), FAST, sweep="s",
+                                observables=("core", "arch", "bulk"), settings_hash="h0")
+            ds.attrs["git_commit"] = "0" * 40  # as from a clean checkout
+            p = root / f"d0.01_Dd{x:g}_mu0.6_N12_t{a}-{a + 3}.nc"
+            io.write_dataset(ds, p)
+            paths.append(str(p))
+    return paths
+
+
+def test_pack_restore_keeps_what_is_read(chunks, tmp_path):
+    out = tmp_path / "campaign" / "p1.npz"
+    index = archive.pack(chunks, out, part="p1", bulk_at={"s": {"D_over_d": [2.8]}})
+    assert len(index["chunks"]) == 4 and out.with_suffix(".json").exists()
+    for path in chunks:
+        orig = io.open_dataset(path)
+        back = archive.restore(out, path)
+        for name in ("outcome", "healthy", "arch_size", "remaining", "arch_contact_count",
+                     "arch_kind", "trial"):
+            np.testing.assert_array_equal(back[name].values, orig[name].values)
+        for name in ("phi_b", "theta_left", "arch_fn", "h_p_i", "t_clog"):
+            np.testing.assert_allclose(back[name].values, orig[name].values, rtol=1e-6)
+        assert "max_residual" not in back and back.attrs["settings_hash"] == "h0"
+        assert back.attrs["git_commit"] == orig.attrs["git_commit"]
+        assert "p1" in back.attrs["restored_from"]
+        has_bulk = float(orig.D_over_d) == 2.8
+        assert ("bulk_fn" in back) == has_bulk and ("bulk_contact_count" in back) == has_bulk
+        if has_bulk:
+            np.testing.assert_allclose(back.bulk_fn.values, orig.bulk_fn.values, rtol=1e-6)
+    # the table: J per point from the archived outcomes
+    rows = out.with_suffix(".tsv").read_text().splitlines()
+    assert rows[0].startswith("sweep\td_m\tD_over_d") and len(rows) == 3
+
+
+def test_sweep_from_restored_and_simulated_chunks(chunks, tmp_path):
+    out = tmp_path / "a.npz"
+    archive.pack(chunks[:2], out, part="a")  # the D/d = 2.6 chunks, no bulk kept
+    restored = []
+    for p in chunks[:2]:
+        q = tmp_path / f"r{len(restored)}.nc"
+        io.write_dataset(archive.restore(out, p), q)
+        restored.append(str(q))
+    mixed = aggregate(restored + chunks[2:], sweep="s")
+    fresh = aggregate(chunks, sweep="s")
+    for name in ("J", "n_clogged", "n_flowed", "n_unhealthy"):
+        np.testing.assert_array_equal(mixed[name].values, fresh[name].values)
+    np.testing.assert_allclose(mixed.theta_left.values, fresh.theta_left.values, rtol=1e-6)
+    # bulk contacts only from the simulated chunks (D/d = 2.8), the rest not recorded
+    at26 = mixed.bulk_contact_count.sel(D_over_d=2.6).values
+    assert np.isnan(at26).all()
+    np.testing.assert_array_equal(mixed.bulk_contact_count.sel(D_over_d=2.8).values,
+                                  fresh.bulk_contact_count.sel(D_over_d=2.8).values)
+    assert mixed.sizes["bulk_contact"] == int(fresh.bulk_contact_count.sel(D_over_d=2.8).sum())
+    # solver diagnostics: only where simulated in place
+    assert np.isnan(mixed.max_residual.sel(D_over_d=2.6).values).all()
+
+
+def test_dirty_chunks_refused(chunks, tmp_path):
+    ds = io.open_dataset(chunks[0])
+    ds.attrs["git_commit"] = "abc-dirty"
+    p = tmp_path / "chunks" / "s" / "h0" / "d0.01_Dd2.6_mu0.6_N12_t0-3.nc"
+    p.parent.mkdir(parents=True)
+    io.write_dataset(ds, p)
+    with pytest.raises(archive.ArchiveError, match="not a committed checkout"):
+        archive.pack([str(p)], tmp_path / "d.npz")
+    assert not (tmp_path / "d.npz").exists()
+    archive.pack([str(p)], tmp_path / "d.npz", allow_dirty=True)
+
+
+def test_cli_restores_or_refuses(chunks, tmp_path, capsys):
+    out = tmp_path / "c.npz"
+    archive.pack(chunks, out, part="c")
+    h = grid.settings_hash(SWEEP, 20250101)
+    target = tmp_path / "results" / "x" / "chunks" / "s" / h / "d0.01_Dd2.6_mu0.6_N12_t0-3.nc"
+    target.parent.mkdir(parents=True)
+    args = ["--d", "0.01", "--D-over-d", "2.6", "--mu", "0.6", "--N", "12", "--trials", "0:3",
+            "--accuracy", "fast", "--observables", "core", "arch", "bulk", "--sweep", "s",
+            "--from-archive", str(out), "--output", str(target)]
+    # the archive holds this point's chunk under another settings hash (h0): not this chunk
+    assert main_simulate_chunk(args) == 1
+    assert "holds no chunk" in capsys.readouterr().err and not target.exists()
+    # an index that lists the chunk under the asked key but with other settings: refused
+    index = json.loads(out.with_suffix(".json").read_text())
+    for e in index["chunks"]:
+        e["key"] = e["key"].replace("/h0/", f"/{h}/")
+    out.with_suffix(".json").write_text(json.dumps(index))
+    assert main_simulate_chunk(args) == 1
+    assert "the options ask for" in capsys.readouterr().err and not target.exists()
+    # with the settings it was made with, restored
+    for e in index["chunks"]:
+        e["attrs"]["settings_hash"] = h
+    out.with_suffix(".json").write_text(json.dumps(index))
+    assert main_simulate_chunk(args) == 0 and target.exists()
+    assert io.open_dataset(target, kind="chunk").sizes["trial"] == 3
+
+
+def test_campaign_parts_checked():
+    cfg = {"sweeps": {"s": {"d": 0.01, "D_over_d": [2.5, 2.6], "mu": [0.4], "N": [10],
+                            "trials": 4, "chunk": 4, "accuracy": "fast"}},
+           "campaign": {"archive": "a", "parts": {
+               "one": [{"sweep": "s", "select": {"D_over_d": [2.5]}}],
+               "two": [{"sweep": "s", "select": {"D_over_d": [2.6]}}]}}}
+    grid.check_config(cfg)
+    cfg["name"] = "t"
+    assert [p for p, _ in grid.part_chunks(cfg, "one")] == [
+        p for p in grid.chunk_paths(cfg, "s") if "Dd2.5_" in p]
+    cfg["campaign"]["parts"]["two"][0]["select"] = {"D_over_d": [2.5, 2.6]}
+    with pytest.raises(grid.ConfigError, match="also in part one"):
+        grid.check_config(cfg)
+    cfg["campaign"]["parts"]["two"][0]["select"] = {"D_over_d": [2.7]}
+    with pytest.raises(grid.ConfigError, match=r"\[2.7\] not in sweeps.s.D_over_d"):
+        grid.check_config(cfg)
+    cfg["campaign"]["parts"]["two"][0] = {"sweep": "nope"}
+    with pytest.raises(grid.ConfigError, match="'nope' is not a sweep"):
+        grid.check_config(cfg)

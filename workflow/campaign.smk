@@ -1,0 +1,64 @@
+# A long campaign in parts (config key `campaign`; pipeclog.archive). Each part has a target,
+#
+#   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml
+#
+# that simulates the part's chunks and archives them in <campaign.archive>/<part>.npz, with
+# its index (.json) and J per point (.tsv): commit those three files. Any later run of the
+# config, on any machine, restores the archived chunks instead of simulating them (rule
+# simulate), so the figures and checks of the whole campaign come from its parts' archives.
+# `snakemake --cores 2 campaign_status --configfile ...` says which parts are archived.
+
+_CAMPAIGN = config.get("campaign") or {}
+_PARTS = _CAMPAIGN.get("parts", {})
+_ARCHIVE_DIR = _CAMPAIGN.get("archive", "")
+_CAMPAIGN_DIRTY = "--allow-dirty" if str(config.get("allow_dirty", False)).lower() in (
+    "true", "1", "yes") else ""
+
+
+rule campaign_pack:
+    input:
+        lambda w: [path for path, _ in grid.part_chunks(config, w.part)],
+    output:
+        npz=f"{_ARCHIVE_DIR}/{{part}}.npz",
+        index=f"{_ARCHIVE_DIR}/{{part}}.json",
+        table=f"{_ARCHIVE_DIR}/{{part}}.tsv",
+    wildcard_constraints:
+        part="|".join(_PARTS) or "no_part",
+    log:
+        f"{RESULTS}/logs/campaign/{{part}}.log",
+    params:
+        bulk=lambda w: grid.part_bulk_json(config, w.part),
+        dirty=_CAMPAIGN_DIRTY,
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.archive pack --part {wildcards.part} --output {output.npz}"
+        " --bulk-at {params.bulk:q} {params.dirty} {input} > {log} 2>&1"
+
+
+for _part in _PARTS:
+
+    rule:
+        name:
+            f"campaign_{_part}"
+        localrule: True
+        input:
+            f"{_ARCHIVE_DIR}/{_part}.npz",
+
+
+rule campaign_status:
+    localrule: True
+    log:
+        f"{RESULTS}/logs/campaign/status.log",
+    params:
+        parts=" ".join(_PARTS),
+        archive=_ARCHIVE_DIR,
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.archive status --archive {params.archive:q} --parts {params.parts}"
+        " | tee {log}"
