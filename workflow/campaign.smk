@@ -55,7 +55,9 @@ rule campaign_status:
     log:
         f"{RESULTS}/logs/campaign/status.log",
     params:
-        parts=" ".join(_PARTS),
+        parts=lambda w: " ".join(
+            f"{p}={grid.part_cost_seconds(config, p) / 3600:.2f}" for p in _PARTS
+        ),
         archive=_ARCHIVE_DIR,
     conda:
         "../envs/environment.yaml"

@@ -230,19 +230,26 @@ def restore(archive, chunk_path) -> xr.Dataset:
     return io.annotate(ds)
 
 
-def status(archive_dir, parts) -> str:
-    """A line per part: archived (chunks, trials, core-hours, the commit) or not yet."""
-    lines = []
+def status(archive_dir, parts, projected: dict | None = None) -> str:
+    """A line per part: archived (chunks, trials, core-hours, the commit) or not yet (with
+    its projected core-hours, if given); then the total left."""
+    lines, left = [], 0.0
+    projected = projected or {}
     for part in parts:
         jp = Path(archive_dir) / f"{part}.json"
         if not jp.exists():
-            lines.append(f"{part}: not archived")
+            cost = projected.get(part)
+            left += cost or 0.0
+            lines.append(f"{part}: not archived" + (f", ~{cost:.2f} core-hours projected"
+                                                    if cost is not None else ""))
             continue
         index = load_index(jp)
         trials = sum(_trials(e["key"]) for e in index["chunks"])
         core_h = sum(e["cost"].get("core_seconds", 0.0) for e in index["chunks"]) / 3600
         lines.append(f"{part}: archived, {len(index['chunks'])} chunks, {trials} trials, "
                      f"{core_h:.2f} core-hours, made by {index['created_by']}")
+    if projected:
+        lines.append(f"left: ~{left:.1f} core-hours projected")
     return "\n".join(lines)
 
 
@@ -266,7 +273,8 @@ def main(argv=None) -> int:
     p.add_argument("chunks", nargs="+", help="chunk netCDF files")
     s = sub.add_parser("status", help="which parts of a campaign are archived")
     s.add_argument("--archive", required=True, help="the archive folder")
-    s.add_argument("--parts", nargs="*", default=[], help="the config's parts")
+    s.add_argument("--parts", nargs="*", default=[],
+                   help="the config's parts, each NAME or NAME=HOURS (projected core-hours)")
     a = ap.parse_args(argv)
     try:
         if a.cmd == "pack":
@@ -274,7 +282,10 @@ def main(argv=None) -> int:
                          allow_dirty=a.allow_dirty)
             print(f"wrote {a.output}: {len(index['chunks'])} chunks")
         else:
-            print(status(a.archive, a.parts))
+            names = [p.split("=", 1)[0] for p in a.parts]
+            projected = {p.split("=", 1)[0]: float(p.split("=", 1)[1]) for p in a.parts
+                         if "=" in p}
+            print(status(a.archive, names, projected))
     except (ArchiveError, io.DatasetError, json.JSONDecodeError) as err:
         print(f"archive: {err}", file=sys.stderr)
         return 1

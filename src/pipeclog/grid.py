@@ -342,6 +342,21 @@ def part_points(sweep: dict, select: dict | None):
             yield point
 
 
+def part_cost_seconds(config: dict, part: str, model: dict | None = None) -> float:
+    """Projected core-seconds of a campaign part: every chunk's trials at the measured cost
+    per trial of its N and preset (``trial_cost_seconds``) plus the job start-up."""
+    model = model or load_cost_model((config.get("jobs") or {}).get("cost_file"))
+    total = 0.0
+    for path, _ in part_chunks(config, part):
+        stem = path.rsplit("/", 1)[1][:-3]
+        sweep = config["sweeps"][path.split("/chunks/", 1)[1].split("/", 1)[0]]
+        N = int(stem.split("_N", 1)[1].split("_", 1)[0])
+        a, b = (int(v) for v in stem.rsplit("_t", 1)[1].split("-"))
+        total += model["job_overhead_seconds"] + (b - a) * trial_cost_seconds(
+            N, sweep.get("accuracy", "paper"), model)
+    return total
+
+
 def part_bulk_json(config: dict, part: str) -> str:
     """The part's ``bulk_at`` per sweep, as pipeclog.archive pack's --bulk-at takes it."""
     return json.dumps({piece["sweep"]: piece["bulk_at"]

@@ -363,7 +363,8 @@ def test_campaign_part_archived_then_restored(tmp_path):
         d.mkdir()
     snakemake(first, "campaign_p1", "-c2", "--config", "allow_dirty=true", configfile=path)
     status = snakemake(first, "campaign_status", "-c1", configfile=path).stdout
-    assert "p1: archived, 1 chunks, 3 trials" in status and "p2: not archived" in status
+    assert "p1: archived, 1 chunks, 3 trials" in status
+    assert "p2: not archived, ~0.00 core-hours projected" in status and "left: ~" in status
     table = (first / "arch" / "p1.tsv").read_text().splitlines()
     assert len(table) == 2 and table[1].startswith("s\t0.01\t2.5\t0.4\t10\t3\t")
     shutil.copytree(first / "arch", second / "arch")  # the archive, committed and checked out
