@@ -132,8 +132,10 @@ sweeps:
     observables: [core]
     accuracy: paper
     sweep_figure: false
-# The campaign's parts: each a set of grid points, ~0.5-2.8 core-hours (projected with the
-# paper preset's measured cost per N), so that one fits a working session on 2 cores. Bulk
+# The campaign's parts: each a set of grid points, ~0.4-1.9 core-hours as the cost model
+# projects them (the paper preset's measured cost per N at D/d = 2.6); measured, the first
+# part cost ~2x its projection (flowing trials at small D/d run longer), so each stays within
+# ~2 h on 2 cores. Bulk
 # contacts are archived only where Fig. S6 reads them (n40_d10 at its D/d family, mu_scan at
 # D/d = 2.7).
 campaign:
@@ -170,14 +172,20 @@ campaign:
     n_f:
       - {sweep: onset_N, select: {N: [200]}}
     n500_a:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.0, 2.1, 2.2]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2, 2.1]}}
     n500_b:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.3, 2.4, 2.5]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.2, 2.3]}}
     n500_c:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.55, 2.6, 2.65]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.4, 2.5]}}
     n500_d:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.7, 2.73, 2.75]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.55, 2.6]}}
     n500_e:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.8, 2.85, 2.9]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.65, 2.7]}}
     n500_f:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.95, 3.0]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.73, 2.75]}}
+    n500_g:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.8, 2.85]}}
+    n500_h:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.9, 2.95]}}
+    n500_i:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [3]}}

@@ -87,15 +87,11 @@ def test_paper_campaign_parts_cover_every_point_once():
                 for p, _ in grid.part_chunks(config, part)]
     every = [p for name in config["sweeps"] for p in grid.chunk_paths(config, name)]
     assert sorted(in_parts) == sorted(every) and len(set(in_parts)) == len(in_parts)
-    # each part's projected cost fits a session: at most 3 core-hours (paper preset per N)
+    # each part fits a session: at most 2 core-hours as projected (paper preset per N; the
+    # measured cost was ~2x that on the first part: ~2 h on 2 cores)
     for part in config["campaign"]["parts"]:
-        cost = 0.0
-        for path, _ in grid.part_chunks(config, part):
-            stem = path.rsplit("/", 1)[1]
-            N = int(stem.split("_N")[1].split("_")[0])
-            a, b = (int(v) for v in stem.rsplit("_t", 1)[1][:-3].split("-"))
-            cost += (b - a) * grid.trial_cost_seconds(N, "paper")
-        assert cost < 3 * 3600, (part, cost / 3600)
+        cost = grid.part_cost_seconds(config, part)
+        assert cost < 2 * 3600, (part, cost / 3600)
 
 
 def test_ci_config_is_tiny():
