@@ -128,8 +128,9 @@ def pack(paths, output, part: str = "", bulk_at: dict | None = None,
 
 
 def points_table(entries, arrays) -> str:
-    """J per point of the archived chunks (tab-separated, with the header of the sweeps'
-    tables): the part's results at a glance, without restoring anything."""
+    """J per point of the archived chunks (tab-separated, the columns of the sweeps' tables;
+    the cost as process CPU time per trial, steadier than wall time on a shared machine):
+    the part's results at a glance, without restoring anything."""
     from .stats import outcome_counts, wilson
 
     per = {}
@@ -137,12 +138,12 @@ def points_table(entries, arrays) -> str:
         c = e["coords"]
         key = (e["attrs"].get("sweep", ""), c["d"], c["D_over_d"], c["mu"], c["N"])
         o, h = arrays[f"{i}/outcome"], arrays[f"{i}/healthy"]
-        acc = per.setdefault(key, {"o": [], "h": [], "core": 0.0})
+        acc = per.setdefault(key, {"o": [], "h": [], "cpu": 0.0})
         acc["o"].append(o)
         acc["h"].append(h)
-        acc["core"] += e["cost"].get("core_seconds", np.nan)
+        acc["cpu"] += e["cost"].get("cpu_seconds", np.nan)
     cols = ["sweep", "d_m", "D_over_d", "mu", "N", "n_trials", "n_clogged", "n_flowed",
-            "n_undecided", "n_unhealthy", "J", "J_low", "J_high", "core_seconds_per_trial"]
+            "n_undecided", "n_unhealthy", "J", "J_low", "J_high", "cpu_seconds_per_trial"]
     out = ["\t".join(cols)]
     for key in sorted(per):
         acc = per[key]
@@ -154,7 +155,7 @@ def points_table(entries, arrays) -> str:
                str(int(n["n_trials"])), str(k), str(int(n["n_flowed"])),
                str(int(n["n_undecided"])), str(int(n["n_unhealthy"])),
                f"{float(n['J']):.4f}", f"{float(lo):.4f}", f"{float(hi):.4f}",
-               f"{acc['core'] / len(o):.4f}"]
+               f"{acc['cpu'] / len(o):.4f}"]
         out.append("\t".join(row))
     return "\n".join(out) + "\n"
 
@@ -231,8 +232,8 @@ def restore(archive, chunk_path) -> xr.Dataset:
 
 
 def status(archive_dir, parts, projected: dict | None = None) -> str:
-    """A line per part: archived (chunks, trials, core-hours, the commit) or not yet (with
-    its projected core-hours, if given); then the total left."""
+    """A line per part: archived (chunks, trials, CPU hours of its jobs' trials, the commit)
+    or not yet (with its projected core-hours, if given); then the total left."""
     lines, left = [], 0.0
     projected = projected or {}
     for part in parts:
@@ -245,9 +246,9 @@ def status(archive_dir, parts, projected: dict | None = None) -> str:
             continue
         index = load_index(jp)
         trials = sum(_trials(e["key"]) for e in index["chunks"])
-        core_h = sum(e["cost"].get("core_seconds", 0.0) for e in index["chunks"]) / 3600
+        cpu_h = sum(e["cost"].get("cpu_seconds", 0.0) for e in index["chunks"]) / 3600
         lines.append(f"{part}: archived, {len(index['chunks'])} chunks, {trials} trials, "
-                     f"{core_h:.2f} core-hours, made by {index['created_by']}")
+                     f"{cpu_h:.2f} CPU hours, made by {index['created_by']}")
     if projected:
         lines.append(f"left: ~{left:.1f} core-hours projected")
     return "\n".join(lines)
