@@ -5,10 +5,10 @@
 # ("at rest") tightened a hundredfold at one stiffness. Run:
 #   snakemake --cores 2 contact_model --configfile config/contact_model.yaml
 #   snakemake --cores 2 publish --configfile config/contact_model.yaml
-# -> figures/contact_model.png, paper_checks/contact_model.md. Cost (pipeclog.soft_model at
-# N = 25, one core, measured on 8 trials at D/d = 2.6, mu = 0.4): 0.47 and 2.9 core-s per soft
-# trial at k_n = 1e8 and 1e9 N/m^2 (the time step follows the contact time, dt ~ k_n^-1/2),
-# 0.05 for a rigid one; the whole study ~45 core-minutes.
+# -> figures/contact_model.png, paper_checks/contact_model.md. Cost (measured on the run,
+# process CPU time per trial): rigid 0.09-0.14 s, soft 0.25, 0.45, 0.82, 2.5 s at k_n = 1e7,
+# 3e7, 1e8, 1e9 N/m^2 (the time step follows the contact time, dt ~ k_n^-1/2); the whole study
+# 54 CPU minutes.
 name: contact_model
 publish:
   figures: figures
