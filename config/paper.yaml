@@ -20,7 +20,7 @@
 #   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml   # one part; commit
 #       paper_checks/paper/campaign/<part>.{npz,json,tsv}
 #   snakemake --cores 2 campaign_status --configfile config/paper.yaml   # which are archived
-#   snakemake --cores 2 all --configfile config/paper.yaml               # when all are: every
+#   snakemake --cores 2 figures paper_checks --configfile config/paper.yaml   # when all are: every
 #       figure and the checks, from the archives (on a cluster: the same, --profile slurm)
 name: paper  # outputs under results/paper/
 publish:
