@@ -185,11 +185,6 @@ def chunk_sources(archive_dir) -> dict[str, str]:
     return out
 
 
-def archived(archive_dir, chunk_path) -> str | None:
-    """The archive holding this chunk, or None."""
-    return chunk_sources(archive_dir).get(_key(chunk_path))
-
-
 def source_of(sources: dict, w) -> list[str]:
     """[the archive] holding the chunk of the Snakemake rule ``simulate``'s wildcards ``w``
     (``sources`` from chunk_sources), or []."""

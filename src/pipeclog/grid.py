@@ -347,13 +347,13 @@ def part_cost_seconds(config: dict, part: str, model: dict | None = None) -> flo
     per trial of its N and preset (``trial_cost_seconds``) plus the job start-up."""
     model = model or load_cost_model((config.get("jobs") or {}).get("cost_file"))
     total = 0.0
-    for path, _ in part_chunks(config, part):
-        stem = path.rsplit("/", 1)[1][:-3]
-        sweep = config["sweeps"][path.split("/chunks/", 1)[1].split("/", 1)[0]]
-        N = int(stem.split("_N", 1)[1].split("_", 1)[0])
-        a, b = (int(v) for v in stem.rsplit("_t", 1)[1].split("-"))
-        total += model["job_overhead_seconds"] + (b - a) * trial_cost_seconds(
-            N, sweep.get("accuracy", "paper"), model)
+    for piece in config["campaign"]["parts"][part]:
+        sweep = config["sweeps"][piece["sweep"]]
+        per_trial = {N: trial_cost_seconds(N, sweep.get("accuracy", "paper"), model)
+                     for N in sweep["N"]}
+        for D_over_d, mu, N in part_points(sweep, piece.get("select")):
+            for a, b in chunk_ranges(sweep, N, D_over_d, mu):
+                total += model["job_overhead_seconds"] + (b - a) * per_trial[N]
     return total
 
 
