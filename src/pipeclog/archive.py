@@ -8,7 +8,11 @@ sweeps. When its chunks are finished, ``pack`` writes one archive for it,
 provenance) and a table ``<part>.tsv`` (J per point with its counts, interval and cost). On any
 machine, a chunk the index lists is restored from the archive (``restore``, called by
 ``pipeclog simulate-chunk --from-archive``) instead of being simulated: the Snakemake rule
-``simulate`` takes the archive as its input when one holds the chunk.
+``simulate`` takes the archive as its input when one holds the chunk. A part stopped before
+its end can leave a *checkpoint*: its finished chunks packed as ``<part>.checkpoint.npz``
+(``pack`` on any chunk files); they are restored like any archived chunk, so the part's next
+run simulates only the rest, and its archive, once written, holds them all (the checkpoint's
+three files are then deleted).
 
 What an archive keeps of a chunk (``KEEP``): the per-trial variables the figures, the checks and
 the health rule read, and the arch contacts; floating-point values as float32 (7 significant
@@ -236,8 +240,11 @@ def status(archive_dir, parts, projected: dict | None = None) -> str:
         if not jp.exists():
             cost = projected.get(part)
             left += cost or 0.0
+            cp = Path(archive_dir) / f"{part}.checkpoint.json"
+            held = (f"; its checkpoint holds {len(load_index(cp)['chunks'])} finished chunks"
+                    if cp.exists() else "")
             lines.append(f"{part}: not archived" + (f", ~{cost:.2f} core-hours projected"
-                                                    if cost is not None else ""))
+                                                    if cost is not None else "") + held)
             continue
         index = load_index(jp)
         trials = sum(_trials(e["key"]) for e in index["chunks"])

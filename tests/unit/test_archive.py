@@ -140,3 +140,14 @@ def test_campaign_parts_checked():
     cfg["campaign"]["parts"]["two"][0] = {"sweep": "nope"}
     with pytest.raises(grid.ConfigError, match="'nope' is not a sweep"):
         grid.check_config(cfg)
+
+
+def test_status_names_archived_parts_and_checkpoints(chunks, tmp_path):
+    archive.pack(chunks[:2], tmp_path / "a.npz", part="a")
+    archive.pack(chunks[2:3], tmp_path / "b.checkpoint.npz", part="b")
+    text = archive.status(tmp_path, ["a", "b", "c"], {"b": 1.5, "c": 2.0})
+    assert "a: archived, 2 chunks, 6 trials" in text
+    assert "b: not archived, ~1.50 core-hours projected; its checkpoint holds 1 finished" in text
+    assert "c: not archived, ~2.00 core-hours projected" in text and "left: ~3.5" in text
+    # a checkpoint's chunks are restored like an archive's
+    assert len(archive.chunk_sources(tmp_path)) == 3
