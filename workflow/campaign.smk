@@ -17,7 +17,7 @@ _CAMPAIGN_DIRTY = "--allow-dirty" if str(config.get("allow_dirty", False)).lower
 
 rule campaign_pack:
     input:
-        lambda w: [path for path, _ in grid.part_chunks(config, w.part)],
+        lambda w: grid.part_chunks(config, w.part),
     output:
         npz=f"{_ARCHIVE_DIR}/{{part}}.npz",
         index=f"{_ARCHIVE_DIR}/{{part}}.json",

@@ -14,11 +14,12 @@ its end can leave a *checkpoint*: its finished chunks packed as ``<part>.checkpo
 run simulates only the rest, and its archive, once written, holds them all (the checkpoint's
 three files are then deleted).
 
-What an archive keeps of a chunk (``KEEP``): the per-trial variables the figures, the checks and
-the health rule read, and the arch contacts; floating-point values as float32 (7 significant
-digits: 1e-9 rad in an arch angle, 1e-7 relative in a force), integers exactly; bulk contacts
-only at the points the part names (``bulk_at``: the figures' force distributions read a few
-points), since at every point they would be most of the archive. A restored chunk carries its
+What an archive keeps of a chunk (``KEEP_TRIAL``, ``KEEP_SAMPLE``): the per-trial variables
+the figures, the checks and the health rule read, and the arch contacts; floating-point values
+as float32 (7 significant digits: 1e-9 rad in an arch angle, 1e-7 relative in a force),
+integers exactly; bulk contacts only at the points the part names (``bulk_at``: the figures'
+force distributions read a few points), since at every point they would be most of the
+archive. A restored chunk carries its
 original provenance attributes, ``restored_from`` (the archive) and ``archived_as`` (what was
 kept); the solver diagnostics an archive drops (residuals, sweep counts) are absent from it, and
 its sweep dataset has them only for the chunks simulated in place.
@@ -96,21 +97,17 @@ def pack(paths, output, part: str = "", bulk_at: dict | None = None,
                                "(rerun from a clean one, or allow_dirty=true)")
         keep_bulk = _selected(ds, bulk_at.get(str(ds.attrs.get("sweep", ""))))
         kept = [n for n in KEEP_TRIAL if n in ds and (keep_bulk or n != "bulk_contact_count")]
-        samples = [s for s in KEEP_SAMPLE if s in ds.sizes
-                   and (keep_bulk or s != "bulk_contact")]
+        kept += [n for s, names in KEEP_SAMPLE.items() if keep_bulk or s != "bulk_contact"
+                 for n in names if n in ds]
         for n in kept:
             arrays[f"{i}/{n}"] = _packed(ds[n].values)
-        for s in samples:
-            for n in KEEP_SAMPLE[s]:
-                if n in ds:
-                    arrays[f"{i}/{n}"] = _packed(ds[n].values)
         arrays[f"{i}/trial"] = ds["trial"].values
         entries.append({
             "key": _key(path),
             "coords": {k: ds[k].values.item() for k in COORDS},
             "cost": {k: float(ds[k]) for k in COST if k in ds},
             "attrs": {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()},
-            "variables": kept + [n for s in samples for n in KEEP_SAMPLE[s] if n in ds],
+            "variables": kept,
             "bulk": keep_bulk,
         })
     index = {

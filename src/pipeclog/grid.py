@@ -364,15 +364,13 @@ def part_bulk_json(config: dict, part: str) -> str:
                       sort_keys=True)
 
 
-def part_chunks(config: dict, part: str) -> list[tuple[str, dict]]:
-    """(chunk path, bulk_at) for every chunk of a campaign part, in config order."""
-    pieces = config["campaign"]["parts"][part]
+def part_chunks(config: dict, part: str) -> list[str]:
+    """The chunk paths of a campaign part, in config order."""
     out = []
-    for piece in pieces:
+    for piece in config["campaign"]["parts"][part]:
         name = piece["sweep"]
         wanted = set(part_points(config["sweeps"][name], piece.get("select")))
-        for path in chunk_paths(config, name, points_wanted=wanted):
-            out.append((path, piece.get("bulk_at") or {}))
+        out += chunk_paths(config, name, points_wanted=wanted)
     return out
 
 

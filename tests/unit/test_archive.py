@@ -129,7 +129,7 @@ def test_campaign_parts_checked():
                "two": [{"sweep": "s", "select": {"D_over_d": [2.6]}}]}}}
     grid.check_config(cfg)
     cfg["name"] = "t"
-    assert [p for p, _ in grid.part_chunks(cfg, "one")] == [
+    assert grid.part_chunks(cfg, "one") == [
         p for p in grid.chunk_paths(cfg, "s") if "Dd2.5_" in p]
     cfg["campaign"]["parts"]["two"][0]["select"] = {"D_over_d": [2.5, 2.6]}
     with pytest.raises(grid.ConfigError, match="also in part one"):

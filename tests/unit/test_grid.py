@@ -84,7 +84,7 @@ def test_paper_campaign_parts_cover_every_point_once():
     config = grid.load_config(CONFIGS / "paper.yaml")
     config["name"] = "paper"
     in_parts = [p for part in config["campaign"]["parts"]
-                for p, _ in grid.part_chunks(config, part)]
+                for p in grid.part_chunks(config, part)]
     every = [p for name in config["sweeps"] for p in grid.chunk_paths(config, name)]
     assert sorted(in_parts) == sorted(every) and len(set(in_parts)) == len(in_parts)
     # each part fits a session: at most 2 core-hours as projected (paper preset per N; the
