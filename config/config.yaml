@@ -123,13 +123,19 @@ sweeps:
     accuracy: fast
     sweep_figure: false  # run by paper_checks only, not by `snakemake figures`
 # The decide loop (`pipeclog decide`, paper_checks/README.md): more trials where a claim is
-# undecided, at most 3 looks (every interval of the checks at 1 - 0.05/3 = 98.3%).
+# undecided, at most 5 looks (every interval of the checks at 1 - 0.05/5 = 99%), at most
+# 5000 core-s (estimated from each point's measured cost) and 1024 trials a point. This is
+# the loop's second design, fixed before its run (`pipeclog decide --restart`, which starts
+# again from the base trials): the first (3 looks, 1200 core-s, 2048 a point) left 4 claims
+# undecided. 1024 a point keeps `snakemake figures`, which reads the added trials of its
+# sweeps, near its 20-minute budget; the second peaks at D/d = 2 would need ~10^5 trials
+# (their differences sit at the 0.05 edge), which no cap here would reach.
 decide:
   trials_file: paper_checks/decided.yaml
-  looks: 3
+  looks: 5
   alpha: 0.05
-  budget_core_seconds: 1200
-  max_trials_per_point: 2048
+  budget_core_seconds: 5000
+  max_trials_per_point: 1024
 # Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob
 # alone from the paper preset on five N = 50 scenes, against the reference (dt = 1.25e-4 s,
 # tol = 1e-6), plus two combinations and the shipped fast/fine presets: 24 settings x 5 scenes
