@@ -95,7 +95,14 @@ def time_trials(point, trials, settings, threads=1):
     )
 
 
-SOLVER_NAMES = ("nlgs", "nncg")
+# the contact solvers compared side by side: name -> engine settings over the preset's
+SOLVER_VARIANTS = {
+    "nlgs": {"solver": "nlgs"},
+    "nncg": {"solver": "nncg"},
+    # nncg with its stop for stalled steps (engine/nncg.py; BENCHMARKS.md, "A stop for
+    # stalled steps")
+    "nncg+stall": {"solver": "nncg", "stall_sweeps": 500},
+}
 SOFT_STIFFNESSES = (1.0e7, 1.0e8)  # N/m^2, the ends of the contact-model study's range
 
 
@@ -124,10 +131,11 @@ def time_soft(point, trials, stiffnesses=SOFT_STIFFNESSES, rigid=None):
     return out
 
 
-def compare_solvers(point, trials, settings, solvers=SOLVER_NAMES):
-    """The same trials (same seeds) with each contact solver, side by side: {solver:
-    time_trials(...)} with the settings' other values."""
-    return {name: time_trials(point, trials, settings.replace(solver=name)) for name in solvers}
+def compare_solvers(point, trials, settings, solvers=tuple(SOLVER_VARIANTS)):
+    """The same trials (same seeds) with each contact solver of SOLVER_VARIANTS, side by
+    side: {name: time_trials(...)} with the settings' other values."""
+    return {name: time_trials(point, trials, settings.replace(**SOLVER_VARIANTS[name]))
+            for name in solvers}
 
 
 def settled_column(N=200, D_over_d=2.6, settings=None):
@@ -564,11 +572,11 @@ def main(argv=None):
                   f"solves alone, no bookkeeping) {f['floor_ns']:.1f} ns")
     print("contact solvers side by side (the same trials; residual: the worst step's "
           "complementarity residual, relative to the impulse scale):")
-    print(f"  {'workload':<12}{'solver':<7}{'s/trial':>9}{'sweeps/step':>13}{'max resid':>11}"
+    print(f"  {'workload':<12}{'solver':<12}{'s/trial':>9}{'sweeps/step':>13}{'max resid':>11}"
           f"{'cap hits':>10}{'clogged':>9}")
     for wname, by in out["solvers"].items():
         for sname, r in by.items():
-            print(f"  {wname:<12}{sname:<7}{r['seconds_per_trial']:>9.4f}"
+            print(f"  {wname:<12}{sname:<12}{r['seconds_per_trial']:>9.4f}"
                   f"{r['iterations_per_step']:>13.1f}{r['max_complementarity']:>11.1e}"
                   f"{r['cap_hits']:>10d}{r['clogged']:>6d}/{r['trials']}")
     so = out["soft_N25"]

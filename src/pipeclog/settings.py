@@ -25,8 +25,8 @@ STOP_TESTS = {"quad_dv": 0, "quad": 1}
 SOLVERS = {"nlgs": 0, "nncg": 1}
 # settings added after results were recorded: left out of as_dict() while at their default,
 # so the settings hash (grid.settings_hash) of every chunk recorded before them stays
-LATER_SETTINGS = ("stop_test", "solver", "residual_tol", "deposition_dt", "deposition_tol",
-                  "deposition_check_every", "deposition_solver")
+LATER_SETTINGS = ("stop_test", "solver", "residual_tol", "stall_sweeps", "deposition_dt",
+                  "deposition_tol", "deposition_check_every", "deposition_solver")
 # the settings a deposition may take apart from the discharge's (the deposition only has to
 # produce the packing; the discharge decides whether an arch holds): deposition_<name>
 PHASE_SETTINGS = ("dt", "tol", "check_every", "solver")
@@ -36,7 +36,7 @@ KernelParams = namedtuple(
     "KernelParams",
     "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed "
     "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order skip "
-    "stop_test solver residual_tol",
+    "stop_test solver residual_tol stall_sweeps",
 )
 
 
@@ -70,8 +70,15 @@ class EngineSettings:
     # below residual_tol, tested every check_every sweeps; tol and stop_test unused)
     solver: str = "nlgs"
     # 1, the nncg solver's tolerance on the residual (1e-8 is out of reach of sweep-based
-    # iterations on some steps of a hyperstatic bed: see BENCHMARKS.md, 2026-12-18)
+    # iterations on some steps of a hyperstatic bed: BENCHMARKS.md, "Contact solvers for
+    # issue 15")
     residual_tol: float = 1e-6
+    # sweeps, nncg only (0: off): a step whose residual has not halved in this many sweeps,
+    # and is below 100 residual_tol (engine/nncg.py STALL_FACTOR), stops there. The stall of a
+    # hyperstatic bed: the velocities have converged while the impulses drift along the null
+    # space of the Delassus matrix, and the residual sits on a floor for thousands of sweeps
+    # (BENCHMARKS.md, "A stop for stalled steps")
+    stall_sweeps: int = 0
     # the deposition's own dt (s), tol, check_every and solver; None: the discharge's. The
     # deposition's step cap max_settle_steps counts deposition steps; at the plate's removal
     # the warm-start impulses are rescaled to the discharge's dt (the same forces)
@@ -94,6 +101,7 @@ class EngineSettings:
         "flow_speed": (0.0, 10.0, "m/s"),
         "g": (0.0, 100.0, "m/s^2"),
         "residual_tol": (1e-15, 1.0, "1"),
+        "stall_sweeps": (0, 10**7, "1"),
     }
 
     def __post_init__(self):
@@ -160,7 +168,7 @@ class EngineSettings:
             flow_speed=float(self.flow_speed), cold_start=int(bool(self.cold_start)),
             order=int(ORDERS[self.order]), skip=int(bool(self.skip_unchanged)),
             stop_test=int(STOP_TESTS[self.stop_test]), solver=int(SOLVERS[self.solver]),
-            residual_tol=float(self.residual_tol),
+            residual_tol=float(self.residual_tol), stall_sweeps=int(self.stall_sweeps),
         )
 
 

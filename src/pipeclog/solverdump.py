@@ -113,7 +113,7 @@ def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_t
             st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
             st.order, st.nalive, p.dt, p.g, p.residual_tol if tol is None else tol,
             p.max_iter if max_iter is None else max_iter,
-            p.check_every if check_every is None else check_every)
+            p.check_every if check_every is None else check_every, p.stall_sweeps)
         return R, it, err
     it, _, err, _ = core.gauss_seidel(
         st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
@@ -172,7 +172,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
         if p.solver == core.SOLVER_NNCG:
             it, _, err = nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
                                    nalive, p.dt, p.g, p.residual_tol, p.max_iter,
-                                   p.check_every)
+                                   p.check_every, p.stall_sweeps)
         else:
             it, _, err, rng = core.gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
                                                 iI, order, nalive, p.dt, p.tol, p.max_iter,

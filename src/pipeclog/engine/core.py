@@ -601,7 +601,8 @@ def step(S, W, order, nalive, has_base, p, rng):
     m, pen, overflow = predict(S, W, order, nalive, has_base, p)
     if p.solver == SOLVER_NNCG:
         it, solves, err = _nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
-                                     nalive, h, p.g, p.residual_tol, p.max_iter, p.check_every)
+                                     nalive, h, p.g, p.residual_tol, p.max_iter, p.check_every,
+                                     p.stall_sweeps)
     else:
         it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
                                             order, nalive, h, p.tol, p.max_iter,

@@ -22,7 +22,12 @@ Convergence: every ``check_every`` iterations, after the sweep and before the mo
 the natural-map residual of the contact law relative to the impulse scale (the measure of
 core.complementarity_residual, floored by rho g h) is below ``tol`` (such as 1e-8); the
 returned iterate is then that sweep's, inside every friction cone. The momentum step is not
-taken on a test iteration, so the iterate tested is the one returned. All sums run in
+taken on a test iteration, so the iterate tested is the one returned. With ``stall`` > 0 a
+step also stops when its residual, below STALL_FACTOR tol, has not halved in ``stall``
+sweeps: on a hyperstatic bed the residual can sit on a floor for tens of thousands of sweeps
+while the velocities have converged and only the impulses drift along the null space of the
+Delassus matrix (BENCHMARKS.md, "A stop for stalled steps"); such a step returns its residual,
+above tol, as any unconverged step does. All sums run in
 contact order on one thread: bitwise the same whatever the chunking and the thread count.
 """
 
@@ -37,6 +42,8 @@ from .core import (
     relative_residual,
     update_contact,
 )
+
+STALL_FACTOR = 10.0  # a stalled step stops only with its residual below this times tol
 
 
 @jit
@@ -67,7 +74,7 @@ def _residual_sums(Q, V, IJ, m, gh):
 
 @jit
 def nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol, max_iter,
-         check_every):
+         check_every, stall=0):
     """NNCG on the contact impulses R[:m] (N s) from the warm start R[:m] and the free
     velocities (vx, vy, w), in detection order; on return (vx, vy, w) hold the end-of-step
     velocities and R the impulses. Returns (sweeps, single-contact solves, residual)."""
@@ -79,6 +86,8 @@ def nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol
     gg_old = 0.0
     it = 0
     err = 0.0
+    best = np.inf  # the residual at the last halving, and the sweep it was reached at
+    best_it = 0
     while it < max_iter and m > 0:
         gg = 0.0
         for k in range(m):
@@ -97,6 +106,11 @@ def nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol
             sum_e, sum_r = _residual_sums(Q, V, IJ, m, gh)
             err = relative_residual(sum_e, sum_r)
             if err < tol or it == max_iter:
+                break
+            if err <= 0.5 * best:
+                best = err
+                best_it = it
+            elif stall > 0 and it - best_it >= stall and err < STALL_FACTOR * tol:
                 break
         if gg_old == 0.0 or gg > gg_old:
             # first iteration, or beta > 1: restart, the direction is dropped
