@@ -1,14 +1,13 @@
 # Trials added by the decide loop (pipeclog decide; pipeclog.decide explains it).
 # Read by every run of the config that names this file (decide.trials_file).
-looks: 3
+looks: 5
 alpha: 0.05
-budget_core_seconds: 1200.0
-looks_taken: 3
-trials_added: 8704
-core_seconds_estimated: 960.0
-stopped: after the last of 3 looks
-notes:
-  transition_independent_of_N: budget
+budget_core_seconds: 5000.0
+looks_taken: 5
+trials_added: 28384
+core_seconds_estimated: 3796.4
+stopped: after the last of 5 looks
+notes: {}
 history:
 - look: 1
   undecided:
@@ -23,21 +22,40 @@ history:
   - second_peak_mu0.75
   - second_peak_mu0.9
   - theta_independent_of_mu
-  core_seconds: 464.8
-  points: 44
+  core_seconds: 784.0
+  points: 68
 - look: 2
   undecided:
   - transition_independent_of_N
-  - eq8_mu0.1
   - eq8_mu0.25
   - second_peak_mu0.6
   - second_peak_mu0.75
   - second_peak_mu0.9
   - theta_independent_of_mu
-  core_seconds: 495.3
-  points: 34
+  core_seconds: 413.4
+  points: 24
+- look: 3
+  undecided:
+  - transition_independent_of_N
+  - eq8_mu0.25
+  - second_peak_mu0.75
+  - second_peak_mu0.9
+  core_seconds: 514.0
+  points: 14
+- look: 4
+  undecided:
+  - transition_independent_of_N
+  - second_peak_mu0.75
+  - second_peak_mu0.9
+  core_seconds: 2085.0
+  points: 64
 trials:
   mu_scan:
+  - D_over_d: 2.8
+    mu: 0.1
+    N: 50
+    trials: 128
+    base: 64
   - D_over_d: 2.85
     mu: 0.1
     N: 50
@@ -51,17 +69,17 @@ trials:
   - D_over_d: 2.65
     mu: 0.25
     N: 50
-    trials: 128
+    trials: 256
     base: 64
   - D_over_d: 2.7
     mu: 0.25
     N: 50
-    trials: 128
+    trials: 512
     base: 64
   - D_over_d: 2.8
     mu: 0.25
     N: 50
-    trials: 128
+    trials: 512
     base: 64
   - D_over_d: 2.7
     mu: 0.3
@@ -106,12 +124,12 @@ trials:
   - D_over_d: 2.0
     mu: 0.75
     N: 50
-    trials: 256
+    trials: 1024
     base: 64
   - D_over_d: 2.1
     mu: 0.75
     N: 50
-    trials: 256
+    trials: 1024
     base: 64
   - D_over_d: 2.7
     mu: 0.75
@@ -121,12 +139,12 @@ trials:
   - D_over_d: 2.0
     mu: 0.9
     N: 50
-    trials: 256
+    trials: 1024
     base: 64
   - D_over_d: 2.1
     mu: 0.9
     N: 50
-    trials: 256
+    trials: 1024
     base: 64
   - D_over_d: 2.7
     mu: 0.9
@@ -136,40 +154,90 @@ trials:
   onset_N:
   - D_over_d: 2.35
     mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.37
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.39
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.41
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.43
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.45
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.47
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.49
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.51
+    mu: 0.4
+    N: 25
+    trials: 256
+    base: 128
+  - D_over_d: 2.35
+    mu: 0.4
     N: 40
     trials: 256
     base: 128
   - D_over_d: 2.37
     mu: 0.4
     N: 40
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.39
     mu: 0.4
     N: 40
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.41
     mu: 0.4
     N: 40
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.43
     mu: 0.4
     N: 40
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.45
     mu: 0.4
     N: 40
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.47
     mu: 0.4
     N: 40
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.49
+    mu: 0.4
+    N: 40
+    trials: 512
+    base: 128
+  - D_over_d: 2.51
     mu: 0.4
     N: 40
     trials: 256
@@ -182,38 +250,163 @@ trials:
   - D_over_d: 2.37
     mu: 0.4
     N: 50
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.39
     mu: 0.4
     N: 50
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.41
     mu: 0.4
     N: 50
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.43
     mu: 0.4
     N: 50
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.45
     mu: 0.4
     N: 50
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.47
     mu: 0.4
     N: 50
-    trials: 256
+    trials: 512
     base: 128
   - D_over_d: 2.49
     mu: 0.4
     N: 50
+    trials: 512
+    base: 128
+  - D_over_d: 2.51
+    mu: 0.4
+    N: 50
     trials: 256
     base: 128
+  - D_over_d: 2.37
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.39
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.41
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.43
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.45
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.47
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.49
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.51
+    mu: 0.4
+    N: 75
+    trials: 256
+    base: 128
+  - D_over_d: 2.37
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.39
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.41
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.43
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.45
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.47
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.49
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.51
+    mu: 0.4
+    N: 100
+    trials: 256
+    base: 96
+  - D_over_d: 2.37
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
+  - D_over_d: 2.39
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
+  - D_over_d: 2.41
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
+  - D_over_d: 2.43
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
+  - D_over_d: 2.45
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
+  - D_over_d: 2.47
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
+  - D_over_d: 2.49
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
+  - D_over_d: 2.51
+    mu: 0.4
+    N: 200
+    trials: 192
+    base: 64
   n40_d10:
   - D_over_d: 2.4
     mu: 0.4
@@ -279,59 +472,109 @@ trials:
   n_scan:
   - D_over_d: 2.4
     mu: 0.4
-    N: 50
+    N: 25
     trials: 128
     base: 64
   - D_over_d: 2.5
     mu: 0.4
-    N: 50
+    N: 25
     trials: 128
     base: 64
+  - D_over_d: 2.4
+    mu: 0.4
+    N: 40
+    trials: 128
+    base: 64
+  - D_over_d: 2.5
+    mu: 0.4
+    N: 40
+    trials: 128
+    base: 64
+  - D_over_d: 2.4
+    mu: 0.4
+    N: 50
+    trials: 256
+    base: 64
+  - D_over_d: 2.5
+    mu: 0.4
+    N: 50
+    trials: 256
+    base: 64
+  - D_over_d: 2.4
+    mu: 0.4
+    N: 75
+    trials: 128
+    base: 64
+  - D_over_d: 2.5
+    mu: 0.4
+    N: 75
+    trials: 128
+    base: 64
+  - D_over_d: 2.4
+    mu: 0.4
+    N: 100
+    trials: 128
+    base: 48
+  - D_over_d: 2.5
+    mu: 0.4
+    N: 100
+    trials: 128
+    base: 48
+  - D_over_d: 2.4
+    mu: 0.4
+    N: 200
+    trials: 88
+    base: 24
+  - D_over_d: 2.5
+    mu: 0.4
+    N: 200
+    trials: 88
+    base: 24
   onset_mu025:
   - D_over_d: 2.67
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.69
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.71
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.73
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.75
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.77
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.79
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.81
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 1024
     base: 128
   - D_over_d: 2.83
     mu: 0.25
     N: 50
-    trials: 256
+    trials: 512
     base: 128
   onset_mu01:
   - D_over_d: 2.86

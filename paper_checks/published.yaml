@@ -325,15 +325,18 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.6, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
-    disagreement: We find no peak at D/d = 2 at mu = 0.6 (J(2.0) at or below J(2.1) in the
-      curve below) and at most a small excess at 0.75 and 0.9, where the paper's Fig. 2(b)
-      shows J(2.0) well above its neighbours. At D/d = 2 exactly two disks fit side by side
-      touching both walls, and the horizontal forces the paper invokes come from such pairs;
-      in our preparation (disks dropped one above the other at random lateral positions, gap
-      d/10) the column may hold fewer side-by-side pairs at release than the paper's, and a
-      perfectly rigid pair wedged between rigid walls carries forces the rigid solver leaves
-      undetermined (the warm start picks them). The preparation (phi_b in the diagnostics)
-      and a soft contact model (issue "A second contact model") are the candidates to test.
+    disagreement: With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
+      tolerance 1e-3) we find at most a small excess of J(2.0) over J(2.1) at mu = 0.6 ... 0.9
+      (the curve below), where the paper's Fig. 2(b) shows J(2.0) well above its neighbours.
+      At the paper's settings (`paper` preset, dt = 5e-4 s, tolerance 1e-4) the peak is there;
+      the campaign's part mu_d (paper_checks/paper/campaign/mu_d.tsv, 500 trials a point)
+      gives J(2.0) - J(2.1) = 0.68 - 0.47 = 0.21 [0.15, 0.27] at mu = 0.75 and 0.85 - 0.75 =
+      0.10 [0.05, 0.15] at mu = 0.9 (Newcombe 95%). The numerical settings, not the model,
+      account for the difference; which of the fast preset's (its time step, or its loose
+      tolerance tested every 10 sweeps, which cannot hold even a bare three-disk arch at 1.3
+      times its friction threshold, paper_checks/speed_accuracy.md) is not measured. At
+      D/d = 2 two disks wedge side by side between the walls, and the horizontal forces the
+      paper invokes hold such a pair only as well as each step's contact problem is solved.
   - id: second_peak_mu0.75
     claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.75).
     source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
@@ -342,15 +345,18 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.75, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
-    disagreement: We find no peak at D/d = 2 at mu = 0.6 (J(2.0) at or below J(2.1) in the
-      curve below) and at most a small excess at 0.75 and 0.9, where the paper's Fig. 2(b)
-      shows J(2.0) well above its neighbours. At D/d = 2 exactly two disks fit side by side
-      touching both walls, and the horizontal forces the paper invokes come from such pairs;
-      in our preparation (disks dropped one above the other at random lateral positions, gap
-      d/10) the column may hold fewer side-by-side pairs at release than the paper's, and a
-      perfectly rigid pair wedged between rigid walls carries forces the rigid solver leaves
-      undetermined (the warm start picks them). The preparation (phi_b in the diagnostics)
-      and a soft contact model (issue "A second contact model") are the candidates to test.
+    disagreement: With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
+      tolerance 1e-3) we find at most a small excess of J(2.0) over J(2.1) at mu = 0.6 ... 0.9
+      (the curve below), where the paper's Fig. 2(b) shows J(2.0) well above its neighbours.
+      At the paper's settings (`paper` preset, dt = 5e-4 s, tolerance 1e-4) the peak is there;
+      the campaign's part mu_d (paper_checks/paper/campaign/mu_d.tsv, 500 trials a point)
+      gives J(2.0) - J(2.1) = 0.68 - 0.47 = 0.21 [0.15, 0.27] at mu = 0.75 and 0.85 - 0.75 =
+      0.10 [0.05, 0.15] at mu = 0.9 (Newcombe 95%). The numerical settings, not the model,
+      account for the difference; which of the fast preset's (its time step, or its loose
+      tolerance tested every 10 sweeps, which cannot hold even a bare three-disk arch at 1.3
+      times its friction threshold, paper_checks/speed_accuracy.md) is not measured. At
+      D/d = 2 two disks wedge side by side between the walls, and the horizontal forces the
+      paper invokes hold such a pair only as well as each step's contact problem is solved.
   - id: second_peak_mu0.9
     claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.9).
     source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
@@ -359,15 +365,18 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.9, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
-    disagreement: We find no peak at D/d = 2 at mu = 0.6 (J(2.0) at or below J(2.1) in the
-      curve below) and at most a small excess at 0.75 and 0.9, where the paper's Fig. 2(b)
-      shows J(2.0) well above its neighbours. At D/d = 2 exactly two disks fit side by side
-      touching both walls, and the horizontal forces the paper invokes come from such pairs;
-      in our preparation (disks dropped one above the other at random lateral positions, gap
-      d/10) the column may hold fewer side-by-side pairs at release than the paper's, and a
-      perfectly rigid pair wedged between rigid walls carries forces the rigid solver leaves
-      undetermined (the warm start picks them). The preparation (phi_b in the diagnostics)
-      and a soft contact model (issue "A second contact model") are the candidates to test.
+    disagreement: With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
+      tolerance 1e-3) we find at most a small excess of J(2.0) over J(2.1) at mu = 0.6 ... 0.9
+      (the curve below), where the paper's Fig. 2(b) shows J(2.0) well above its neighbours.
+      At the paper's settings (`paper` preset, dt = 5e-4 s, tolerance 1e-4) the peak is there;
+      the campaign's part mu_d (paper_checks/paper/campaign/mu_d.tsv, 500 trials a point)
+      gives J(2.0) - J(2.1) = 0.68 - 0.47 = 0.21 [0.15, 0.27] at mu = 0.75 and 0.85 - 0.75 =
+      0.10 [0.05, 0.15] at mu = 0.9 (Newcombe 95%). The numerical settings, not the model,
+      account for the difference; which of the fast preset's (its time step, or its loose
+      tolerance tested every 10 sweeps, which cannot hold even a bare three-disk arch at 1.3
+      times its friction threshold, paper_checks/speed_accuracy.md) is not measured. At
+      D/d = 2 two disks wedge side by side between the walls, and the horizontal forces the
+      paper invokes hold such a pair only as well as each step's contact problem is solved.
 
   # -------------------------------------------------------------------------- arch geometry
   # decision: Fig. 4(c) draws the mean angle against Eq. 1 over the whole range: the largest
