@@ -56,7 +56,8 @@ rule campaign_status:
         f"{RESULTS}/logs/campaign/status.log",
     params:
         parts=lambda w: " ".join(
-            f"{p}={grid.part_cost_seconds(config, p) / 3600:.2f}" for p in _PARTS
+            f"{p}={grid.part_cost_seconds(config, p) / 3600:.2f}@{'+'.join(grid.part_hashes(config, p))}"
+            for p in _PARTS
         ),
         archive=_ARCHIVE_DIR,
     conda:

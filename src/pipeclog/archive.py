@@ -227,13 +227,35 @@ def restore(archive, chunk_path) -> xr.Dataset:
     return io.annotate(ds)
 
 
-def status(archive_dir, parts, projected: dict | None = None) -> str:
+def _hash_of(key: str) -> str:
+    """The settings hash in a chunk key (<sweep>/<hash>/<file>)."""
+    return key.split("/")[1]
+
+
+def status(archive_dir, parts, projected: dict | None = None,
+           hashes: dict | None = None) -> str:
     """A line per part: archived (chunks, trials, CPU hours of its jobs' trials, the commit)
-    or not yet (with its projected core-hours, if given); then the total left."""
+    or not yet (with its projected core-hours, if given); then the total left. ``hashes``
+    ({part: settings hashes the config asks for}): an archive holding chunks of any other
+    hash is *stale* (made with other engine settings, so never restored): said so, and
+    counted as left."""
     lines, left = [], 0.0
     projected = projected or {}
+    hashes = hashes or {}
     for part in parts:
         jp = Path(archive_dir) / f"{part}.json"
+        stale = set()
+        if jp.exists() and part in hashes:
+            stale = {_hash_of(e["key"]) for e in load_index(jp)["chunks"]} - set(hashes[part])
+        if stale:
+            cost = projected.get(part)
+            left += cost or 0.0
+            lines.append(f"{part}: STALE archive (chunks of settings hash "
+                         f"{', '.join(sorted(stale))}; the config asks for "
+                         f"{', '.join(sorted(hashes[part]))}): it is never restored; delete "
+                         f"{part}.npz, .json and .tsv and rerun the part"
+                         + (f", ~{cost:.2f} core-hours projected" if cost is not None else ""))
+            continue
         if not jp.exists():
             cost = projected.get(part)
             left += cost or 0.0
@@ -274,7 +296,9 @@ def main(argv=None) -> int:
     s = sub.add_parser("status", help="which parts of a campaign are archived")
     s.add_argument("--archive", required=True, help="the archive folder")
     s.add_argument("--parts", nargs="*", default=[],
-                   help="the config's parts, each NAME or NAME=HOURS (projected core-hours)")
+                   help="the config's parts, each NAME, NAME=HOURS (projected core-hours) or "
+                   "NAME=HOURS@HASH+HASH... (with the settings hashes the config asks for: an "
+                   "archive of other hashes is reported stale)")
     a = ap.parse_args(argv)
     try:
         if a.cmd == "pack":
@@ -282,10 +306,16 @@ def main(argv=None) -> int:
                          allow_dirty=a.allow_dirty)
             print(f"wrote {a.output}: {len(index['chunks'])} chunks")
         else:
-            names = [p.split("=", 1)[0] for p in a.parts]
-            projected = {p.split("=", 1)[0]: float(p.split("=", 1)[1]) for p in a.parts
-                         if "=" in p}
-            print(status(a.archive, names, projected))
+            names, projected, hashes = [], {}, {}
+            for p in a.parts:
+                name, _, rest = p.partition("=")
+                names.append(name)
+                hours, _, hs = rest.partition("@")
+                if hours:
+                    projected[name] = float(hours)
+                if hs:
+                    hashes[name] = hs.split("+")
+            print(status(a.archive, names, projected, hashes))
     except (ArchiveError, io.DatasetError, json.JSONDecodeError) as err:
         print(f"archive: {err}", file=sys.stderr)
         return 1

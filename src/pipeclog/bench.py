@@ -98,6 +98,9 @@ def time_trials(point, trials, settings, threads=1):
 # the contact solvers compared side by side: name -> engine settings over the preset's
 SOLVER_VARIANTS = {
     "nlgs": {"solver": "nlgs"},
+    # the same without the 'Quad' test's floor (quad_floor = 0: the paper preset before it;
+    # BENCHMARKS.md, "The 'Quad' test's floor")
+    "nlgs-bare": {"solver": "nlgs", "quad_floor": 0.0},
     "nncg": {"solver": "nncg"},
     # nncg with its stop for stalled steps (engine/nncg.py; BENCHMARKS.md, "A stop for
     # stalled steps")

@@ -74,13 +74,18 @@ def _add_engine_options(ap):
     ap.add_argument("--stop-test", choices=["quad_dv", "quad"],
                     help="Gauss-Seidel stopping test: LMGC90's QuadDV alone (default) or its "
                     "whole 'Quad' test (QuadDV, QuadDVR and |MeanDVoR| below --tol)")
+    ap.add_argument("--quad-floor", type=float,
+                    help="floor of the 'Quad' test's velocity scale in m^2/s^2: a step whose "
+                    "impulses produce less is force-free and stops once its sweep's change is "
+                    "below tol times it (LMGC90: 1e-18; 0: off; default: the preset's)")
 
 
 def settings_from_args(a):
     return preset(a.accuracy, dt=a.dt, tol=a.tol, max_iter=a.max_iter,
                   max_discharge_steps=a.max_discharge_steps, order=a.order,
                   cold_start=True if a.cold_start else None,
-                  stop_test=getattr(a, "stop_test", None))
+                  stop_test=getattr(a, "stop_test", None),
+                  quad_floor=getattr(a, "quad_floor", None))
 
 
 def cmd_simulate(argv):

@@ -374,6 +374,12 @@ def part_chunks(config: dict, part: str) -> list[str]:
     return out
 
 
+def part_hashes(config: dict, part: str) -> list[str]:
+    """The settings hashes of a campaign part's chunks (sorted): an archive of the part whose
+    chunks carry another hash was made with other engine settings."""
+    return sorted({Path(p).parent.name for p in part_chunks(config, part)})
+
+
 def engine_settings(sweep: dict):
     """The sweep's engine settings: EngineSettings (rigid, a preset and overrides) or, with
     ``model: soft``, pipeclog.soft_model.SoftSettings."""

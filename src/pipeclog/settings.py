@@ -14,6 +14,10 @@ from collections import namedtuple
 G_STANDARD = 9.81  # m/s^2, gravity used by the paper's LMGC90 runs (LMGC90 default)
 STEEL_DENSITY = 7800.0  # kg/m^3, stainless steel disks (paper, Methods)
 
+# m^2/s^2 (and J/m for its energy sums): below this LMGC90's nlgs module takes the 'Quad'
+# test's sums as no force at all (compute_convergence_norms_nlgs: SumWRWR and SumWRR > 1e-18)
+LMGC90_QUAD_FLOOR = 1e-18
+
 QUIET_SPEED = 1e-3  # m/s: largest disk speed at the plate's removal for a healthy trial
 
 ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
@@ -25,8 +29,9 @@ STOP_TESTS = {"quad_dv": 0, "quad": 1}
 SOLVERS = {"nlgs": 0, "nncg": 1}
 # settings added after results were recorded: left out of as_dict() while at their default,
 # so the settings hash (grid.settings_hash) of every chunk recorded before them stays
-LATER_SETTINGS = ("stop_test", "solver", "residual_tol", "stall_sweeps", "deposition_dt",
-                  "deposition_tol", "deposition_check_every", "deposition_solver")
+LATER_SETTINGS = ("stop_test", "solver", "residual_tol", "stall_sweeps", "quad_floor",
+                  "deposition_dt", "deposition_tol", "deposition_check_every",
+                  "deposition_solver")
 # the settings a deposition may take apart from the discharge's (the deposition only has to
 # produce the packing; the discharge decides whether an arch holds): deposition_<name>
 PHASE_SETTINGS = ("dt", "tol", "check_every", "solver")
@@ -36,7 +41,7 @@ KernelParams = namedtuple(
     "KernelParams",
     "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed "
     "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order skip "
-    "stop_test solver residual_tol stall_sweeps",
+    "stop_test solver residual_tol stall_sweeps quad_floor",
 )
 
 
@@ -74,11 +79,21 @@ class EngineSettings:
     # issue 15")
     residual_tol: float = 1e-6
     # sweeps, nncg only (0: off): a step whose residual has not halved in this many sweeps,
-    # and is below 100 residual_tol (engine/nncg.py STALL_FACTOR), stops there. The stall of a
+    # and is below 10 residual_tol (engine/nncg.py STALL_FACTOR), stops there. The stall of a
     # hyperstatic bed: the velocities have converged while the impulses drift along the null
     # space of the Delassus matrix, and the residual sits on a floor for thousands of sweeps
     # (BENCHMARKS.md, "A stop for stalled steps")
     stall_sweeps: int = 0
+    # m^2/s^2, nlgs only (0: off): the floor of the 'Quad' test's scale. A step whose impulses
+    # produce a summed squared local velocity sum |W_kk r_k|^2 below it carries no force
+    # worth the name, and converges once its sweep's change is below tol times the floor
+    # (err = sqrt(sum |W dr|^2 / max(sum |W r|^2, quad_floor)); the energy sums of the
+    # whole 'Quad' test are floored by the same number, in J/m). LMGC90's nlgs declares such
+    # a step converged outright below 1e-18 (LMGC90_QUAD_FLOOR). Without the floor a falling
+    # column with one contact closing at rounding level (u_n ~ -1e-17 m/s) grows that
+    # impulse by rounding each sweep, the relative change falls as 1/sweeps, and the step
+    # runs 1/tol sweeps (BENCHMARKS.md, "The 'Quad' test's floor")
+    quad_floor: float = 0.0
     # the deposition's own dt (s), tol, check_every and solver; None: the discharge's. The
     # deposition's step cap max_settle_steps counts deposition steps; at the plate's removal
     # the warm-start impulses are rescaled to the discharge's dt (the same forces)
@@ -102,6 +117,7 @@ class EngineSettings:
         "g": (0.0, 100.0, "m/s^2"),
         "residual_tol": (1e-15, 1.0, "1"),
         "stall_sweeps": (0, 10**7, "1"),
+        "quad_floor": (0.0, 1.0, "m^2/s^2"),
     }
 
     def __post_init__(self):
@@ -169,6 +185,7 @@ class EngineSettings:
             order=int(ORDERS[self.order]), skip=int(bool(self.skip_unchanged)),
             stop_test=int(STOP_TESTS[self.stop_test]), solver=int(SOLVERS[self.solver]),
             residual_tol=float(self.residual_tol), stall_sweeps=int(self.stall_sweeps),
+            quad_floor=float(self.quad_floor),
         )
 
 
@@ -183,11 +200,15 @@ class EngineSettings:
 #   fast   dt = 1e-3 s, tol = 1e-3, tested every 10 sweeps: 0.16x the paper's cost, largest
 #          overlap 3% of d; a bare three-disk arch does not hold even at 1.3 mu_c
 #   fine   dt = 2.5e-4 s, tol = 1e-6: ~8x the paper's cost, overlaps 30x smaller, no gain in J
+#   paper and fine floor the 'Quad' test's scale as LMGC90 does (quad_floor = 1e-18): 1.3-1.8x
+#          cheaper on N = 50 trials that flow; fast keeps the bare test (the default config's
+#          committed results were made with it; the floor saves it ~5%)
 PRESETS = {
-    "paper": EngineSettings(),
+    "paper": EngineSettings(quad_floor=LMGC90_QUAD_FLOOR),
     "fast": EngineSettings(dt=1e-3, tol=1e-3, check_every=10, max_discharge_steps=1000,
                            max_settle_steps=3000),
-    "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000, max_settle_steps=12000),
+    "fine": EngineSettings(dt=2.5e-4, tol=1e-6, max_discharge_steps=4000, max_settle_steps=12000,
+                           quad_floor=LMGC90_QUAD_FLOOR),
 }
 
 

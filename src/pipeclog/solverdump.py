@@ -120,7 +120,7 @@ def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_t
         st.order, st.nalive, p.dt, p.tol if tol is None else tol,
         p.max_iter if max_iter is None else max_iter,
         p.check_every if check_every is None else check_every, p.order, p.skip, st.rng,
-        p.stop_test if stop_test is None else stop_test)
+        p.stop_test if stop_test is None else stop_test, p.quad_floor)
     return R, it, err
 
 
@@ -177,7 +177,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
             it, _, err, rng = core.gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
                                                 iI, order, nalive, p.dt, p.tol, p.max_iter,
                                                 p.check_every, p.order, p.skip, rng,
-                                                p.stop_test)
+                                                p.stop_test, p.quad_floor)
             rng = np.uint64(rng)
         compl = core.complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt, p.g)
         core.remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)

@@ -151,3 +151,19 @@ def test_status_names_archived_parts_and_checkpoints(chunks, tmp_path):
     assert "c: not archived, ~2.00 core-hours projected" in text and "left: ~3.5" in text
     # a checkpoint's chunks are restored like an archive's
     assert len(archive.chunk_sources(tmp_path)) == 3
+
+
+def test_status_reports_an_archive_of_other_settings_as_stale(chunks, tmp_path):
+    # the part's chunks carry the settings hash of the engine settings that made them; once
+    # the config asks for other settings (another hash) the archive is never restored, and
+    # status must not call the part archived
+    archive.pack(chunks[:2], tmp_path / "a.npz", part="a")
+    made = {archive._hash_of(e["key"]) for e in archive.load_index(tmp_path / "a.json")["chunks"]}
+    assert archive.status(tmp_path, ["a"], {"a": 1.0}, {"a": sorted(made)}).startswith(
+        "a: archived")
+    text = archive.status(tmp_path, ["a"], {"a": 1.0}, {"a": ["0123456789"]})
+    assert text.startswith("a: STALE archive (chunks of settings hash " + ", ".join(sorted(made)))
+    assert "the config asks for 0123456789" in text and "left: ~1.0" in text
+    # the command line form: NAME=HOURS@HASH+HASH
+    assert archive.main(["status", "--archive", str(tmp_path), "--parts",
+                         "a=1.0@0123456789+abcdefabcd"]) == 0

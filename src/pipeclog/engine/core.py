@@ -316,7 +316,7 @@ def bare_sweeps(V, Q, IJ, sweeps, repeats):
 
 @jit
 def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, tol,
-                 max_iter, check_every, mode, skip, rng, stop_test=STOP_QUAD_DV):
+                 max_iter, check_every, mode, skip, rng, stop_test=STOP_QUAD_DV, floor=0.0):
     """Nonlinear Gauss-Seidel on the contact impulses R[:m] (N s), from the warm start R[:m]
     and the free velocities (vx, vy, w); body velocities are kept equal to
     V_free + M^-1 H R throughout, so each contact reads its local velocity directly. On
@@ -342,6 +342,16 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
     updates), so no extra sweep is paid; both vanish at a fixed point. Where no contact
     carries an impulse (LMGC90 then reports converged), a sweep that changed nothing is
     converged and one that changed something is not (err = 1), as for QuadDV.
+
+    ``floor`` (m^2/s^2; 0: off): the least scale the test divides by. Where the impulses'
+    sum |W r|^2 (and, for STOP_QUAD, the energy sum W r.r in J/m) is below it, the step
+    counts as force-free and err = sqrt(sum |W dr|^2 / floor): converged once the sweep's
+    change is itself below tol times the floor. LMGC90 takes such sums as converged outright
+    (below 1e-18); dividing by the floor instead keeps a sweep that zeroed a large warm
+    impulse from stopping (the change is then large). Above the floor nothing changes, bit
+    for bit. Without it a rounding-level closing contact in a falling column gains a
+    rounding-level impulse every sweep, its relative change is 1/sweeps, and the step runs
+    1/tol sweeps.
 
     Layout for the sweep: the contacts are packed, in the order the sweep visits them, into
     one row of 8 doubles each (a cache line: n, gap term, W_nn, W_tt, mu, r_n, r_t), and each
@@ -452,13 +462,17 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
         # all-zero impulses, decides
         if check:
             if stop_test == STOP_QUAD:
-                if n_act > 0 and sum_wrr > 0.0 and sum_wrwr > 0.0:
+                if n_act > 0 and sum_wrr > floor and sum_wrwr > floor:  # floor >= 0
                     err = max(np.sqrt(sum_dv / sum_wrwr),
                               np.sqrt(n_act * sum_dvdvrr) / sum_wrr, abs(sum_dvor) / sum_wrr)
+                elif floor > 0.0:
+                    err = np.sqrt(sum_dv / floor)  # no force: the change against the floor
                 else:
                     err = 1.0 if changed else 0.0
-            elif sum_v > 0.0:
+            elif sum_v > floor:
                 err = np.sqrt(sum_dv / sum_v)
+            elif floor > 0.0:
+                err = np.sqrt(sum_dv / floor)  # no force: the change against the floor
             else:
                 err = 1.0 if changed else 0.0  # the change is all of the impulse scale
             if err < tol:
@@ -606,7 +620,8 @@ def step(S, W, order, nalive, has_base, p, rng):
     else:
         it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
                                             order, nalive, h, p.tol, p.max_iter,
-                                            p.check_every, p.order, p.skip, rng, p.stop_test)
+                                            p.check_every, p.order, p.skip, rng, p.stop_test,
+                                            p.quad_floor)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
     for a in range(nalive):
         i = order[a]
