@@ -260,8 +260,14 @@ def status(archive_dir, parts, projected: dict | None = None,
             cost = projected.get(part)
             left += cost or 0.0
             cp = Path(archive_dir) / f"{part}.checkpoint.json"
-            held = (f"; its checkpoint holds {len(load_index(cp)['chunks'])} finished chunks"
-                    if cp.exists() else "")
+            held = ""
+            if cp.exists():
+                chunks = load_index(cp)["chunks"]
+                old = {_hash_of(e["key"]) for e in chunks} - set(hashes.get(part, ()))
+                held = (f"; its checkpoint holds {len(chunks)} finished chunks" if not
+                        (part in hashes and old) else
+                        f"; its checkpoint is STALE (settings hash {', '.join(sorted(old))}): "
+                        "delete its three files")
             lines.append(f"{part}: not archived" + (f", ~{cost:.2f} core-hours projected"
                                                     if cost is not None else "") + held)
             continue

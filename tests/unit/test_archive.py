@@ -164,6 +164,10 @@ def test_status_reports_an_archive_of_other_settings_as_stale(chunks, tmp_path):
     text = archive.status(tmp_path, ["a"], {"a": 1.0}, {"a": ["0123456789"]})
     assert text.startswith("a: STALE archive (chunks of settings hash " + ", ".join(sorted(made)))
     assert "the config asks for 0123456789" in text and "left: ~1.0" in text
+    archive.pack(chunks[2:3], tmp_path / "b.checkpoint.npz", part="b")
+    text = archive.status(tmp_path, ["b"], {"b": 1.0}, {"b": ["0123456789"]})
+    assert "b: not archived" in text and "its checkpoint is STALE (settings hash" in text
+    assert "b: not archived" in archive.status(tmp_path, ["b"], {"b": 1.0}, {"b": sorted(made)})
     # the command line form: NAME=HOURS@HASH+HASH
     assert archive.main(["status", "--archive", str(tmp_path), "--parts",
                          "a=1.0@0123456789+abcdefabcd"]) == 0
