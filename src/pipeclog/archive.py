@@ -232,6 +232,14 @@ def _hash_of(key: str) -> str:
     return key.split("/")[1]
 
 
+def _stale_hashes(index_path: Path, wanted) -> set[str]:
+    """The settings hashes of the index's chunks that are not in ``wanted`` (none when
+    ``wanted`` is None: nothing to compare with)."""
+    if wanted is None:
+        return set()
+    return {_hash_of(e["key"]) for e in load_index(index_path)["chunks"]} - set(wanted)
+
+
 def status(archive_dir, parts, projected: dict | None = None,
            hashes: dict | None = None) -> str:
     """A line per part: archived (chunks, trials, CPU hours of its jobs' trials, the commit)
@@ -244,9 +252,7 @@ def status(archive_dir, parts, projected: dict | None = None,
     hashes = hashes or {}
     for part in parts:
         jp = Path(archive_dir) / f"{part}.json"
-        stale = set()
-        if jp.exists() and part in hashes:
-            stale = {_hash_of(e["key"]) for e in load_index(jp)["chunks"]} - set(hashes[part])
+        stale = _stale_hashes(jp, hashes.get(part)) if jp.exists() else set()
         if stale:
             cost = projected.get(part)
             left += cost or 0.0
@@ -262,12 +268,10 @@ def status(archive_dir, parts, projected: dict | None = None,
             cp = Path(archive_dir) / f"{part}.checkpoint.json"
             held = ""
             if cp.exists():
-                chunks = load_index(cp)["chunks"]
-                old = {_hash_of(e["key"]) for e in chunks} - set(hashes.get(part, ()))
-                held = (f"; its checkpoint holds {len(chunks)} finished chunks" if not
-                        (part in hashes and old) else
-                        f"; its checkpoint is STALE (settings hash {', '.join(sorted(old))}): "
-                        "delete its three files")
+                old = _stale_hashes(cp, hashes.get(part))
+                held = (f"; its checkpoint is STALE (settings hash {', '.join(sorted(old))}): "
+                        "delete its three files" if old else
+                        f"; its checkpoint holds {len(load_index(cp)['chunks'])} finished chunks")
             lines.append(f"{part}: not archived" + (f", ~{cost:.2f} core-hours projected"
                                                     if cost is not None else "") + held)
             continue

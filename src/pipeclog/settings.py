@@ -200,9 +200,9 @@ class EngineSettings:
 #   fast   dt = 1e-3 s, tol = 1e-3, tested every 10 sweeps: 0.16x the paper's cost, largest
 #          overlap 3% of d; a bare three-disk arch does not hold even at 1.3 mu_c
 #   fine   dt = 2.5e-4 s, tol = 1e-6: ~8x the paper's cost, overlaps 30x smaller, no gain in J
-#   paper and fine floor the 'Quad' test's scale as LMGC90 does (quad_floor = 1e-18): 1.3-1.8x
-#          cheaper on N = 50 trials that flow; fast keeps the bare test (the default config's
-#          committed results were made with it; the floor saves it ~5%)
+#   paper and fine floor the 'Quad' test's scale as LMGC90 does (quad_floor = 1e-18): on
+#          trials that flow 2.6-3.8x fewer sweeps, 1.1-1.6x less time (median); fast keeps the
+#          bare test (the default config's committed results were made with it; ~5% there)
 PRESETS = {
     "paper": EngineSettings(quad_floor=LMGC90_QUAD_FLOOR),
     "fast": EngineSettings(dt=1e-3, tol=1e-3, check_every=10, max_discharge_steps=1000,
