@@ -291,6 +291,7 @@ properties:
       trials: {type: integer, minimum: 1, maximum: 1000000, description: "trials per scene and setting (the same indices in every setting)"}
       equivalence_margin: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a setting is equivalent to the reference when every scene's 95% interval of J - J_ref lies inside +-this (1)"}
       chunk: {type: integer, minimum: 1, maximum: 1000000, description: "trials per job"}
+      archive: {type: string, description: "directory of the study's archive (pipeclog.power_archive: one .npz + .json per setting, committed); jobs it holds with today's spec are restored, not simulated; empty: none"}
       reference: {type: string, description: "id of the reference setting (one of settings)"}
       target_half_width: {type: number, exclusiveMinimum: 0, maximum: 1, description: "wanted half-width of the 95% interval of J - J_ref per scene (1)"}
       settings:

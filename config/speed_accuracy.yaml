@@ -1,6 +1,6 @@
 # The speed/accuracy study with power (issue "Speed against accuracy, with the power to tell
 # settings apart"): the knob screening of config.yaml's `convergence:` block, plus the presets
-# and per-phase candidates against a converged reference, paired on 512-1536 trials a scene,
+# and per-phase candidates against a converged reference, paired on 1280-1792 trials a scene,
 # and an N = 500 scene for the presets.
 # Layered on config.yaml (its sweeps and knob screening stay):
 #   snakemake --cores 2 power --configfile config/config.yaml config/speed_accuracy.yaml
@@ -9,7 +9,12 @@
 # (`convergence` is the knob screening with this study's results first: the table
 # paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
-# 12,000 core-s in all, ~1.7 h on 2 free cores.
+# 15,500 core-s in all (4.3 core-hours: the reference 5,200, converged 4,300, paper 1,900),
+# more than a session: run it in parts and keep each part's jobs in the archive below
+#   snakemake --cores 2 power_pack --configfile config/config.yaml config/speed_accuracy.yaml
+#   (every job; after part of a run: python -m pipeclog.power_archive pack --archive
+#   paper_checks/power results/speed_accuracy/power/jobs/*/*.nc)
+#   snakemake --cores 1 power_status --configfile config/config.yaml config/speed_accuracy.yaml
 name: speed_accuracy
 publish:
   figures: figures
@@ -20,18 +25,22 @@ power:
   d: 0.01
   N: 50
   scenes:
-    - {D_over_d: 2.5, mu: 0.4, trials: 512}
+    - {D_over_d: 2.5, mu: 0.4, trials: 1280}
     - {D_over_d: 2.6, mu: 0.4}
-    - {D_over_d: 2.8, mu: 0.4, trials: 512}
+    - {D_over_d: 2.8, mu: 0.4, trials: 1280}
     - {D_over_d: 2.7, mu: 0.3}   # just above its Eq. 8 boundary, (3 - mu^2)/(1 + mu^2) = 2.67
     # the paper's largest N, the campaign's main cost: the presets and the cheap deposition,
     # against the paper preset (a converged reference costs ~50 core-s a trial there); J is
     # about 0.25 at D/d = 2.46 and 0.9 at 2.5 (8 fast trials each)
     - {D_over_d: 2.48, mu: 0.4, N: 500, trials: 64, settings: [paper, fast, dep_fast],
        reference: paper}
-  trials: 1536   # the scenes where J is near 1/2 (most discordance: ~0.37 at 256 pairs,
-                 # so ~1600 pairs for a half-width of 0.03); 512 where it is not
+  trials: 1792   # the scenes where J is near 1/2 (discordance up to 0.39 at 1536 pairs, so
+                 # up to ~1670 pairs for a half-width of 0.03); 1280 where it is not (the
+                 # presets' discordance there, 0.16-0.27 at 512 pairs, asks for 660-1140)
   chunk: 256
+  # finished jobs, committed (pipeclog.power_archive): `snakemake -c2 power_pack ...` after a
+  # run or part of one; a later run restores them instead of simulating
+  archive: paper_checks/power
   target_half_width: 0.03
   reference: reference
   settings:

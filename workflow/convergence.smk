@@ -91,11 +91,29 @@ rule convergence:
 #       results/<name>/power/power.nc, accuracy.json (pipeclog.accuracy: errors that need no
 #       sampling), results/<name>/paper_checks/speed_accuracy_power.md; with it the
 #       `convergence` rule's table and figure open with this study
+#
+# The study takes hours: its finished jobs are kept in the archive `power.archive`
+# (pipeclog.power_archive, one .npz + .json per setting, committed), and a job the archive
+# holds with today's spec is restored from it, not simulated. After a run (or part of one):
+#
+#   snakemake -c2 power_pack --configfile ...      adds every finished job to the archive
+#   snakemake -c1 power_status --configfile ...    which jobs are archived, stale, missing
 
 from pipeclog import power as _power
+from pipeclog import power_archive as _power_archive
 
 _POWER_BLOCK = _power.block_with_defaults(config["power"]) if "power" in config else None
 _POWER_JOBS = {_power.job_id(*j): j for j in _power.jobs(_POWER_BLOCK)} if _POWER_BLOCK else {}
+_POWER_ARCHIVE = (_POWER_BLOCK or {}).get("archive", "")
+_POWER_ARCHIVED = _power_archive.sources(_POWER_ARCHIVE)
+
+
+def _power_spec(job):
+    return _power.spec_of(_POWER_BLOCK, *_POWER_JOBS[job], config["seed"])
+
+
+def _power_source(w):
+    return _power_archive.source_of(_POWER_ARCHIVED, w.job, _power_spec(w.job))
 POWER = (
     [
         f"{RESULTS}/power/power.nc",
@@ -108,6 +126,9 @@ POWER = (
 
 
 rule power_chunk:
+    input:
+        # ancient(): an archive written after the job does not make the job stale
+        archive=lambda w: [ancient(p) for p in _power_source(w)],
     output:
         "results/{cfg}/power/jobs/{job}.nc",
     log:
@@ -117,9 +138,8 @@ rule power_chunk:
     wildcard_constraints:
         job="|".join(re.escape(i) for i in _POWER_JOBS) or "no-power-study",
     params:
-        spec=lambda w: json.dumps(
-            _power.spec_of(_POWER_BLOCK, *_POWER_JOBS[w.job], config["seed"])
-        ),
+        spec=lambda w: json.dumps(_power_spec(w.job)),
+        restore=lambda w: " ".join(f"--from-archive {p} --job {w.job}" for p in _power_source(w)),
     threads: 1
     resources:
         mem_mb=1000,
@@ -128,7 +148,7 @@ rule power_chunk:
         "../envs/environment.yaml"
     shell:
         "NUMBA_NUM_THREADS={threads} python -m pipeclog.power run --spec {params.spec:q}"
-        " --threads {threads} --out {output} > {log} 2>&1"
+        " --threads {threads} {params.restore} --out {output} > {log} 2>&1"
 
 
 rule power_report:
@@ -168,6 +188,39 @@ rule power_accuracy:
     shell:
         "NUMBA_NUM_THREADS=1 python -m pipeclog.accuracy --block {params.block:q}"
         " --out {output} > {log} 2>&1"
+
+
+rule power_pack:
+    input:
+        [f"{RESULTS}/power/jobs/{j}.nc" for j in _POWER_JOBS],
+    log:
+        f"{RESULTS}/logs/power/pack.log",
+    params:
+        archive=_POWER_ARCHIVE,
+        dirty="--allow-dirty" if str(config.get("allow_dirty", False)).lower() in (
+            "true", "1", "yes") else "",
+    threads: 1
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "test -n {params.archive:q} || {{ echo 'power_pack: set power.archive' >&2; exit 2; }};"
+        " python -m pipeclog.power_archive pack --archive {params.archive:q} {params.dirty}"
+        " {input} > {log} 2>&1"
+
+
+rule power_status:
+    localrule: True
+    log:
+        f"{RESULTS}/logs/power/status.log",
+    params:
+        archive=_POWER_ARCHIVE or "-",
+        block=json.dumps(_POWER_BLOCK),
+        seed=config["seed"],
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.power_archive status --archive {params.archive:q}"
+        " --block {params.block:q} --seed {params.seed} | tee {log}"
 
 
 rule power:

@@ -65,6 +65,7 @@ DEFAULTS = {
     },
     "target_half_width": 0.03,
     "equivalence_margin": 0.05,
+    "archive": "",  # pipeclog.power_archive: finished jobs kept in the repository
 }
 DEG = 180.0 / np.pi
 DISTRIBUTIONS = ("phi_b", "h_p_i", "theta")
@@ -696,12 +697,29 @@ def main(argv=None) -> int:
     r.add_argument("--spec", required=True, help="JSON spec (pipeclog.power.spec_of)")
     r.add_argument("--threads", type=int, default=1, help="numba threads (1: cost = CPU time)")
     r.add_argument("--out", required=True, help="netCDF file to write")
+    r.add_argument("--from-archive", metavar="NPZ",
+                   help="restore the job from this archive (pipeclog.power_archive) instead "
+                        "of simulating it; refused unless it holds the job with this spec")
+    r.add_argument("--job", help="the job's id (<setting>/scene<k>-chunk<c>), with "
+                                 "--from-archive")
     p = sub.add_parser("report", help="job datasets -> study dataset and table")
     p.add_argument("--block", required=True, help="JSON of the config's power block")
     p.add_argument("--inputs", nargs="+", required=True, help="job datasets (.nc)")
     p.add_argument("--nc", required=True, help="study dataset to write (.nc)")
     p.add_argument("--table", required=True, help="markdown table to write")
     a = ap.parse_args(argv)
+    if a.cmd == "run" and a.from_archive:
+        from . import power_archive
+
+        if not a.job:
+            ap.error("--from-archive needs --job")
+        try:
+            ds = power_archive.restore(a.from_archive, a.job, json.loads(a.spec))
+        except power_archive.PowerArchiveError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        convergence.write_netcdf(ds, a.out)
+        return 0
     if a.cmd == "run":
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # cap hits and loud beds are in the data

@@ -1,6 +1,9 @@
 """The `convergence` rule end to end on config/ci.yaml (two N = 10 scenes, 2 trials, six
 settings): the study dataset, the figure and the table; a rerun has nothing to do, and a
-change of one knob value reruns only that setting's job."""
+change of one knob value reruns only that setting's job. The power study's archive through
+Snakemake: `power_pack` keeps the finished jobs, a later run in another directory restores
+them (rule power_chunk with --from-archive) instead of simulating, and a setting whose spec
+changed is simulated again."""
 
 from __future__ import annotations
 
@@ -59,3 +62,56 @@ def test_convergence_rule_on_ci(tmp_path):
             if line.split()[:1] in (["convergence_setting"], ["convergence"])
             and len(line.split()) == 2 and line.split()[1].isdigit()}
     assert jobs == {"convergence_setting": 1, "convergence": 1}, out
+
+
+POWER_BLOCK = {
+    "N": 10, "trials": 2, "chunk": 2,
+    "scenes": [{"D_over_d": 2.6, "mu": 0.4}],
+    "reference": "ref",
+    "settings": {"ref": {"solver": "nncg"}, "fast": {"preset": "fast"}},
+}
+
+
+def _power_config(tmp_path, block, name):
+    cfg = yaml.safe_load(CI.read_text())
+    cfg["power"] = block
+    cfg["allow_dirty"] = True  # a test runs from whatever checkout it is in
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def test_packed_jobs_are_restored_elsewhere_and_stale_ones_rerun(tmp_path):
+    archive = tmp_path / "archive"
+    cfg = _power_config(tmp_path, {**POWER_BLOCK, "archive": str(archive)}, "one")
+    first = tmp_path / "first"
+    snakemake(first, "power_pack", "-c2", configfile=cfg)
+    assert sorted(p.name for p in archive.iterdir()) == ["fast.json", "fast.npz", "ref.json",
+                                                       "ref.npz"]
+    jobs = first / "results" / "ci" / "power" / "jobs"
+    # another directory (a fresh clone): both jobs come from the archive
+    second = tmp_path / "second"
+    out = snakemake(second, "power_status", "-c1", configfile=cfg)
+    assert "ref: 1 of 1 jobs archived" in out and "left: 0 jobs" in out
+    snakemake(second, "results/ci/power/jobs/ref/scene0-chunk0.nc",
+              "results/ci/power/jobs/fast/scene0-chunk0.nc", "-c2",
+              configfile=cfg)
+    for sid in ("ref", "fast"):
+        got = xr.load_dataset(second / f"results/ci/power/jobs/{sid}/scene0-chunk0.nc")
+        want = xr.load_dataset(jobs / sid / "scene0-chunk0.nc")
+        assert got.attrs["restored_from"] == f"{sid}.npz"
+        assert list(got.outcome.values[0]) == list(want.outcome.values[0])
+        log = (second / f"results/ci/logs/power/{sid}/scene0-chunk0.log")
+        assert not log.exists() or "Traceback" not in log.read_text()
+    # fast's settings changed: its job is simulated, ref's still restored
+    changed = _power_config(tmp_path, {**POWER_BLOCK, "archive": str(archive), "settings": {
+        **POWER_BLOCK["settings"], "fast": {"preset": "fast", "tol": 5e-4}}}, "two")
+    third = tmp_path / "third"
+    out = snakemake(third, "power_status", "-c1", configfile=changed)
+    assert "fast: 0 of 1 jobs archived, 1 stale" in out
+    snakemake(third, "results/ci/power/jobs/ref/scene0-chunk0.nc",
+              "results/ci/power/jobs/fast/scene0-chunk0.nc", "-c2",
+              configfile=changed)
+    fast = xr.load_dataset(third / "results/ci/power/jobs/fast/scene0-chunk0.nc")
+    ref = xr.load_dataset(third / "results/ci/power/jobs/ref/scene0-chunk0.nc")
+    assert "restored_from" not in fast.attrs and ref.attrs["restored_from"] == "ref.npz"

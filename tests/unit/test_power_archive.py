@@ -1,0 +1,129 @@
+"""The power study's archive (pipeclog.power_archive): finished jobs packed per setting,
+restored exactly as kept, stale ones refused, and the study's statistics unchanged by the trip."""
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from pipeclog import convergence, power, power_archive
+from pipeclog.power_archive import PowerArchiveError
+
+BLOCK = {
+    "N": 10, "trials": 5, "chunk": 3,
+    "scenes": [{"D_over_d": 2.6, "mu": 0.4}],
+    "reference": "ref",
+    "settings": {"ref": {"solver": "nncg"}, "fast": {"preset": "fast"}},
+}
+
+
+@pytest.fixture(scope="module")
+def jobs(tmp_path_factory):
+    """The block's four jobs, written where rule power_chunk writes them."""
+    root = tmp_path_factory.mktemp("power") / "jobs"
+    b = power.block_with_defaults(BLOCK)
+    paths = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for j in power.jobs(b):
+            ds = power.run(power.spec_of(b, *j))
+            ds.attrs["git_commit"] = "0" * 40  # as a clean checkout would name it
+            paths[power.job_id(*j)] = convergence.write_netcdf(
+                ds, root / f"{power.job_id(*j)}.nc")
+    return b, paths
+
+
+def test_a_restored_job_is_the_job_as_kept_and_the_study_is_unchanged(jobs, tmp_path):
+    b, paths = jobs
+    written = power_archive.pack(paths.values(), tmp_path)
+    assert sorted(p.name for p in written) == ["fast.npz", "ref.npz"]
+    srcs = power_archive.sources(tmp_path)
+    assert sorted(srcs) == sorted(paths)
+    restored = []
+    for sid, k, c in power.jobs(b):
+        job = power.job_id(sid, k, c)
+        spec = power.spec_of(b, sid, k, c)
+        (npz,) = power_archive.source_of(srcs, job, spec)
+        got = power_archive.restore(npz, job, spec)
+        want = xr.load_dataset(paths[job])
+        assert list(got.trial.values) == list(want.trial.values)
+        for name in convergence.PER_TRIAL:
+            np.testing.assert_array_equal(got[name].values,
+                                          want[name].values.astype(np.float32).astype(float))
+        np.testing.assert_array_equal(got.outcome.values, want.outcome.values)  # exact
+        for name in ("cpu_seconds", "wall_seconds", "D_over_d", "mu", "scene"):
+            np.testing.assert_array_equal(got[name].values, want[name].values)
+        assert got.attrs["spec"] == want.attrs["spec"]
+        assert got.attrs["git_commit"] == want.attrs["git_commit"]
+        assert got.attrs["restored_from"] == f"{sid}.npz"
+        assert got.outcome.attrs["units"] == "1" and got.h_p_i.attrs["units"] == "m"
+        restored.append(got)
+    a = power.summarize([xr.load_dataset(p) for p in paths.values()], b)
+    r = power.summarize(restored, b)
+    for name in ("J", "dJ", "dJ_low", "dJ_high", "discordant", "n_pairs", "mcnemar_p", "cost",
+                 "undecided", "max_penetration", "half_width"):
+        np.testing.assert_allclose(r[name].values, a[name].values, rtol=1e-6, err_msg=name)
+    np.testing.assert_array_equal(r["J"].values, a["J"].values)  # outcomes are exact
+
+
+def test_packing_merges_and_a_job_of_another_spec_is_stale(jobs, tmp_path):
+    b, paths = jobs
+    first, *rest = sorted(paths)
+    power_archive.pack([paths[first]], tmp_path)
+    assert sorted(power_archive.sources(tmp_path)) == [first]
+    power_archive.pack([paths[j] for j in rest], tmp_path)
+    assert sorted(power_archive.sources(tmp_path)) == sorted(paths)  # the first one kept
+    # the preset's settings changed (a new engine default, say): the archived job is stale
+    sid, k, c = next(j for j in power.jobs(b) if power.job_id(*j) == first)
+    spec = power.spec_of(b, sid, k, c)
+    spec["engine"]["tol"] = spec["engine"]["tol"] / 2
+    assert power_archive.source_of(power_archive.sources(tmp_path), first, spec) == []
+    with pytest.raises(PowerArchiveError, match="another spec"):
+        power_archive.restore(tmp_path / f"{sid}.npz", first, spec)
+    changed = {**b, "settings": {**b["settings"], "fast": {"preset": "fast", "tol": 5e-4}}}
+    text = power_archive.status(tmp_path, changed)
+    assert "ref: 2 of 2 jobs archived" in text
+    assert "fast: 0 of 2 jobs archived, 2 stale" in text and "left: 2 jobs" in text
+
+
+def test_bad_inputs_are_refused_with_the_reason(jobs, tmp_path):
+    b, paths = jobs
+    job = sorted(paths)[0]
+    ds = xr.load_dataset(paths[job])
+    ds.attrs["git_commit"] = ds.attrs["git_commit"] + "-dirty"
+    dirty = convergence.write_netcdf(ds, tmp_path / "jobs" / f"{job}.nc")
+    with pytest.raises(PowerArchiveError, match="not a committed checkout"):
+        power_archive.pack([dirty], tmp_path / "a")
+    assert not (tmp_path / "a").exists()  # nothing written
+    misnamed = convergence.write_netcdf(xr.load_dataset(paths[job]), tmp_path / "x" / "y.nc")
+    with pytest.raises(PowerArchiveError, match="scene<k>-chunk<c>"):
+        power_archive.pack([misnamed], tmp_path / "a")
+    power_archive.pack([paths[job]], tmp_path / "a")
+    npz = next((tmp_path / "a").glob("*.npz"))
+    spec = power.spec_of(b, *next(j for j in power.jobs(b) if power.job_id(*j) == job))
+    with pytest.raises(PowerArchiveError, match="holds no job fast/scene9-chunk0"):
+        power_archive.restore(npz, "fast/scene9-chunk0", spec)
+    npz.write_bytes(npz.read_bytes()[:100])
+    with pytest.raises(PowerArchiveError, match="corrupt or incomplete"):
+        power_archive.restore(npz, job, spec)
+
+
+def test_the_run_command_restores_from_the_archive(jobs, tmp_path):
+    b, paths = jobs
+    power_archive.pack(paths.values(), tmp_path / "a")
+    sid, k, c = power.jobs(b)[0]
+    job = power.job_id(sid, k, c)
+    spec = power.spec_of(b, sid, k, c)
+    out = tmp_path / "out.nc"
+    assert power.main(["run", "--spec", json.dumps(spec), "--out", str(out), "--from-archive",
+                       str(tmp_path / "a" / f"{sid}.npz"), "--job", job]) == 0
+    got = xr.load_dataset(out)
+    assert got.attrs["restored_from"] == f"{sid}.npz"
+    np.testing.assert_array_equal(got.outcome.values, xr.load_dataset(paths[job]).outcome.values)
+    spec["seed"] += 1  # not the job archived: refused, nothing written
+    out2 = tmp_path / "out2.nc"
+    assert power.main(["run", "--spec", json.dumps(spec), "--out", str(out2), "--from-archive",
+                       str(tmp_path / "a" / f"{sid}.npz"), "--job", job]) == 2
+    assert not out2.exists()
