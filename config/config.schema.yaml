@@ -227,7 +227,7 @@ properties:
           check_every: {type: integer, minimum: 1, maximum: 1000000, description: "sweeps between convergence tests (1)"}
           order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
           stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: LMGC90's QuadDV alone, or its whole 'Quad' test (QuadDV, QuadDVR, |MeanDVoR| below tol)"}
-          solver: {type: string, enum: [nlgs, nncg], description: "contact solver: nlgs (Gauss-Seidel stopped at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient to residual_tol)"}
+          solver: {type: string, enum: [nlgs, nncg, newton], description: "contact solver: nlgs (Gauss-Seidel stopped at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient to residual_tol) or newton (those sweeps, then a proximal Newton method where they stall, to residual_tol)"}
           residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual, relative to the impulse scale (1)"}
           stall_sweeps: {type: integer, minimum: 0, maximum: 10000000, description: "nncg only: stop a step whose residual, below 10 residual_tol, has not halved in this many sweeps; 0 (default): off (1)"}
           quad_floor: {type: number, minimum: 0.0, maximum: 1.0, description: "nlgs only: floor of the 'Quad' test's scale; a step whose impulses produce a summed squared local velocity below it is force-free and stops once its sweep's change is below tol times it; LMGC90 1e-18, 0 (default): off (m^2/s^2)"}
@@ -412,13 +412,13 @@ $defs:
       cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
       stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: quad_dv (LMGC90's QuadDV alone, the default) or quad (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)"}
-      solver: {type: string, enum: [nlgs, nncg], description: "contact solver: nlgs (nonlinear Gauss-Seidel stopped by stop_test at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps, stopped when the step's complementarity residual is below residual_tol)"}
+      solver: {type: string, enum: [nlgs, nncg, newton], description: "contact solver: nlgs (nonlinear Gauss-Seidel stopped by stop_test at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps, stopped when the step's complementarity residual is below residual_tol) or newton (those sweeps handed over to a proximal semismooth Newton method on the banded local problem when a step is still above residual_tol after 500 sweeps, engine/newton.py HANDOVER)"}
       residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual relative to the impulse scale, tested every check_every sweeps, default 1e-6 (1)"}
       stall_sweeps: {type: integer, minimum: 0, maximum: 10000000, description: "nncg only: a step whose residual, below 10 residual_tol, has not halved in this many sweeps stops there (a hyperstatic bed's floor); 0 (default): off (1)"}
       quad_floor: {type: number, minimum: 0.0, maximum: 1.0, description: "nlgs only: floor of the 'Quad' test's scale, sum |W r|^2 over the contacts; a step below it is force-free and stops once its sweep's change is below tol times it (LMGC90's nlgs: 1e-18); 0 (default): off (m^2/s^2)"}
       deposition_dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e-2, description: "the deposition's own time step (s); unset: dt. max_settle_steps counts deposition steps"}
       deposition_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0, description: "the deposition's own Gauss-Seidel tolerance (1); unset: tol"}
       deposition_check_every: {type: integer, minimum: 1, maximum: 1000000, description: "the deposition's own sweeps between convergence tests (1); unset: check_every"}
-      deposition_solver: {type: string, enum: [nlgs, nncg], description: "the deposition's own contact solver; unset: solver"}
+      deposition_solver: {type: string, enum: [nlgs, nncg, newton], description: "the deposition's own contact solver; unset: solver"}
       skip_unchanged: {type: boolean, description: "skip a contact whose last solve changed nothing while its disks stayed unchanged (bitwise the same results; off only to measure it)"}
       g: {type: number, minimum: 0.0, maximum: 100.0, description: "gravity (m/s^2)"}

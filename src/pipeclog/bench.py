@@ -105,6 +105,9 @@ SOLVER_VARIANTS = {
     # nncg with its stop for stalled steps (engine/nncg.py; BENCHMARKS.md, "A stop for
     # stalled steps")
     "nncg+stall": {"solver": "nncg", "stall_sweeps": 500},
+    # nncg's sweeps handed over to the proximal Newton method (engine/newton.py; BENCHMARKS.md,
+    # "A proximal Newton hand-over"), to the same residual_tol as nncg
+    "newton": {"solver": "newton"},
 }
 SOFT_STIFFNESSES = (1.0e7, 1.0e8)  # N/m^2, the ends of the contact-model study's range
 

@@ -203,7 +203,7 @@ class ConvergenceWarning(UserWarning):
 
 
 def _tolerance(settings) -> str:
-    if settings.solver == "nncg":
+    if settings.solver in ("nncg", "newton"):
         return f"residual_tol={settings.residual_tol}"
     return f"tol={settings.tol}"
 

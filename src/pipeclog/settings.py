@@ -25,8 +25,10 @@ ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
 # test (QuadDV, QuadDVR and |MeanDVoR| each below tol)
 STOP_TESTS = {"quad_dv": 0, "quad": 1}
 # contact solvers (engine/core.py step): nonlinear Gauss-Seidel with the stopping test above,
-# or nonsmooth nonlinear conjugate gradient on its sweeps to residual_tol (engine/nncg.py)
-SOLVERS = {"nlgs": 0, "nncg": 1}
+# or nonsmooth nonlinear conjugate gradient on its sweeps to residual_tol (engine/nncg.py), or
+# those sweeps handed over to a proximal semismooth Newton method when they stall
+# (engine/newton.py)
+SOLVERS = {"nlgs": 0, "nncg": 1, "newton": 2}
 # settings added after results were recorded: left out of as_dict() while at their default,
 # so the settings hash (grid.settings_hash) of every chunk recorded before them stays
 LATER_SETTINGS = ("stop_test", "solver", "residual_tol", "stall_sweeps", "quad_floor",
@@ -72,7 +74,9 @@ class EngineSettings:
     # the contact solver: "nlgs" (nonlinear Gauss-Seidel stopped by stop_test at tol, the
     # default) or "nncg" (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps,
     # stopped when the step's complementarity residual, relative to the impulse scale, is
-    # below residual_tol, tested every check_every sweeps; tol and stop_test unused)
+    # below residual_tol, tested every check_every sweeps; tol and stop_test unused) or
+    # "newton" (nncg's sweeps, then a proximal Newton method on the banded local problem for
+    # a step they leave above residual_tol after engine/newton.py HANDOVER sweeps)
     solver: str = "nlgs"
     # 1, the nncg solver's tolerance on the residual (1e-8 is out of reach of sweep-based
     # iterations on some steps of a hyperstatic bed: BENCHMARKS.md, "Contact solvers for

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from . import engine
-from .engine import core, nncg, trial
+from .engine import core, newton, nncg, trial
 from .protocol import DEFAULT_SEED, PipePoint, phase_params, prepare
 from .settings import EngineSettings
 
@@ -173,6 +173,10 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
             it, _, err = nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
                                    nalive, p.dt, p.g, p.residual_tol, p.max_iter,
                                    p.check_every, p.stall_sweeps)
+        elif p.solver == core.SOLVER_NEWTON:
+            it, _, err, _ = newton.solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
+                                         nalive, p.dt, p.g, p.residual_tol, p.max_iter,
+                                         p.check_every)
         else:
             it, _, err, rng = core.gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
                                                 iI, order, nalive, p.dt, p.tol, p.max_iter,

@@ -14,7 +14,7 @@ WEIGHT = RHO * np.pi * R_DISK**2 * G  # N per metre of thickness
 
 
 # the contact solvers (engine setting ``solver``): the key physics tests run with each
-SOLVERS = ("nlgs", "nncg")
+SOLVERS = ("nlgs", "nncg", "newton")
 
 
 @pytest.fixture(params=SOLVERS)

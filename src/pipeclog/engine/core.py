@@ -48,6 +48,7 @@ STOP_QUAD = 1  # LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR|
 
 SOLVER_NLGS = 0  # nonlinear Gauss-Seidel (gauss_seidel below)
 SOLVER_NNCG = 1  # nonsmooth nonlinear conjugate gradient on its sweeps (nncg.py)
+SOLVER_NEWTON = 2  # those sweeps, then a proximal Newton method where they stall (newton.py)
 
 
 @jit
@@ -617,6 +618,10 @@ def step(S, W, order, nalive, has_base, p, rng):
         it, solves, err = _nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
                                      nalive, h, p.g, p.residual_tol, p.max_iter, p.check_every,
                                      p.stall_sweeps)
+    elif p.solver == SOLVER_NEWTON:
+        it, solves, err, _ = _newton.solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
+                                           order, nalive, h, p.g, p.residual_tol, p.max_iter,
+                                           p.check_every)
     else:
         it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
                                             order, nalive, h, p.tol, p.max_iter,
@@ -630,4 +635,5 @@ def step(S, W, order, nalive, has_base, p, rng):
     return m, it, solves, err, pen, overflow, rng
 
 
-from . import nncg as _nncg  # noqa: E402  (it uses this module's kernels)
+from . import newton as _newton  # noqa: E402  (they use this module's kernels)
+from . import nncg as _nncg  # noqa: E402

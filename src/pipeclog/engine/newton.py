@@ -1,0 +1,398 @@
+"""The step's contact problem by a proximal semismooth Newton method on banded matrices, handed
+over from the sweeps when they stall (engine setting ``solver: newton``).
+
+Same model and same step as core.gauss_seidel and nncg.nncg (Moreau-Jean, IQS and Coulomb);
+only how the step's problem is solved differs. In local coordinates (solverdump's notation)
+
+    u = W r + q,  W = G M^-1 G^T,  q = G V_free + (max(0, g_k) / h, 0)_k,
+
+and the contact law is F(r) = 0 with Alart and Curnier's function, per contact (rho_k > 0)
+
+    F_n = r_n - max(0, z_n),                 z_n = r_n - rho_k u_n,
+    F_t = r_t - clip(z_t, -mu xi, mu xi),    z_t = r_t - rho_k u_t,   xi = max(0, z_n).
+
+A hyperstatic bed makes W singular: the problem has a continuum of solutions, and a Newton
+method from the warm start may wander among them or fall into a far one (the force-free fall of
+a whole column at the plate's removal). So each Newton solve is of a *proximal* problem,
+
+    W_c = W + c D,   q_c = q - c D r_prev   (D = diag W),
+
+whose solution is unique, and the proximal point iteration r_prev <- solution repeats it; each
+outer iteration moves the impulses only as far as the problem asks, so the iteration ends at a
+solution near the warm start (for small c, near its projection on the solution set): the one
+the sweeps would creep towards, reached in a few Newton steps (BENCHMARKS.md, "A proximal
+Newton hand-over"). c starts at C_MIN; an inner solve that fails raises c a hundredfold (a
+better conditioned, shorter step) and one that succeeds lowers it tenfold again.
+
+Contacts come in height order (core.detect), and in a pipe narrower than 3 d each contact
+shares a disk only with contacts a few places away in that order: W, and the Newton matrix
+built from its rows, are banded, of half-bandwidth ``bw`` rows (measured per step). Each Newton
+step is a banded LU solve with partial pivoting, O(m bw^2), and a backtracking line search on
+|F|^2.
+
+The hybrid (``solve``): nncg's sweeps first, up to HANDOVER sweeps, tested on the
+natural-map residual like nncg; a step still above ``tol`` is handed to the proximal Newton
+method, from the warm start and, if that fails, from the sweeps' iterate; if neither reaches
+``tol`` within NEWTON_MAX iterations, the sweeps go on from where they were, up to
+``max_iter``. Everything runs in contact order
+on one thread: bitwise the same whatever the chunking and the thread count.
+"""
+
+import numpy as np
+
+from .._numba import jit
+from .core import natural_map_terms, relative_residual
+from .nncg import nncg
+
+HANDOVER = 500  # sweeps before the hand-over to Newton
+C_MIN = 1e-6  # the proximal weight c (relative to diag W) the outer iteration starts at
+C_MAX = 1.0
+OUTER_MAX = 60  # proximal (outer) iterations
+INNER_MAX = 30  # Newton steps of one proximal problem
+NEWTON_MAX = 150  # Newton steps of one attempt in all
+INNER_TOL = 1e-3  # an inner solve converges at |F| <= INNER_TOL tol |r|
+PIVOT_THRESHOLD = 0.1  # band_solve keeps a diagonal pivot this large against its column
+
+
+@jit
+def half_bandwidth(m, ci, cj, n):
+    """Half-bandwidth (rows) of W in contact order: 2 kmax + 2, kmax the largest distance in
+    the order between two contacts that share a disk (the + 2 lets a tangent row mix in its
+    normal row)."""
+    lo = np.full(n, m, np.int64)
+    hi = np.full(n, -1, np.int64)
+    for k in range(m):
+        for b in (ci[k], cj[k]):
+            if b >= 0:
+                lo[b] = min(lo[b], k)
+                hi[b] = max(hi[b], k)
+    kmax = 0
+    for b in range(n):
+        if hi[b] >= 0:
+            kmax = max(kmax, hi[b] - lo[b])
+    return 2 * kmax + 2
+
+
+@jit
+def _g_rows(k, b, ci, C, rad):
+    """Contact k's two rows of G restricted to disk b: (normal row, tangent row), each
+    (d/dv_x, d/dv_y, d/dw)."""
+    nx = C[k, 0]
+    ny = C[k, 1]
+    s = 1.0 if ci[k] == b else -1.0
+    return s * nx, s * ny, 0.0, s * ny, -s * nx, rad[b]
+
+
+@jit
+def build(m, ci, cj, C, rad, im, iI, vx, vy, w, h, bw, Wb, q, diag):
+    """W in band storage (Wb[row, col - row + bw], 2m rows), q and diag W, from the contacts
+    and the free velocities (vx, vy, w)."""
+    Wb[:2 * m, :] = 0.0
+    for k in range(m):
+        i = ci[k]
+        j = cj[k]
+        nx = C[k, 0]
+        ny = C[k, 1]
+        dvx = vx[i]
+        dvy = vy[i]
+        spin = rad[i] * w[i]
+        if j >= 0:
+            dvx -= vx[j]
+            dvy -= vy[j]
+            spin += rad[j] * w[j]
+        q[2 * k] = dvx * nx + dvy * ny + max(0.0, C[k, 2]) / h
+        q[2 * k + 1] = dvx * ny - dvy * nx + spin
+    # block (k, l) = sum over the disks b they share of G_k,b M_b^-1 G_l,b^T
+    kmax = (bw - 2) // 2
+    for k in range(m):
+        for l in range(max(0, k - kmax), min(m, k + kmax + 1)):
+            for b in (ci[k], cj[k]):
+                if b < 0 or not (b == ci[l] or b == cj[l]):
+                    continue
+                a0, a1, a2, t0, t1, t2 = _g_rows(k, b, ci, C, rad)
+                c0, c1, c2, s0, s1, s2 = _g_rows(l, b, ci, C, rad)
+                mi = im[b]
+                ii = iI[b]
+                Wb[2 * k, 2 * l - 2 * k + bw] += mi * (a0 * c0 + a1 * c1) + ii * a2 * c2
+                Wb[2 * k, 2 * l + 1 - 2 * k + bw] += mi * (a0 * s0 + a1 * s1) + ii * a2 * s2
+                Wb[2 * k + 1, 2 * l - 2 * k - 1 + bw] += mi * (t0 * c0 + t1 * c1) + ii * t2 * c2
+                Wb[2 * k + 1, 2 * l - 2 * k + bw] += mi * (t0 * s0 + t1 * s1) + ii * t2 * s2
+    for r in range(2 * m):
+        diag[r] = Wb[r, bw]
+
+
+@jit
+def _matvec(n2, Wb, bw, r, out):
+    for row in range(n2):
+        s = 0.0
+        for col in range(max(0, row - bw), min(n2, row + bw + 1)):
+            s += Wb[row, col - row + bw] * r[col]
+        out[row] = s
+
+
+@jit
+def _ac(m, Wb, bw, q, qc, c, diag, mu, r, u, F):
+    """u = W_c r + q_c and Alart-Curnier's F(r) for the proximal problem; returns |F|^2."""
+    n2 = 2 * m
+    _matvec(n2, Wb, bw, r, u)
+    f = 0.0
+    for row in range(n2):
+        u[row] += c * diag[row] * r[row] + qc[row]
+    for k in range(m):
+        rho = 1.0 / ((1.0 + c) * diag[2 * k])
+        zn = r[2 * k] - rho * u[2 * k]
+        zt = r[2 * k + 1] - rho * u[2 * k + 1]
+        pn = max(zn, 0.0)
+        xi = mu[k] * pn
+        pt = min(max(zt, -xi), xi)
+        F[2 * k] = r[2 * k] - pn
+        F[2 * k + 1] = r[2 * k + 1] - pt
+        f += F[2 * k] * F[2 * k] + F[2 * k + 1] * F[2 * k + 1]
+    return f
+
+
+@jit
+def _jacobian(m, Wb, bw, c, diag, mu, r, u, A):
+    """The Newton matrix of F at r (a generalised Jacobian) in LU band storage:
+    A[row, col - row + 2 bw] for col - row in [-bw, 2 bw] (room for the pivoting's fill)."""
+    A[:2 * m, :] = 0.0
+    for k in range(m):
+        a = 2 * k
+        b = a + 1
+        rho = 1.0 / ((1.0 + c) * diag[a])
+        zn = r[a] - rho * u[a]
+        zt = r[b] - rho * u[b]
+        xi = mu[k] * max(zn, 0.0)
+        if zn > 0.0:  # F_n = rho u_n: the row of rho W_c
+            for off in range(-bw, bw + 1):
+                A[a, off + 2 * bw] = rho * Wb[a, off + bw]
+            A[a, 2 * bw] += rho * c * diag[a]
+        else:  # F_n = r_n
+            A[a, 2 * bw] = 1.0
+        if abs(zt) < xi:  # sticking: F_t = rho u_t
+            for off in range(-bw, bw + 1):
+                A[b, off + 2 * bw] = rho * Wb[b, off + bw]
+            A[b, 2 * bw] += rho * c * diag[b]
+        else:
+            A[b, 2 * bw] = 1.0
+            if zn > 0.0:  # sliding: F_t = r_t - s mu (r_n - rho u_n)
+                s = 1.0 if zt > 0.0 else -1.0
+                A[b, 2 * bw - 1] -= s * mu[k]
+                # the normal row a = b - 1 at offset off from a is at off - 1 from b
+                for off in range(-bw + 1, bw + 1):
+                    A[b, off - 1 + 2 * bw] += s * mu[k] * rho * Wb[a, off + bw]
+                A[b, 2 * bw - 1] += s * mu[k] * rho * c * diag[a]
+
+
+@jit
+def band_solve(n, A, bw, x):
+    """Solve A d = x in place (x becomes d): banded LU with threshold partial pivoting (the
+    diagonal is kept while it is at least PIVOT_THRESHOLD of the column's largest entry, so a
+    well-conditioned sticking block needs no row exchange), lower bandwidth bw, upper bandwidth
+    up to 2 bw after exchanges, in A[row, col - row + 2 bw]; the fill of each row is tracked,
+    so rows without exchanges cost a band of bw. False if a pivot vanishes."""
+    ext = np.empty(n, np.int64)  # the last column of each row that may be nonzero
+    for i in range(n):
+        ext[i] = min(n - 1, i + bw)
+    for k in range(n):
+        p = k
+        big = 0.0
+        for i in range(k, min(n, k + bw + 1)):
+            big = max(big, abs(A[i, k - i + 2 * bw]))
+        if big == 0.0:
+            return False
+        if abs(A[k, 2 * bw]) < PIVOT_THRESHOLD * big:
+            for i in range(k + 1, min(n, k + bw + 1)):
+                if abs(A[i, k - i + 2 * bw]) == big:
+                    p = i
+                    break
+        if p != k:
+            last = max(ext[k], ext[p])
+            for col in range(k, last + 1):
+                t = A[k, col - k + 2 * bw]
+                A[k, col - k + 2 * bw] = A[p, col - p + 2 * bw]
+                A[p, col - p + 2 * bw] = t
+            ext[k], ext[p] = last, last
+            t = x[k]
+            x[k] = x[p]
+            x[p] = t
+        piv = A[k, 2 * bw]
+        ak = A[k]
+        stop = ext[k] - k + 2 * bw + 1  # row k's entries: ak[2 bw + 1 : stop]
+        for i in range(k + 1, min(n, k + bw + 1)):
+            ai = A[i]
+            shift = k - i  # column col sits at col - k + 2 bw in ak, at that + shift in ai
+            f = ai[2 * bw + shift] / piv
+            if f != 0.0:
+                for c in range(2 * bw + 1, stop):
+                    ai[c + shift] -= f * ak[c]
+                ext[i] = max(ext[i], ext[k])
+                x[i] -= f * x[k]
+            ai[2 * bw + shift] = 0.0
+    for k in range(n - 1, -1, -1):
+        ak = A[k]
+        s = x[k]
+        for c in range(2 * bw + 1, ext[k] - k + 2 * bw + 1):
+            s -= ak[c] * x[c + k - 2 * bw]
+        x[k] = s / ak[2 * bw]
+    return True
+
+
+@jit
+def residual(m, Wb, bw, q, diag, mu, r, gh, u):
+    """core.complementarity_residual's measure of impulses r[2m] from W and q."""
+    _matvec(2 * m, Wb, bw, r, u)
+    sum_e = 0.0
+    sum_r = 0.0
+    for k in range(m):
+        e2, r2 = natural_map_terms(r[2 * k], r[2 * k + 1], u[2 * k] + q[2 * k],
+                                   u[2 * k + 1] + q[2 * k + 1], mu[k], 1.0 / diag[2 * k], gh)
+        sum_e += e2
+        sum_r += r2
+    return relative_residual(sum_e, sum_r)
+
+
+@jit
+def proximal_newton(m, Wb, bw, q, diag, mu, r, gh, tol):
+    """The proximal Newton iteration from impulses r[2m] (overwritten with the result).
+    Returns (residual reached, Newton steps)."""
+    n2 = 2 * m
+    u = np.empty(n2)
+    F = np.empty(n2)
+    d = np.empty(n2)
+    trial_r = np.empty(n2)
+    qc = np.empty(n2)
+    A = np.empty((n2, 3 * bw + 1))
+    best = r.copy()
+    best_res = residual(m, Wb, bw, q, diag, mu, r, gh, u)
+    if best_res < tol:
+        return best_res, 0
+    c = C_MIN
+    steps = 0
+    for _outer in range(OUTER_MAX):
+        for row in range(n2):
+            qc[row] = q[row] - c * diag[row] * r[row]
+        start = r.copy()
+        res_start = residual(m, Wb, bw, q, diag, mu, r, gh, u)
+        f = _ac(m, Wb, bw, q, qc, c, diag, mu, r, u, F)
+        ok = False
+        for _inner in range(INNER_MAX):
+            scale = 0.0
+            for row in range(n2):
+                scale += r[row] * r[row]
+            if f <= (INNER_TOL * tol) ** 2 * max(scale, 1e-300):
+                ok = True
+                break
+            if steps >= NEWTON_MAX:
+                break
+            steps += 1
+            _jacobian(m, Wb, bw, c, diag, mu, r, u, A)
+            for row in range(n2):
+                d[row] = -F[row]
+            if not band_solve(n2, A, bw, d):
+                break
+            t = 1.0
+            while True:
+                for row in range(n2):
+                    trial_r[row] = r[row] + t * d[row]
+                f2 = _ac(m, Wb, bw, q, qc, c, diag, mu, trial_r, u, F)
+                if f2 <= (1.0 - 1e-4 * t) * f or t < 1e-4:
+                    break
+                t *= 0.5
+            r[:] = trial_r
+            f = f2
+        res = residual(m, Wb, bw, q, diag, mu, r, gh, u)
+        if res < best_res:
+            best_res = res
+            best[:] = r
+        if res < tol or steps >= NEWTON_MAX:
+            break
+        if ok:
+            c = max(C_MIN, 0.1 * c)
+        else:  # a failed solve: keep the better iterate, and a better conditioned problem
+            if res >= res_start:
+                r[:] = start
+            c = min(C_MAX, 100.0 * c)
+    r[:] = best
+    return best_res, steps
+
+
+@jit
+def _apply(m, ci, cj, C, r, fx, fy, fw, vx, vy, w, rad, im, iI, order, nalive):
+    """End velocities V_free + M^-1 G^T r into (vx, vy, w)."""
+    for a in range(nalive):
+        i = order[a]
+        vx[i] = fx[i]
+        vy[i] = fy[i]
+        w[i] = fw[i]
+    for k in range(m):
+        rn = r[2 * k]
+        rt = r[2 * k + 1]
+        nx = C[k, 0]
+        ny = C[k, 1]
+        px = rn * nx + rt * ny
+        py = rn * ny - rt * nx
+        i = ci[k]
+        j = cj[k]
+        vx[i] += im[i] * px
+        vy[i] += im[i] * py
+        w[i] += iI[i] * rad[i] * rt
+        if j >= 0:
+            vx[j] -= im[j] * px
+            vy[j] -= im[j] * py
+            w[j] += iI[j] * rad[j] * rt
+
+
+@jit
+def solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol, max_iter,
+          check_every):
+    """The hybrid on the contact impulses R[:m] from the warm start and the free velocities
+    (vx, vy, w); on return (vx, vy, w) hold the end velocities and R the impulses. Returns
+    (sweeps, single-contact solves, residual, Newton steps)."""
+    n = vx.shape[0]
+    fx = vx.copy()
+    fy = vy.copy()
+    fw = w.copy()
+    warm = np.empty(2 * m)
+    for k in range(m):
+        warm[2 * k] = R[k, 0]
+        warm[2 * k + 1] = R[k, 1]
+    it, solves, err = nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h,
+                           g, tol, min(max_iter, HANDOVER), check_every, 0)
+    if err < tol or it >= max_iter or m == 0:
+        return it, solves, err, 0
+    bw = half_bandwidth(m, ci, cj, n)
+    Wb = np.empty((2 * m, 2 * bw + 1))
+    q = np.empty(2 * m)
+    diag = np.empty(2 * m)
+    build(m, ci, cj, C, rad, im, iI, fx, fy, fw, h, bw, Wb, q, diag)
+    mu = np.empty(m)
+    for k in range(m):
+        mu[k] = C[k, 5]
+    # from the warm start first (the proximal iteration then stays near the last step's
+    # force network), else from the sweeps' iterate
+    steps = 0
+    for attempt in range(2):
+        r = warm.copy()
+        if attempt == 1:
+            for k in range(m):
+                r[2 * k] = R[k, 0]
+                r[2 * k + 1] = R[k, 1]
+        res, st = proximal_newton(m, Wb, bw, q, diag, mu, r, g * h, tol)
+        steps += st
+        if res < tol:
+            for k in range(m):
+                R[k, 0] = r[2 * k]
+                R[k, 1] = r[2 * k + 1]
+            _apply(m, ci, cj, C, r, fx, fy, fw, vx, vy, w, rad, im, iI, order, nalive)
+            return it, solves, res, steps
+    # Newton did not get there: the sweeps go on from their own iterate (R, from the free
+    # velocities again)
+    for a in range(nalive):
+        i = order[a]
+        vx[i] = fx[i]
+        vy[i] = fy[i]
+        w[i] = fw[i]
+    it2, solves2, err = nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h,
+                             g, tol, max_iter - it, check_every, 0)
+    return it + it2, solves + solves2, err, steps
