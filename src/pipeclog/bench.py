@@ -144,6 +144,48 @@ def compare_solvers(point, trials, settings, solvers=tuple(SOLVER_VARIANTS)):
             for name in solvers}
 
 
+# the solvers on the recorded hard steps: name -> engine settings over the preset's (the
+# converged ones to HARD_STEP_TOL)
+HARD_STEP_TOL = 1e-8
+HARD_STEP_SOLVERS = {
+    "nlgs": {},
+    "nncg": {"solver": "nncg", "residual_tol": HARD_STEP_TOL},
+    "newton": {"solver": "newton", "residual_tol": HARD_STEP_TOL},
+}
+
+
+def hard_step_solvers(point, trial, settings, count=3, repeats=3):
+    """The ``count`` hardest steps (most sweeps of the preset's solver) of each phase of one
+    trial, each solved again from its warm start by every solver of HARD_STEP_SOLVERS: per
+    step and solver, its sweeps and Newton steps, the complementarity residual reached and
+    the seconds of one solve (median of ``repeats``, one core)."""
+    from . import solverdump
+    from .protocol import phase_params
+
+    out = []
+    for phase in ("deposition", "discharge"):
+        probs, _ = solverdump.hard_steps(point, trial, settings, count=count, phases=(phase,),
+                                         keep_states=True)
+        for pr in probs:
+            row = dict(phase=phase, step=int(pr["step"]), contacts=int(pr["m"]), by={})
+            rad, im, iI = pr["bodies"]
+            for name, over in HARD_STEP_SOLVERS.items():
+                _, pd, pdis = phase_params(point, settings.replace(**over))
+                p = pd if phase == "deposition" else pdis
+                tol = p.residual_tol if p.solver != core.SOLVER_NLGS else p.tol
+                times = []
+                for _ in range(repeats):
+                    t0 = time.process_time()
+                    R, it, _, steps = solverdump._solve(pr["state"], rad, im, iI, p, tol=tol,
+                                                        solver=p.solver)
+                    times.append(time.process_time() - t0)
+                res = solverdump.residual(pr["W"], pr["q"], pr["mu"], R.reshape(-1), pr["gh"])
+                row["by"][name] = dict(sweeps=int(it), newton_steps=int(steps), residual=res,
+                                       seconds=statistics.median(times))
+            out.append(row)
+    return out
+
+
 def settled_column(N=200, D_over_d=2.6, settings=None):
     """A column of N disks settled on its plate: (S, W, order, kernel params, rng)."""
     s = settings or EngineSettings()
@@ -427,6 +469,8 @@ def _measure(quick, accuracy, from_run, run_config):
         "trial_N50": compare_solvers(PipePoint(0.01, 2.6, 0.4, 50), range(n50), s),
         "trial_N500": compare_solvers(PipePoint(0.01, 2.3, 0.4, 500), range(1), s),
     }
+    # and on the hardest steps of an N = 50 trial (landings on the bed, the plate's removal)
+    hard = hard_step_solvers(PipePoint(0.01, 2.6, 0.4, 50), 0, s, count=2 if quick else 3)
     # per-N cost for the projections, for every preset the two configs use: the N = 50 and
     # N = 500 workloads plus short samples
     costs = {accuracy: per_N_costs(s, quick, {50: w50["seconds_per_trial"],
@@ -458,6 +502,7 @@ def _measure(quick, accuracy, from_run, run_config):
         from_run=from_run_out,
         workloads=workloads,
         solvers=solvers,
+        hard_steps=hard,
         soft_N25=dict(rigid_seconds_per_trial=rigid25, by_stiffness=soft),
         compile_seconds=compile_s,
         cost_per_trial_by_N=cost,
@@ -585,6 +630,14 @@ def main(argv=None):
             print(f"  {wname:<12}{sname:<12}{r['seconds_per_trial']:>9.4f}"
                   f"{r['iterations_per_step']:>13.1f}{r['max_complementarity']:>11.1e}"
                   f"{r['cap_hits']:>10d}{r['clogged']:>6d}/{r['trials']}")
+    print(f"the hardest steps of an N = 50 trial (D/d 2.6, mu 0.4, trial 0), each from its warm "
+          f"start: nlgs at the preset's test, the others to a residual of {HARD_STEP_TOL:g}:")
+    print(f"  {'step':<16}{'contacts':>9}  " + "".join(
+        f"{name + ': sweeps/Newton, resid, ms':<38}" for name in HARD_STEP_SOLVERS))
+    for h in out["hard_steps"]:
+        print(f"  {h['phase'] + ' ' + str(h['step']):<16}{h['contacts']:>9}  " + "".join(
+            f"{str(r['sweeps']) + '/' + str(r['newton_steps']):>12} {r['residual']:>8.1e} "
+            f"{1e3 * r['seconds']:>8.2f}{'':9}" for r in h["by"].values()))
     so = out["soft_N25"]
     print(f"soft contact model, N = 25 at D/d = 2.6, mu = 0.4 (rigid, "
           f"{out['settings'].get('dt', '')} s steps: "

@@ -103,25 +103,32 @@ class _Step:
 
 def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_test=None,
            cold=False, solver=None):
-    """Our Gauss-Seidel (or the ``solver`` of core.SOLVER_*; for SOLVER_NNCG ``tol`` is the
-    residual tolerance) on a recorded step from its warm start (from zero if ``cold``):
-    (R, sweeps, err)."""
+    """Our Gauss-Seidel (or the ``solver`` of core.SOLVER_*; for SOLVER_NNCG and
+    SOLVER_NEWTON ``tol`` is the residual tolerance) on a recorded step from its warm start
+    (from zero if ``cold``): (R, sweeps, err, Newton steps)."""
     R = np.zeros_like(st.R) if cold else st.R.copy()
     vx, vy, w = st.vx.copy(), st.vy.copy(), st.w.copy()
+    if solver == core.SOLVER_NEWTON:
+        it, _, err, steps = newton.solve(
+            st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
+            st.order, st.nalive, p.dt, p.g, p.residual_tol if tol is None else tol,
+            p.max_iter if max_iter is None else max_iter,
+            p.check_every if check_every is None else check_every)
+        return R, it, err, steps
     if solver == core.SOLVER_NNCG:
         it, _, err = nncg.nncg(
             st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
             st.order, st.nalive, p.dt, p.g, p.residual_tol if tol is None else tol,
             p.max_iter if max_iter is None else max_iter,
             p.check_every if check_every is None else check_every, p.stall_sweeps)
-        return R, it, err
+        return R, it, err, 0
     it, _, err, _ = core.gauss_seidel(
         st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
         st.order, st.nalive, p.dt, p.tol if tol is None else tol,
         p.max_iter if max_iter is None else max_iter,
         p.check_every if check_every is None else check_every, p.order, p.skip, st.rng,
         p.stop_test if stop_test is None else stop_test, p.quad_floor)
-    return R, it, err
+    return R, it, err, 0
 
 
 def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | None = None,
@@ -242,14 +249,14 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
                     gh=p.g * p.dt, step=st.index,
                     phase=st.phase, m=st.m, tol=p.tol, stop_test=settings.stop_test)
         if tight_tol is not None:
-            R2, it2, err2 = _solve(st, rad, im, iI, p, tol=tight_tol, max_iter=tight_max_iter)
-            R3, it3, err3 = _solve(st, rad, im, iI, p, tol=tight_tol, max_iter=tight_max_iter,
+            R2, it2, err2, _ = _solve(st, rad, im, iI, p, tol=tight_tol, max_iter=tight_max_iter)
+            R3, it3, err3, _ = _solve(st, rad, im, iI, p, tol=tight_tol, max_iter=tight_max_iter,
                                    cold=True)
             prob.update(r_tight=R2.reshape(-1), sweeps_tight=it2, err_tight=err2,
                         r_tight_cold=R3.reshape(-1), sweeps_tight_cold=it3,
                         err_tight_cold=err3, tight_tol=tight_tol)
         if nncg_tol is not None:
-            R4, it4, err4 = _solve(st, rad, im, iI, p, tol=nncg_tol, max_iter=nncg_max_iter,
+            R4, it4, err4, _ = _solve(st, rad, im, iI, p, tol=nncg_tol, max_iter=nncg_max_iter,
                                    check_every=10, solver=core.SOLVER_NNCG)
             prob.update(r_nncg=R4.reshape(-1), sweeps_nncg=it4, err_nncg=err4,
                         nncg_tol=nncg_tol)
@@ -267,8 +274,8 @@ def solve_again(prob: dict, p):
     max_iter, check_every, order, stop_test; the step's own dt): (r[2m], sweeps)."""
     rad, im, iI = prob["bodies"]
     st = prob["state"]
-    tol = p.residual_tol if p.solver == core.SOLVER_NNCG else p.tol
-    R, it, _ = _solve(st, rad, im, iI, p, tol=tol, solver=p.solver)
+    tol = p.residual_tol if p.solver in (core.SOLVER_NNCG, core.SOLVER_NEWTON) else p.tol
+    R, it, _, _ = _solve(st, rad, im, iI, p, tol=tol, solver=p.solver)
     return R.reshape(-1), it
 
 

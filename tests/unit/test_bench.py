@@ -123,3 +123,19 @@ def test_convergence_warnings_are_collected_once_and_other_warnings_pass(monkeyp
     with pytest.warns(UserWarning, match="something else"):
         out = bench.run()
     assert out["convergence_warnings"] == ["1 of 1 trials hit the cap"]
+
+
+def test_hard_step_table_compares_the_solvers_on_the_same_steps():
+    rows = bench.hard_step_solvers(PipePoint(0.01, 2.6, 0.4, 50), 0, preset("paper"), count=1,
+                                   repeats=1)
+    assert [r["phase"] for r in rows] == ["deposition", "discharge"]
+    for r in rows:
+        assert set(r["by"]) == set(bench.HARD_STEP_SOLVERS)
+        assert all(v["seconds"] > 0 and v["sweeps"] > 0 for v in r["by"].values())
+    landing = rows[0]["by"]
+    # the heaviest landing: the preset's loose test stops far from a solution, the converged
+    # solvers reach the target, newton through its Newton steps after the hand-over
+    assert landing["nlgs"]["residual"] > 1e-6
+    assert landing["nncg"]["residual"] < bench.HARD_STEP_TOL
+    assert landing["newton"]["residual"] < bench.HARD_STEP_TOL
+    assert landing["newton"]["newton_steps"] > 0

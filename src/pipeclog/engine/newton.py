@@ -44,7 +44,7 @@ from .._numba import jit
 from .core import natural_map_terms, relative_residual
 from .nncg import nncg
 
-HANDOVER = 500  # sweeps before the hand-over to Newton
+HANDOVER = 1000  # sweeps before the hand-over to Newton (500 and 2000 measured too)
 C_MIN = 1e-6  # the proximal weight c (relative to diag W) the outer iteration starts at
 C_MAX = 1.0
 OUTER_MAX = 60  # proximal (outer) iterations
