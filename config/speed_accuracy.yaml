@@ -9,7 +9,8 @@
 # (`convergence` is the knob screening with this study's results first: the table
 # paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
-# 15,500 core-s in all (4.3 core-hours: the reference 5,200, converged 4,300, paper 1,900),
+# 18,500 core-s in all (5.1 core-hours: the reference 5,200, converged 4,300, newton ~3,000,
+# paper 1,900),
 # more than a session: run it in parts and keep each part's jobs in the archive below
 #   snakemake --cores 2 power_pack --configfile config/config.yaml config/speed_accuracy.yaml
 #   (every job; after part of a run: python -m pipeclog.power_archive pack --archive
@@ -52,6 +53,9 @@ power:
     fine: {preset: fine, trials: 256}
     # converged contact problems at the paper's time step
     converged: {solver: nncg, residual_tol: 1.0e-6}
+    # the same target by the proximal Newton hand-over (engine/newton.py): 1.4-1.8x cheaper
+    # than nncg per N = 50 trial (BENCHMARKS.md, "A proximal Newton hand-over")
+    newton: {solver: newton, residual_tol: 1.0e-6}
     # the paper's discharge after the fast preset's deposition (dt 1e-3 s, tol 1e-3)
     dep_fast: {deposition_dt: 1.0e-3, deposition_tol: 1.0e-3, deposition_check_every: 10}
     # converged discharge after the fast preset's deposition (the same packings as fast's
