@@ -515,6 +515,24 @@ def natural_map_terms(rn, rt, un, ut, mu, rho, gh):
     return en * en + et * et, rn * rn + rt * rt + (rho * gh) * (rho * gh)
 
 
+@jit_inline
+def local_velocity(k, ci, cj, C, vx, vy, w, rad, h):
+    """Contact k's local velocity (u_n + max(0, g_k) / h, u_t) from the body velocities
+    (vx, vy, w): the gap term folded in, as the contact law reads it (obstacles at rest)."""
+    i = ci[k]
+    j = cj[k]
+    nx = C[k, 0]
+    ny = C[k, 1]
+    dvx = vx[i]
+    dvy = vy[i]
+    spin = rad[i] * w[i]
+    if j >= 0:
+        dvx -= vx[j]
+        dvy -= vy[j]
+        spin += rad[j] * w[j]
+    return dvx * nx + dvy * ny + max(0.0, C[k, 2]) / h, dvx * ny - dvy * nx + spin
+
+
 @jit
 def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
     """How far the step's impulses R[:m] and end velocities (vx, vy, w) are from solving its
@@ -535,19 +553,7 @@ def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
     sum_e = 0.0
     sum_r = 0.0
     for k in range(m):
-        i = ci[k]
-        j = cj[k]
-        nx = C[k, 0]
-        ny = C[k, 1]
-        dvx = vx[i]
-        dvy = vy[i]
-        spin = rad[i] * w[i]
-        if j >= 0:
-            dvx -= vx[j]
-            dvy -= vy[j]
-            spin += rad[j] * w[j]
-        un = dvx * nx + dvy * ny + max(0.0, C[k, 2]) / h
-        ut = dvx * ny - dvy * nx + spin
+        un, ut = local_velocity(k, ci, cj, C, vx, vy, w, rad, h)
         mu = C[k, 5]
         rn = R[k, 0]
         rt = R[k, 1]

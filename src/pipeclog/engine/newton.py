@@ -41,7 +41,7 @@ on one thread: bitwise the same whatever the chunking and the thread count.
 import numpy as np
 
 from .._numba import jit
-from .core import natural_map_terms, relative_residual
+from .core import local_velocity, natural_map_terms, relative_residual
 from .nncg import nncg
 
 HANDOVER = 1000  # sweeps before the hand-over to Newton (500 and 2000 measured too)
@@ -89,19 +89,7 @@ def build(m, ci, cj, C, rad, im, iI, vx, vy, w, h, bw, Wb, q, diag):
     and the free velocities (vx, vy, w)."""
     Wb[:2 * m, :] = 0.0
     for k in range(m):
-        i = ci[k]
-        j = cj[k]
-        nx = C[k, 0]
-        ny = C[k, 1]
-        dvx = vx[i]
-        dvy = vy[i]
-        spin = rad[i] * w[i]
-        if j >= 0:
-            dvx -= vx[j]
-            dvy -= vy[j]
-            spin += rad[j] * w[j]
-        q[2 * k] = dvx * nx + dvy * ny + max(0.0, C[k, 2]) / h
-        q[2 * k + 1] = dvx * ny - dvy * nx + spin
+        q[2 * k], q[2 * k + 1] = local_velocity(k, ci, cj, C, vx, vy, w, rad, h)
     # block (k, l) = sum over the disks b they share of G_k,b M_b^-1 G_l,b^T
     kmax = (bw - 2) // 2
     for k in range(m):
