@@ -106,14 +106,6 @@ _POWER_BLOCK = _power.block_with_defaults(config["power"]) if "power" in config 
 _POWER_JOBS = {_power.job_id(*j): j for j in _power.jobs(_POWER_BLOCK)} if _POWER_BLOCK else {}
 _POWER_ARCHIVE = (_POWER_BLOCK or {}).get("archive", "")
 _POWER_ARCHIVED = _power_archive.sources(_POWER_ARCHIVE)
-
-
-def _power_spec(job):
-    return _power.spec_of(_POWER_BLOCK, *_POWER_JOBS[job], config["seed"])
-
-
-def _power_source(w):
-    return _power_archive.source_of(_POWER_ARCHIVED, w.job, _power_spec(w.job))
 POWER = (
     [
         f"{RESULTS}/power/power.nc",
@@ -128,7 +120,8 @@ POWER = (
 rule power_chunk:
     input:
         # ancient(): an archive written after the job does not make the job stale
-        archive=lambda w: [ancient(p) for p in _power_source(w)],
+        archive=lambda w: [ancient(p) for p in _power_archive.job_source(
+            _POWER_ARCHIVED, _POWER_BLOCK, _POWER_JOBS, w.job, config["seed"])],
     output:
         "results/{cfg}/power/jobs/{job}.nc",
     log:
@@ -138,8 +131,12 @@ rule power_chunk:
     wildcard_constraints:
         job="|".join(re.escape(i) for i in _POWER_JOBS) or "no-power-study",
     params:
-        spec=lambda w: json.dumps(_power_spec(w.job)),
-        restore=lambda w: " ".join(f"--from-archive {p} --job {w.job}" for p in _power_source(w)),
+        spec=lambda w: json.dumps(
+            _power.spec_of(_POWER_BLOCK, *_POWER_JOBS[w.job], config["seed"])
+        ),
+        restore=lambda w: " ".join(f"--from-archive {p} --job {w.job}" for p in
+                                   _power_archive.job_source(_POWER_ARCHIVED, _POWER_BLOCK,
+                                                             _POWER_JOBS, w.job, config["seed"])),
     threads: 1
     resources:
         mem_mb=1000,

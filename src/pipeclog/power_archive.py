@@ -179,6 +179,12 @@ def source_of(srcs: dict, job: str, spec: dict) -> list[str]:
     return [hit[0]] if hit is not None and hit[1] == _spec_text(spec) else []
 
 
+def job_source(srcs: dict, block: dict, jobs: dict, job: str, seed: int) -> list[str]:
+    """``source_of`` for the rule power_chunk: ``job`` an id of ``jobs`` ({id: (setting,
+    scene, chunk)}), its spec the one ``block`` asks for with ``seed``."""
+    return source_of(srcs, job, power.spec_of(block, *jobs[job], seed))
+
+
 def restore(archive, job: str, spec: dict) -> xr.Dataset:
     """The job's dataset as the archive keeps it; refused if the archive holds the job with
     another spec than ``spec`` (its numbers would not be the ones asked for)."""
