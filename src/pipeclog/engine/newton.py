@@ -19,23 +19,25 @@ a whole column at the plate's removal). So each Newton solve is of a *proximal* 
 
 whose solution is unique, and the proximal point iteration r_prev <- solution repeats it; each
 outer iteration moves the impulses only as far as the problem asks, so the iteration ends at a
-solution near the warm start (for small c, near its projection on the solution set): the one
-the sweeps would creep towards, reached in a few Newton steps (BENCHMARKS.md, "A proximal
-Newton hand-over"). c starts at C_MIN; an inner solve that fails raises c a hundredfold (a
-better conditioned, shorter step) and one that succeeds lowers it tenfold again.
+solution near the warm start (for a monotone problem and small c, the warm start's projection
+on the solution set; Coulomb's law is not monotone, so this is measured, not proven): on the
+recorded hard steps, the motion of the solution the sweeps creep towards, and mostly its
+impulses too, in a few Newton steps (BENCHMARKS.md, "A proximal Newton hand-over"). c
+starts at C_MIN; an inner solve that fails raises c a hundredfold (a better conditioned,
+shorter step) and one that succeeds lowers it tenfold again.
 
 Contacts come in height order (core.detect), and in a pipe narrower than 3 d each contact
 shares a disk only with contacts a few places away in that order: W, and the Newton matrix
 built from its rows, are banded, of half-bandwidth ``bw`` rows (measured per step). Each Newton
-step is a banded LU solve with partial pivoting, O(m bw^2), and a backtracking line search on
-|F|^2.
+step is a banded LU solve with threshold partial pivoting, O(m bw^2), and a backtracking line
+search on |F|^2.
 
 The hybrid (``solve``): nncg's sweeps first, up to HANDOVER sweeps, tested on the
 natural-map residual like nncg; a step still above ``tol`` is handed to the proximal Newton
 method, from the warm start and, if that fails, from the sweeps' iterate; if neither reaches
 ``tol`` within NEWTON_MAX iterations, the sweeps go on from where they were, up to
-``max_iter``. Everything runs in contact order
-on one thread: bitwise the same whatever the chunking and the thread count.
+``max_iter``. Everything runs in contact order on one thread: bitwise the same whatever the
+chunking and the thread count.
 """
 
 import numpy as np
