@@ -308,13 +308,19 @@ def proximal_newton(m, Wb, bw, q, diag, mu, r, gh, tol):
 
 
 @jit
-def _apply(m, ci, cj, C, r, fx, fy, fw, vx, vy, w, rad, im, iI, order, nalive):
-    """End velocities V_free + M^-1 G^T r into (vx, vy, w)."""
+def _reset(order, nalive, fx, fy, fw, vx, vy, w):
+    """The free velocities (fx, fy, fw) back into (vx, vy, w)."""
     for a in range(nalive):
         i = order[a]
         vx[i] = fx[i]
         vy[i] = fy[i]
         w[i] = fw[i]
+
+
+@jit
+def _apply(m, ci, cj, C, r, fx, fy, fw, vx, vy, w, rad, im, iI, order, nalive):
+    """End velocities V_free + M^-1 G^T r into (vx, vy, w)."""
+    _reset(order, nalive, fx, fy, fw, vx, vy, w)
     for k in range(m):
         rn = r[2 * k]
         rt = r[2 * k + 1]
@@ -378,11 +384,7 @@ def solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, to
             return it, solves, res, steps
     # Newton did not get there: the sweeps go on from their own iterate (R, from the free
     # velocities again)
-    for a in range(nalive):
-        i = order[a]
-        vx[i] = fx[i]
-        vy[i] = fy[i]
-        w[i] = fw[i]
+    _reset(order, nalive, fx, fy, fw, vx, vy, w)
     it2, solves2, err = nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h,
                              g, tol, max_iter - it, check_every, 0)
     return it + it2, solves + solves2, err, steps
