@@ -226,11 +226,13 @@ properties:
           max_iter: {type: integer, minimum: 1, maximum: 10000000, description: "Gauss-Seidel sweeps per step at most (1)"}
           check_every: {type: integer, minimum: 1, maximum: 1000000, description: "sweeps between convergence tests (1)"}
           order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
-          stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: LMGC90's QuadDV alone, or its whole 'Quad' test (QuadDV, QuadDVR, |MeanDVoR| below tol)"}
+          stop_test: {type: string, enum: [quad_dv, quad, residual], description: "Gauss-Seidel stopping test: LMGC90's QuadDV alone, or its whole 'Quad' test (QuadDV, QuadDVR, |MeanDVoR| below tol), or the step's complementarity residual below residual_tol"}
           solver: {type: string, enum: [nlgs, nncg, newton], description: "contact solver: nlgs (Gauss-Seidel stopped at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient to residual_tol) or newton (those sweeps, then a proximal Newton method where they stall, to residual_tol)"}
-          residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual, relative to the impulse scale (1)"}
+          residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's, newton's and the residual stop_test's tolerance on the step's complementarity residual, relative to the impulse scale (1)"}
           stall_sweeps: {type: integer, minimum: 0, maximum: 10000000, description: "nncg only: stop a step whose residual, below 10 residual_tol, has not halved in this many sweeps; 0 (default): off (1)"}
           quad_floor: {type: number, minimum: 0.0, maximum: 1.0, description: "nlgs only: floor of the 'Quad' test's scale; a step whose impulses produce a summed squared local velocity below it is force-free and stops once its sweep's change is below tol times it; LMGC90 1e-18, 0 (default): off (m^2/s^2)"}
+          newton_sweeps: {type: string, enum: [nncg, nlgs], description: "newton only: the sweeps before and after its hand-over, nncg's (the default) or the exact-skipping Gauss-Seidel's tested on the residual"}
+          newton_handover: {type: integer, minimum: 1, maximum: 10000000, description: "newton only: sweeps before a step is handed over to the Newton method, default 1000 (1)"}
           theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}
           cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       knobs:
@@ -411,11 +413,13 @@ $defs:
       flow_speed: {type: number, minimum: 0.0, maximum: 10.0, description: "a disk faster than this is flowing, for t_f (m/s)"}
       cold_start: {type: boolean, description: "forget the contact forces when the plate is removed"}
       order: {type: string, enum: [detection, reversed, shuffled, symmetric], description: "Gauss-Seidel contact order"}
-      stop_test: {type: string, enum: [quad_dv, quad], description: "Gauss-Seidel stopping test: quad_dv (LMGC90's QuadDV alone, the default) or quad (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)"}
-      solver: {type: string, enum: [nlgs, nncg, newton], description: "contact solver: nlgs (nonlinear Gauss-Seidel stopped by stop_test at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps, stopped when the step's complementarity residual is below residual_tol) or newton (those sweeps handed over to a proximal semismooth Newton method on the banded local problem when a step is still above residual_tol after 1000 sweeps, engine/newton.py HANDOVER)"}
-      residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's tolerance on the step's complementarity residual relative to the impulse scale, tested every check_every sweeps, default 1e-6 (1)"}
+      stop_test: {type: string, enum: [quad_dv, quad, residual], description: "Gauss-Seidel stopping test: quad_dv (LMGC90's QuadDV alone, the default) or quad (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol) or residual (the step's complementarity residual, relative to the impulse scale, below residual_tol, measured after every check_every-th sweep)"}
+      solver: {type: string, enum: [nlgs, nncg, newton], description: "contact solver: nlgs (nonlinear Gauss-Seidel stopped by stop_test at tol, the default) or nncg (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps, stopped when the step's complementarity residual is below residual_tol) or newton (those sweeps handed over to a proximal semismooth Newton method on the banded local problem when a step is still above residual_tol after newton_handover sweeps)"}
+      residual_tol: {type: number, minimum: 1.0e-15, maximum: 1.0, description: "nncg's, newton's and the residual stop_test's tolerance on the step's complementarity residual relative to the impulse scale, tested every check_every sweeps, default 1e-6 (1)"}
       stall_sweeps: {type: integer, minimum: 0, maximum: 10000000, description: "nncg only: a step whose residual, below 10 residual_tol, has not halved in this many sweeps stops there (a hyperstatic bed's floor); 0 (default): off (1)"}
       quad_floor: {type: number, minimum: 0.0, maximum: 1.0, description: "nlgs only: floor of the 'Quad' test's scale, sum |W r|^2 over the contacts; a step below it is force-free and stops once its sweep's change is below tol times it (LMGC90's nlgs: 1e-18); 0 (default): off (m^2/s^2)"}
+      newton_sweeps: {type: string, enum: [nncg, nlgs], description: "newton only: the sweeps before and after the hand-over, nncg (the default) or nlgs (the exact-skipping Gauss-Seidel, tested on the residual every check_every sweeps)"}
+      newton_handover: {type: integer, minimum: 1, maximum: 10000000, description: "newton only: sweeps a step gets before it is handed over to the proximal Newton method, default 1000 (1)"}
       deposition_dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e-2, description: "the deposition's own time step (s); unset: dt. max_settle_steps counts deposition steps"}
       deposition_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0, description: "the deposition's own Gauss-Seidel tolerance (1); unset: tol"}
       deposition_check_every: {type: integer, minimum: 1, maximum: 1000000, description: "the deposition's own sweeps between convergence tests (1); unset: check_every"}

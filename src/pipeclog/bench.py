@@ -151,6 +151,10 @@ HARD_STEP_SOLVERS = {
     "nlgs": {},
     "nncg": {"solver": "nncg", "residual_tol": HARD_STEP_TOL},
     "newton": {"solver": "newton", "residual_tol": HARD_STEP_TOL},
+    # the hand-over after the exact-skipping Gauss-Seidel's sweeps, tested on the residual
+    # (engine setting newton_sweeps: nlgs; whole trials: BENCHMARKS.md, "Gauss-Seidel's
+    # sweeps before the hand-over")
+    "newton-gs": {"solver": "newton", "newton_sweeps": "nlgs", "residual_tol": HARD_STEP_TOL},
 }
 
 
@@ -172,11 +176,10 @@ def hard_step_solvers(point, trial, settings, count=3, repeats=3):
             for name, over in HARD_STEP_SOLVERS.items():
                 _, pd, pdis = phase_params(point, settings.replace(**over))
                 p = pd if phase == "deposition" else pdis
-                tol = p.residual_tol if p.solver != core.SOLVER_NLGS else p.tol
                 times = []
                 for _ in range(repeats):
                     t0 = time.process_time()
-                    R, it, _, steps = solverdump._solve(pr["state"], rad, im, iI, p, tol=tol,
+                    R, it, _, steps = solverdump._solve(pr["state"], rad, im, iI, p,
                                                         solver=p.solver)
                     times.append(time.process_time() - t0)
                 res = solverdump.residual(pr["W"], pr["q"], pr["mu"], R.reshape(-1), pr["gh"])

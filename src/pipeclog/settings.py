@@ -23,17 +23,20 @@ QUIET_SPEED = 1e-3  # m/s: largest disk speed at the plate's removal for a healt
 ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
 # Gauss-Seidel stopping tests (engine/core.py): LMGC90's QuadDV alone, or its whole 'Quad'
 # test (QuadDV, QuadDVR and |MeanDVoR| each below tol)
-STOP_TESTS = {"quad_dv": 0, "quad": 1}
+# or the step's complementarity residual below residual_tol (the measure nncg and newton stop on)
+STOP_TESTS = {"quad_dv": 0, "quad": 1, "residual": 2}
 # contact solvers (engine/core.py step): nonlinear Gauss-Seidel with the stopping test above,
 # or nonsmooth nonlinear conjugate gradient on its sweeps to residual_tol (engine/nncg.py), or
 # those sweeps handed over to a proximal semismooth Newton method when they stall
 # (engine/newton.py)
 SOLVERS = {"nlgs": 0, "nncg": 1, "newton": 2}
+# the sweeps newton runs before and after its hand-over (engine/newton.py SWEEPS_*)
+NEWTON_SWEEPS = {"nncg": 0, "nlgs": 1}
 # settings added after results were recorded: left out of as_dict() while at their default,
 # so the settings hash (grid.settings_hash) of every chunk recorded before them stays
 LATER_SETTINGS = ("stop_test", "solver", "residual_tol", "stall_sweeps", "quad_floor",
                   "deposition_dt", "deposition_tol", "deposition_check_every",
-                  "deposition_solver")
+                  "deposition_solver", "newton_sweeps", "newton_handover")
 # the settings a deposition may take apart from the discharge's (the deposition only has to
 # produce the packing; the discharge decides whether an arch holds): deposition_<name>
 PHASE_SETTINGS = ("dt", "tol", "check_every", "solver")
@@ -43,7 +46,7 @@ KernelParams = namedtuple(
     "KernelParams",
     "D H g dt theta tol max_iter check_every alert mu_p mu_w mu_b base_y settle_speed "
     "max_settle_steps stop_speed max_discharge_steps flow_speed cold_start order skip "
-    "stop_test solver residual_tol stall_sweeps quad_floor",
+    "stop_test solver residual_tol stall_sweeps quad_floor newton_sweeps newton_handover",
 )
 
 
@@ -69,18 +72,20 @@ class EngineSettings:
     skip_unchanged: bool = True
     g: float = G_STANDARD  # m/s^2
     # the Gauss-Seidel stopping test: "quad_dv" (LMGC90's QuadDV alone, the default) or "quad"
-    # (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol)
+    # (LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR| below tol) or "residual"
+    # (the step's complementarity residual below residual_tol, measured after every
+    # check_every-th sweep: the test nncg and newton stop on)
     stop_test: str = "quad_dv"
     # the contact solver: "nlgs" (nonlinear Gauss-Seidel stopped by stop_test at tol, the
     # default) or "nncg" (nonsmooth nonlinear conjugate gradient on the Gauss-Seidel sweeps,
     # stopped when the step's complementarity residual, relative to the impulse scale, is
     # below residual_tol, tested every check_every sweeps; tol and stop_test unused) or
-    # "newton" (nncg's sweeps, then a proximal Newton method on the banded local problem for
-    # a step they leave above residual_tol after engine/newton.py HANDOVER sweeps)
+    # "newton" (sweeps, then a proximal Newton method on the banded local problem for a step
+    # they leave above residual_tol after newton_handover sweeps)
     solver: str = "nlgs"
-    # 1, the nncg solver's tolerance on the residual (1e-8 is out of reach of sweep-based
-    # iterations on some steps of a hyperstatic bed: BENCHMARKS.md, "Contact solvers for
-    # issue 15")
+    # 1, the tolerance on the residual of nncg, newton and stop_test "residual" (1e-8 is out
+    # of reach of sweep-based iterations on some steps of a hyperstatic bed: BENCHMARKS.md,
+    # "Contact solvers for issue 15")
     residual_tol: float = 1e-6
     # sweeps, nncg only (0: off): a step whose residual has not halved in this many sweeps,
     # and is below 10 residual_tol (engine/nncg.py STALL_FACTOR), stops there. The stall of a
@@ -98,6 +103,12 @@ class EngineSettings:
     # impulse by rounding each sweep, the relative change falls as 1/sweeps, and the step
     # runs 1/tol sweeps (BENCHMARKS.md, "The 'Quad' test's floor")
     quad_floor: float = 0.0
+    # newton only: the sweeps before and after the hand-over, "nncg" (the default) or "nlgs"
+    # (the exact-skipping Gauss-Seidel tested on the residual every check_every sweeps: a
+    # deep quiet column costs a few loads per contact instead of a solve), and how many sweeps
+    # a step gets before it is handed over
+    newton_sweeps: str = "nncg"
+    newton_handover: int = 1000
     # the deposition's own dt (s), tol, check_every and solver; None: the discharge's. The
     # deposition's step cap max_settle_steps counts deposition steps; at the plate's removal
     # the warm-start impulses are rescaled to the discharge's dt (the same forces)
@@ -122,6 +133,7 @@ class EngineSettings:
         "residual_tol": (1e-15, 1.0, "1"),
         "stall_sweeps": (0, 10**7, "1"),
         "quad_floor": (0.0, 1.0, "m^2/s^2"),
+        "newton_handover": (1, 10**7, "1"),
     }
 
     def __post_init__(self):
@@ -136,6 +148,9 @@ class EngineSettings:
             self._check(f"deposition_{name}", value, lo, hi, unit)
         if self.order not in ORDERS:
             raise ValueError(f"engine setting order={self.order!r}: allowed {sorted(ORDERS)}")
+        if self.newton_sweeps not in NEWTON_SWEEPS:
+            raise ValueError(f"engine setting newton_sweeps={self.newton_sweeps!r}: allowed "
+                             f"{sorted(NEWTON_SWEEPS)}")
         if self.stop_test not in STOP_TESTS:
             raise ValueError(f"engine setting stop_test={self.stop_test!r}: allowed "
                              f"{sorted(STOP_TESTS)}")
@@ -190,6 +205,8 @@ class EngineSettings:
             stop_test=int(STOP_TESTS[self.stop_test]), solver=int(SOLVERS[self.solver]),
             residual_tol=float(self.residual_tol), stall_sweeps=int(self.stall_sweeps),
             quad_floor=float(self.quad_floor),
+            newton_sweeps=int(NEWTON_SWEEPS[self.newton_sweeps]),
+            newton_handover=int(self.newton_handover),
         )
 
 

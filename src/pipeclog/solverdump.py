@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from . import engine
-from .engine import core, newton, nncg, trial
+from .engine import core, trial
 from .protocol import DEFAULT_SEED, PipePoint, phase_params, prepare
 from .settings import EngineSettings
 
@@ -108,27 +108,25 @@ def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_t
     (from zero if ``cold``): (R, sweeps, err, Newton steps)."""
     R = np.zeros_like(st.R) if cold else st.R.copy()
     vx, vy, w = st.vx.copy(), st.vy.copy(), st.w.copy()
-    if solver == core.SOLVER_NEWTON:
-        it, _, err, steps = newton.solve(
-            st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
-            st.order, st.nalive, p.dt, p.g, p.residual_tol if tol is None else tol,
-            p.max_iter if max_iter is None else max_iter,
-            p.check_every if check_every is None else check_every)
-        return R, it, err, steps
-    if solver == core.SOLVER_NNCG:
-        it, _, err = nncg.nncg(
-            st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
-            st.order, st.nalive, p.dt, p.g, p.residual_tol if tol is None else tol,
-            p.max_iter if max_iter is None else max_iter,
-            p.check_every if check_every is None else check_every, p.stall_sweeps)
-        return R, it, err, 0
-    it, _, err, _ = core.gauss_seidel(
+    q = p._replace(solver=core.SOLVER_NLGS if solver is None else solver)
+    if max_iter is not None:
+        q = q._replace(max_iter=max_iter)
+    if check_every is not None:
+        q = q._replace(check_every=check_every)
+    if stop_test is not None:
+        q = q._replace(stop_test=stop_test)
+    if tol is not None:
+        q = q._replace(residual_tol=tol) if uses_residual(q) else q._replace(tol=tol)
+    it, _, err, steps, _ = core.solve_contacts(
         st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
-        st.order, st.nalive, p.dt, p.tol if tol is None else tol,
-        p.max_iter if max_iter is None else max_iter,
-        p.check_every if check_every is None else check_every, p.order, p.skip, st.rng,
-        p.stop_test if stop_test is None else stop_test, p.quad_floor)
-    return R, it, err, 0
+        st.order, st.nalive, q, st.rng)
+    return R, it, err, steps
+
+
+def uses_residual(p) -> bool:
+    """Whether kernel parameters ``p`` stop the solve on the complementarity residual (at
+    residual_tol) rather than on Gauss-Seidel's 'Quad' norm (at tol)."""
+    return p.solver != core.SOLVER_NLGS or p.stop_test == core.STOP_RESIDUAL
 
 
 def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | None = None,
@@ -176,20 +174,9 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
         m, _, _ = core.predict(S, W, order, nalive, has_base, p)
         keep = phase in phases and (phase != "discharge" or index >= discharge_after)
         st = _Step(index, phase, m, W, S, order, nalive, rng) if keep else None
-        if p.solver == core.SOLVER_NNCG:
-            it, _, err = nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
-                                   nalive, p.dt, p.g, p.residual_tol, p.max_iter,
-                                   p.check_every, p.stall_sweeps)
-        elif p.solver == core.SOLVER_NEWTON:
-            it, _, err, _ = newton.solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
-                                         nalive, p.dt, p.g, p.residual_tol, p.max_iter,
-                                         p.check_every)
-        else:
-            it, _, err, rng = core.gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
-                                                iI, order, nalive, p.dt, p.tol, p.max_iter,
-                                                p.check_every, p.order, p.skip, rng,
-                                                p.stop_test, p.quad_floor)
-            rng = np.uint64(rng)
+        it, _, err, _, rng = core.solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
+                                                 iI, order, nalive, p, rng)
+        rng = np.uint64(rng)
         compl = core.complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt, p.g)
         core.remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
         th, h = p.theta, p.dt
@@ -274,8 +261,7 @@ def solve_again(prob: dict, p):
     max_iter, check_every, order, stop_test; the step's own dt): (r[2m], sweeps)."""
     rad, im, iI = prob["bodies"]
     st = prob["state"]
-    tol = p.residual_tol if p.solver in (core.SOLVER_NNCG, core.SOLVER_NEWTON) else p.tol
-    R, it, _, _ = _solve(st, rad, im, iI, p, tol=tol, solver=p.solver)
+    R, it, _, _ = _solve(st, rad, im, iI, p, solver=p.solver)
     return R.reshape(-1), it
 
 

@@ -102,3 +102,39 @@ def test_proximal_newton_solves_the_hard_steps_from_the_warm_start(hard):
         # the reference: Gauss-Seidel from the same warm start, run tight
         assert solverdump.residual(W, q, mu, p["r_tight"], gh) < TARGET, where
         assert np.abs(W @ (r - p["r_tight"])).max() < VELOCITY_ATOL, where
+
+
+def test_the_sweep_kind_and_hand_over_are_settings():
+    s = EngineSettings(solver="newton", newton_sweeps="nlgs", newton_handover=200)
+    k = s.kernel(0.026, 1.0, 0.4, 0.4)
+    assert (k.newton_sweeps, k.newton_handover) == (newton.SWEEPS_NLGS, 200)
+    assert EngineSettings(**s.as_dict()) == s
+    # at their defaults they stay out of the recorded settings (older hashes hold)
+    assert "newton_sweeps" not in EngineSettings(solver="newton").as_dict()
+    with pytest.raises(ValueError, match="newton_sweeps='gs'.*allowed"):
+        EngineSettings(newton_sweeps="gs")
+    with pytest.raises(ValueError, match=r"newton_handover=0 is out of range.*\[1, "):
+        EngineSettings(newton_handover=0)
+
+
+@pytest.mark.parametrize("sweeps", ["nncg", "nlgs"])
+def test_the_hybrid_reaches_the_target_with_either_sweeps(hard, sweeps):
+    """The whole hybrid (sweeps, hand-over, Newton) from each hard step's warm start, with a
+    short hand-over so that Newton decides: the target residual and the tight solution's
+    motion."""
+    s = EngineSettings(solver="newton", residual_tol=TARGET, newton_sweeps=sweeps,
+                       newton_handover=100)
+    p = s.kernel(POINT.D, 1.0, POINT.mu, POINT.mu)
+    handed_over = 0
+    for pr in hard:
+        where = (pr["phase"], pr["step"], pr["m"])
+        rad, im, iI = pr["bodies"]
+        R, it, err, steps = solverdump._solve(pr["state"], rad, im, iI,
+                                              p._replace(dt=pr["gh"] / 9.81),
+                                              solver=SOLVER_NEWTON)
+        r = R[:pr["m"]].reshape(-1)
+        assert err < TARGET, where
+        assert solverdump.residual(pr["W"], pr["q"], pr["mu"], r, pr["gh"]) < 2 * TARGET, where
+        assert np.abs(pr["W"] @ (r - pr["r_tight"])).max() < VELOCITY_ATOL, where
+        handed_over += steps > 0
+    assert handed_over >= 3  # Newton decided most of these steps

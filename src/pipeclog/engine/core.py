@@ -45,6 +45,7 @@ ORDER_SYMMETRIC = 3  # forward and backward sweeps in turn
 
 STOP_QUAD_DV = 0  # LMGC90's QuadDV alone
 STOP_QUAD = 1  # LMGC90's whole 'Quad' test: QuadDV, QuadDVR and |MeanDVoR|
+STOP_RESIDUAL = 2  # the step's complementarity residual (complementarity_residual's measure)
 
 SOLVER_NLGS = 0  # nonlinear Gauss-Seidel (gauss_seidel below)
 SOLVER_NNCG = 1  # nonsmooth nonlinear conjugate gradient on its sweeps (nncg.py)
@@ -317,7 +318,8 @@ def bare_sweeps(V, Q, IJ, sweeps, repeats):
 
 @jit
 def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, tol,
-                 max_iter, check_every, mode, skip, rng, stop_test=STOP_QUAD_DV, floor=0.0):
+                 max_iter, check_every, mode, skip, rng, stop_test=STOP_QUAD_DV, floor=0.0,
+                 gh=0.0):
     """Nonlinear Gauss-Seidel on the contact impulses R[:m] (N s), from the warm start R[:m]
     and the free velocities (vx, vy, w); body velocities are kept equal to
     V_free + M^-1 H R throughout, so each contact reads its local velocity directly. On
@@ -343,6 +345,12 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
     updates), so no extra sweep is paid; both vanish at a fixed point. Where no contact
     carries an impulse (LMGC90 then reports converged), a sweep that changed nothing is
     converged and one that changed something is not (err = 1), as for QuadDV.
+
+    STOP_RESIDUAL tests the step's complementarity residual instead (complementarity_residual's
+    measure, relative to the impulse scale floored by ``gh`` = g h, in m/s), on one read-only
+    pass over the contacts after the test sweep: the measure nncg and newton stop on, so the
+    sweeps can be stopped where the step's problem is solved, not where a sweep changes little.
+    A fixed point (below) is a solution: err = 0 there as for the other tests.
 
     ``floor`` (m^2/s^2; 0: off): the least scale the test divides by. Where the impulses'
     sum |W r|^2 (and, for STOP_QUAD, the energy sum W r.r in J/m) is below it, the step
@@ -462,7 +470,9 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
         # (one that opened them may have hidden a closing contact), so the next sweep, from
         # all-zero impulses, decides
         if check:
-            if stop_test == STOP_QUAD:
+            if stop_test == STOP_RESIDUAL:
+                err = packed_residual(Q, V, IJ, m, gh)
+            elif stop_test == STOP_QUAD:
                 if n_act > 0 and sum_wrr > floor and sum_wrwr > floor:  # floor >= 0
                     err = max(np.sqrt(sum_dv / sum_wrwr),
                               np.sqrt(n_act * sum_dvdvrr) / sum_wrr, abs(sum_dvor) / sum_wrr)
@@ -565,6 +575,27 @@ def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
 
 
 @jit
+def packed_residual(Q, V, IJ, m, gh):
+    """complementarity_residual's measure on gauss_seidel's packed rows (the body rows hold
+    the current velocities; an obstacle's row is at rest with R = 0)."""
+    sum_e = 0.0
+    sum_r = 0.0
+    for k in range(m):
+        i = IJ[k, 0]
+        j = IJ[k, 1]
+        nx = Q[k, 0]
+        ny = Q[k, 1]
+        dvx = V[i, 0] - V[j, 0]
+        dvy = V[i, 1] - V[j, 1]
+        un = dvx * nx + dvy * ny + Q[k, 2]
+        ut = dvx * ny - dvy * nx + V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
+        e2, r2 = natural_map_terms(Q[k, 6], Q[k, 7], un, ut, Q[k, 5], 1.0 / Q[k, 3], gh)
+        sum_e += e2
+        sum_r += r2
+    return relative_residual(sum_e, sum_r)
+
+
+@jit
 def solver_sweeps(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, sweeps,
                   skip, repeats):
     """``repeats`` solves of ``sweeps`` sweeps each (tol = 0: no early test), each from a copy
@@ -611,6 +642,30 @@ def predict(S, W, order, nalive, has_base, p):
 
 
 @jit
+def solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, p, rng):
+    """The step's contact problem by the solver of kernel parameters ``p``, from the warm
+    start R[:m] and the free velocities; on return (vx, vy, w) hold the end velocities.
+    Returns (sweeps, single-contact solves, residual or stopping norm, Newton steps, rng)."""
+    h = p.dt
+    if p.solver == SOLVER_NNCG:
+        it, solves, err = _nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
+                                     nalive, h, p.g, p.residual_tol, p.max_iter, p.check_every,
+                                     p.stall_sweeps)
+        return it, solves, err, 0, rng
+    if p.solver == SOLVER_NEWTON:
+        it, solves, err, steps = _newton.solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
+                                               order, nalive, h, p.g, p.residual_tol,
+                                               p.max_iter, p.check_every, p.newton_sweeps,
+                                               p.newton_handover)
+        return it, solves, err, steps, rng
+    tol = p.residual_tol if p.stop_test == STOP_RESIDUAL else p.tol
+    it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
+                                        nalive, h, tol, p.max_iter, p.check_every, p.order,
+                                        p.skip, rng, p.stop_test, p.quad_floor, p.g * h)
+    return it, solves, err, 0, rng
+
+
+@jit
 def step(S, W, order, nalive, has_base, p, rng):
     """Advance the state one time step. S = (x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y),
     W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r). Returns (contacts, sweeps, single-contact
@@ -620,19 +675,8 @@ def step(S, W, order, nalive, has_base, p, rng):
     h = p.dt
     th = p.theta
     m, pen, overflow = predict(S, W, order, nalive, has_base, p)
-    if p.solver == SOLVER_NNCG:
-        it, solves, err = _nncg.nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
-                                     nalive, h, p.g, p.residual_tol, p.max_iter, p.check_every,
-                                     p.stall_sweeps)
-    elif p.solver == SOLVER_NEWTON:
-        it, solves, err, _ = _newton.solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
-                                           order, nalive, h, p.g, p.residual_tol, p.max_iter,
-                                           p.check_every)
-    else:
-        it, solves, err, rng = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
-                                            order, nalive, h, p.tol, p.max_iter,
-                                            p.check_every, p.order, p.skip, rng, p.stop_test,
-                                            p.quad_floor)
+    it, solves, err, _, rng = solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
+                                             order, nalive, p, rng)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
     for a in range(nalive):
         i = order[a]

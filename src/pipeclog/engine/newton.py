@@ -32,21 +32,32 @@ built from its rows, are banded, of half-bandwidth ``bw`` rows (measured per ste
 step is a banded LU solve with threshold partial pivoting, O(m bw^2), and a backtracking line
 search on |F|^2.
 
-The hybrid (``solve``): nncg's sweeps first, up to HANDOVER sweeps, tested on the
-natural-map residual like nncg; a step still above ``tol`` is handed to the proximal Newton
-method, from the warm start and, if that fails, from the sweeps' iterate; if neither reaches
-``tol`` within NEWTON_MAX iterations, the sweeps go on from where they were, up to
-``max_iter``. Everything runs in contact order on one thread: bitwise the same whatever the
-chunking and the thread count.
+The hybrid (``solve``): sweeps first, up to ``handover`` of them (engine setting
+``newton_handover``, default HANDOVER), tested on the natural-map residual: nncg's, or with
+``newton_sweeps: nlgs`` the exact-skipping Gauss-Seidel's (core.gauss_seidel with
+STOP_RESIDUAL); a step still above ``tol`` is handed to the proximal Newton method, from the
+warm start and, if that fails, from the sweeps' iterate; if neither reaches ``tol`` within
+NEWTON_MAX iterations, the sweeps go on from where they were, up to ``max_iter``. Everything
+runs in contact order on one thread: bitwise the same whatever the chunking and the thread
+count.
 """
 
 import numpy as np
 
 from .._numba import jit
-from .core import local_velocity, natural_map_terms, relative_residual
+from .core import (
+    ORDER_DETECTION,
+    STOP_RESIDUAL,
+    gauss_seidel,
+    local_velocity,
+    natural_map_terms,
+    relative_residual,
+)
 from .nncg import nncg
 
-HANDOVER = 1000  # sweeps before the hand-over to Newton (500 and 2000 measured too)
+SWEEPS_NNCG = 0  # the sweeps around the Newton method: nncg's
+SWEEPS_NLGS = 1  # or the exact-skipping Gauss-Seidel's, tested on the residual
+HANDOVER = 1000  # sweeps before the hand-over to Newton, by default
 C_MIN = 1e-6  # the proximal weight c (relative to diag W) the outer iteration starts at
 C_MAX = 1.0
 OUTER_MAX = 60  # proximal (outer) iterations
@@ -340,11 +351,28 @@ def _apply(m, ci, cj, C, r, fx, fy, fw, vx, vy, w, rad, im, iI, order, nalive):
 
 
 @jit
+def _sweeps(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol, max_iter,
+            check_every, kind):
+    """Up to max_iter sweeps towards a residual below tol: nncg's (kind SWEEPS_NNCG) or the
+    exact-skipping Gauss-Seidel's tested on the same residual (SWEEPS_NLGS). Returns (sweeps,
+    single-contact solves, residual)."""
+    if kind == SWEEPS_NLGS:
+        it, solves, err, _ = gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order,
+                                          nalive, h, tol, max_iter, check_every,
+                                          ORDER_DETECTION, 1, np.uint64(0), STOP_RESIDUAL,
+                                          0.0, g * h)
+        return it, solves, err
+    return nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol,
+                max_iter, check_every, 0)
+
+
+@jit
 def solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol, max_iter,
-          check_every):
+          check_every, kind=SWEEPS_NNCG, handover=HANDOVER):
     """The hybrid on the contact impulses R[:m] from the warm start and the free velocities
-    (vx, vy, w); on return (vx, vy, w) hold the end velocities and R the impulses. Returns
-    (sweeps, single-contact solves, residual, Newton steps)."""
+    (vx, vy, w); on return (vx, vy, w) hold the end velocities and R the impulses. ``kind``:
+    the sweeps before and after the hand-over (SWEEPS_NNCG or SWEEPS_NLGS), ``handover``: the
+    sweeps before it. Returns (sweeps, single-contact solves, residual, Newton steps)."""
     n = vx.shape[0]
     fx = vx.copy()
     fy = vy.copy()
@@ -353,8 +381,8 @@ def solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, to
     for k in range(m):
         warm[2 * k] = R[k, 0]
         warm[2 * k + 1] = R[k, 1]
-    it, solves, err = nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h,
-                           g, tol, min(max_iter, HANDOVER), check_every, 0)
+    it, solves, err = _sweeps(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h,
+                              g, tol, min(max_iter, handover), check_every, kind)
     if err < tol or it >= max_iter or m == 0:
         return it, solves, err, 0
     bw = half_bandwidth(m, ci, cj, n)
@@ -385,6 +413,6 @@ def solve(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, to
     # Newton did not get there: the sweeps go on from their own iterate (R, from the free
     # velocities again)
     _reset(order, nalive, fx, fy, fw, vx, vy, w)
-    it2, solves2, err = nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h,
-                             g, tol, max_iter - it, check_every, 0)
+    it2, solves2, err = _sweeps(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive,
+                                h, g, tol, max_iter - it, check_every, kind)
     return it + it2, solves + solves2, err, steps
