@@ -132,15 +132,22 @@ def scene_N(block: dict, scene: int) -> int:
     return int(block["scenes"][scene].get("N", block["N"]))
 
 
+def chunk_of(block: dict, scene: int) -> int:
+    """Trials per job at a scene (its own ``chunk``, else the block's): an N = 500 scene's jobs
+    are kept short, so a session can stop and go on between them."""
+    return int(block["scenes"][scene].get("chunk", block["chunk"]))
+
+
 def jobs(block: dict) -> list[tuple[str, int, int]]:
     """(setting, scene index, chunk index) of every job, chunk by chunk."""
     block = block_with_defaults(block)
-    chunk = int(block["chunk"])
     out = []
     for sid in block["settings"]:
-        for c in range(math.ceil(trials_of(block, sid) / chunk)):
+        for c in range(max(math.ceil(trials_of(block, sid, k) / chunk_of(block, k))
+                           for k in range(len(block["scenes"])))):
             for k in range(len(block["scenes"])):
-                if sid in scene_settings(block, k) and c * chunk < trials_of(block, sid, k):
+                if (sid in scene_settings(block, k)
+                        and c * chunk_of(block, k) < trials_of(block, sid, k)):
                     out.append((sid, k, c))
     return out
 
@@ -152,7 +159,7 @@ def job_id(sid: str, scene: int, chunk: int) -> str:
 def spec_of(block: dict, sid: str, scene: int, chunk: int, seed: int = DEFAULT_SEED) -> dict:
     """What decides one job's dataset (the rule's params: a change reruns only it)."""
     block = block_with_defaults(block)
-    size = int(block["chunk"])
+    size = chunk_of(block, scene)
     T = trials_of(block, sid, scene)
     start = chunk * size
     if not (0 <= start < T):

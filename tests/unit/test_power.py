@@ -75,6 +75,31 @@ def test_chunks_cover_each_settings_trials_once_and_caps_follow_each_phase_dt():
         power.spec_of(b, "paper", 0, 2)
 
 
+def test_a_scene_with_its_own_chunk_keeps_the_other_jobs_and_covers_its_trials_once():
+    """A scene's ``chunk`` (short jobs at N = 500): more trials there add jobs, and every job
+    that was there keeps its spec (an archived job stays valid)."""
+    b = power.block_with_defaults(TINY)
+    more = power.block_with_defaults(
+        {**TINY, "scenes": TINY["scenes"][:2] + [{**TINY["scenes"][2], "trials": 7,
+                                                   "chunk": 3}]})
+    before = power.jobs(b)
+    after = power.jobs(more)
+    assert set(before) <= set(after)
+    for j in before:
+        if j[1] != 2:
+            assert power.spec_of(b, *j) == power.spec_of(more, *j)
+    for sid in ("paper", "fast"):
+        idx = []
+        for s, k, c in after:
+            if s == sid and k == 2:
+                sp = power.spec_of(more, s, k, c)
+                assert sp["trials"] <= 3
+                idx += range(sp["trial_start"], sp["trial_start"] + sp["trials"])
+        assert idx == list(range(power.trials_of(more, sid, 2)))
+    # the scene's first chunk of 3 trials is the old job of 3 trials, spec for spec
+    assert power.spec_of(b, "paper", 2, 0) == power.spec_of(more, "paper", 2, 0)
+
+
 @pytest.fixture(scope="module")
 def tiny_study():
     b = power.block_with_defaults(TINY)
