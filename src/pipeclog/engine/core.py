@@ -471,7 +471,8 @@ def gauss_seidel(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h
         # all-zero impulses, decides
         if check:
             if stop_test == STOP_RESIDUAL:
-                err = packed_residual(Q, V, IJ, m, gh)
+                sum_e, sum_r = packed_residual_sums(Q, V, IJ, m, gh)
+                err = relative_residual(sum_e, sum_r)
             elif stop_test == STOP_QUAD:
                 if n_act > 0 and sum_wrr > floor and sum_wrwr > floor:  # floor >= 0
                     err = max(np.sqrt(sum_dv / sum_wrwr),
@@ -575,9 +576,10 @@ def complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, h, g):
 
 
 @jit
-def packed_residual(Q, V, IJ, m, gh):
-    """complementarity_residual's measure on gauss_seidel's packed rows (the body rows hold
-    the current velocities; an obstacle's row is at rest with R = 0)."""
+def packed_residual_sums(Q, V, IJ, m, gh):
+    """(sum |e_k|^2, sum |r_k|^2 + (rho_k g h)^2) of complementarity_residual's measure on the
+    solvers' packed rows (pack: the body rows hold the current velocities, an obstacle's row
+    is at rest), for the sweeps' own residual tests (gauss_seidel's STOP_RESIDUAL, nncg)."""
     sum_e = 0.0
     sum_r = 0.0
     for k in range(m):
@@ -587,12 +589,17 @@ def packed_residual(Q, V, IJ, m, gh):
         ny = Q[k, 1]
         dvx = V[i, 0] - V[j, 0]
         dvy = V[i, 1] - V[j, 1]
+        spin = V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
         un = dvx * nx + dvy * ny + Q[k, 2]
-        ut = dvx * ny - dvy * nx + V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
-        e2, r2 = natural_map_terms(Q[k, 6], Q[k, 7], un, ut, Q[k, 5], 1.0 / Q[k, 3], gh)
+        ut = dvx * ny - dvy * nx + spin
+        mu = Q[k, 5]
+        rn = Q[k, 6]
+        rt = Q[k, 7]
+        rho = 1.0 / Q[k, 3]
+        e2, r2 = natural_map_terms(rn, rt, un, ut, mu, rho, gh)
         sum_e += e2
         sum_r += r2
-    return relative_residual(sum_e, sum_r)
+    return sum_e, sum_r
 
 
 @jit

@@ -37,39 +37,13 @@ from .._numba import jit
 from .core import (
     ORDER_DETECTION,
     apply_impulse,
-    natural_map_terms,
     pack,
+    packed_residual_sums,
     relative_residual,
     update_contact,
 )
 
 STALL_FACTOR = 10.0  # a stalled step stops only with its residual below this times tol
-
-
-@jit
-def _residual_sums(Q, V, IJ, m, gh):
-    """(sum |e_k|^2, sum |r_k|^2 + (rho_k g h)^2) of the natural-map residual on the packed
-    rows, as core.complementarity_residual computes it from the end velocities."""
-    sum_e = 0.0
-    sum_r = 0.0
-    for k in range(m):
-        i = IJ[k, 0]
-        j = IJ[k, 1]
-        nx = Q[k, 0]
-        ny = Q[k, 1]
-        dvx = V[i, 0] - V[j, 0]
-        dvy = V[i, 1] - V[j, 1]
-        spin = V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
-        un = dvx * nx + dvy * ny + Q[k, 2]
-        ut = dvx * ny - dvy * nx + spin
-        mu = Q[k, 5]
-        rn = Q[k, 6]
-        rt = Q[k, 7]
-        rho = 1.0 / Q[k, 3]
-        e2, r2 = natural_map_terms(rn, rt, un, ut, mu, rho, gh)
-        sum_e += e2
-        sum_r += r2
-    return sum_e, sum_r
 
 
 @jit
@@ -103,7 +77,7 @@ def nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol
             break
         if it % check_every == 0 or it == max_iter:
             # the test reads the sweep's iterate, before any momentum step
-            sum_e, sum_r = _residual_sums(Q, V, IJ, m, gh)
+            sum_e, sum_r = packed_residual_sums(Q, V, IJ, m, gh)
             err = relative_residual(sum_e, sum_r)
             if err < tol or it == max_iter:
                 break
