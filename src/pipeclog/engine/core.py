@@ -193,19 +193,27 @@ def remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r):
 
 
 @jit_inline
-def solve_contact(Q, V, k, i, j):
-    """The exact single-contact solve (IQS and Coulomb) of row k between bodies i and j, the
-    other contacts' impulses held: its new (r_n, r_t) in N s."""
+def packed_velocity(Q, V, k, i, j):
+    """Packed row k's local velocity (u_n, u_t) between bodies i and j (m/s), from the body
+    rows' current velocities, without the gap term."""
     nx = Q[k, 0]
     ny = Q[k, 1]
-    wn = Q[k, 3]
-    wt = Q[k, 4]
     dvx = V[i, 0] - V[j, 0]
     dvy = V[i, 1] - V[j, 1]
     spin = V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
+    return dvx * nx + dvy * ny, dvx * ny - dvy * nx + spin
+
+
+@jit_inline
+def solve_contact(Q, V, k, i, j):
+    """The exact single-contact solve (IQS and Coulomb) of row k between bodies i and j, the
+    other contacts' impulses held: its new (r_n, r_t) in N s."""
+    wn = Q[k, 3]
+    wt = Q[k, 4]
+    un, ut = packed_velocity(Q, V, k, i, j)
     # local free velocity: everything but this contact's own impulse
-    unf = dvx * nx + dvy * ny - wn * Q[k, 6]
-    utf = dvx * ny - dvy * nx + spin - wt * Q[k, 7]
+    unf = un - wn * Q[k, 6]
+    utf = ut - wt * Q[k, 7]
     target = unf + Q[k, 2]
     if target >= 0.0:
         return 0.0, 0.0
@@ -583,20 +591,9 @@ def packed_residual_sums(Q, V, IJ, m, gh):
     sum_e = 0.0
     sum_r = 0.0
     for k in range(m):
-        i = IJ[k, 0]
-        j = IJ[k, 1]
-        nx = Q[k, 0]
-        ny = Q[k, 1]
-        dvx = V[i, 0] - V[j, 0]
-        dvy = V[i, 1] - V[j, 1]
-        spin = V[i, 6] * V[i, 2] + V[j, 6] * V[j, 2]
-        un = dvx * nx + dvy * ny + Q[k, 2]
-        ut = dvx * ny - dvy * nx + spin
-        mu = Q[k, 5]
-        rn = Q[k, 6]
-        rt = Q[k, 7]
-        rho = 1.0 / Q[k, 3]
-        e2, r2 = natural_map_terms(rn, rt, un, ut, mu, rho, gh)
+        un, ut = packed_velocity(Q, V, k, IJ[k, 0], IJ[k, 1])
+        e2, r2 = natural_map_terms(Q[k, 6], Q[k, 7], un + Q[k, 2], ut, Q[k, 5], 1.0 / Q[k, 3],
+                                   gh)
         sum_e += e2
         sum_r += r2
     return sum_e, sum_r
