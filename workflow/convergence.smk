@@ -98,6 +98,7 @@ rule convergence:
 #
 #   snakemake -c2 power_pack --configfile ...      adds every finished job to the archive
 #   snakemake -c1 power_status --configfile ...    which jobs are archived, stale, missing
+#   snakemake -c1 power_interim --configfile ...   per-scene table over the archived jobs
 
 from pipeclog import power as _power
 from pipeclog import power_archive as _power_archive
@@ -218,6 +219,24 @@ rule power_status:
     shell:
         "python -m pipeclog.power_archive status --archive {params.archive:q}"
         " --block {params.block:q} --seed {params.seed} | tee {log}"
+
+
+rule power_interim:
+    # the per-scene table over the archived jobs, while the study is not yet finished
+    localrule: True
+    output:
+        f"{RESULTS}/paper_checks/speed_accuracy_interim.md",
+    log:
+        f"{RESULTS}/logs/power/interim.log",
+    params:
+        archive=_POWER_ARCHIVE or "-",
+        block=json.dumps(_POWER_BLOCK),
+        seed=config["seed"],
+    conda:
+        "../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.power_archive interim --archive {params.archive:q}"
+        " --block {params.block:q} --seed {params.seed} --table {output} > {log} 2>&1"
 
 
 rule power:

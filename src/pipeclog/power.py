@@ -190,8 +190,9 @@ def run(spec: dict, threads: int = 1) -> xr.Dataset:
 
 
 # ------------------------------------------------------------------ statistics
-def _per_trial(datasets, block):
-    """{setting: {scene: {variable: values by trial index}}}, cost per (setting, scene)."""
+def _per_trial(datasets, block, partial=False):
+    """{setting: {scene: {variable: values by trial index}}}, cost per (setting, scene).
+    Every (setting, scene) must hold the trials the block asks for, unless ``partial``."""
     data: dict = {}
     cpu: dict = {}
     for ds in datasets:
@@ -213,7 +214,7 @@ def _per_trial(datasets, block):
         for sid in scene_settings(block, k):
             have = len(data.get(sid, {}).get(k, {}).get("outcome", {}))
             want = trials_of(block, sid, k)
-            if have != want:
+            if have != want and not partial:
                 raise ValueError(f"power: setting {sid}, scene {k}: {have} trials of {want}")
     return data, cpu
 
@@ -236,11 +237,13 @@ def _ks(a, b):
     return float(r.statistic), float(r.pvalue)
 
 
-def summarize(datasets, block: dict | None = None) -> xr.Dataset:
+def summarize(datasets, block: dict | None = None, partial: bool = False) -> xr.Dataset:
     """The study dataset: per (setting, scene) J, dJ against the reference with its paired
-    interval, the discordant share, McNemar's p, KS statistics, cost (module docstring)."""
+    interval, the discordant share, McNemar's p, KS statistics, cost (module docstring).
+    ``partial``: an interim summary of the jobs there are (a setting or scene without trials
+    gives NaN; attribute ``trials_of_asked`` says how many of the asked trials it holds)."""
     block = block_with_defaults(block)
-    data, cpu = _per_trial(datasets, block)
+    data, cpu = _per_trial(datasets, block, partial)
     sids = list(block["settings"])
     S = len(block["scenes"])
     z = Z95
@@ -255,8 +258,13 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
         for k in range(S):
             if sid not in scene_settings(block, k):
                 continue  # not run at this scene: NaN
-            row, rrow = data[sid][k], data[reference_of(block, k)][k]
+            row = data.get(sid, {}).get(k)
+            rrow = data.get(reference_of(block, k), {}).get(k)
+            if row is None or rrow is None:
+                continue  # partial: no trials yet (NaN)
             idx = sorted(set(row["outcome"]) & set(rrow["outcome"]))
+            if not idx:
+                continue  # partial: no trial in both yet (NaN)
             oa = np.array([row["outcome"][i] for i in idx])
             ob = np.array([rrow["outcome"][i] for i in idx])
             e, f, g, h = paired_counts(oa, ob)
@@ -316,6 +324,11 @@ def summarize(datasets, block: dict | None = None) -> xr.Dataset:
         block=block,
         job_commits=sorted({ds.attrs.get("git_commit", "") for ds in datasets}),
     )
+    if partial:
+        have = sum(len(r["outcome"]) for rows in data.values() for r in rows.values())
+        asked = sum(trials_of(block, sid, k) for k in range(S) for sid in scene_settings(
+            block, k))
+        res.attrs["trials_of_asked"] = f"{have} of {asked}"
     return res
 
 

@@ -18,8 +18,14 @@ the scene's coordinates and the CPU and wall seconds exactly. A restored job car
 original attributes (the commit and settings it was made with) plus ``restored_from`` and
 ``archived_as``.
 
+A study stopped half way can be read before it ends: ``interim`` restores every job the
+archive holds with today's spec and writes the per-scene table of ``power.table`` over the
+pairs there are, headed with what is still missing (never the study's report: its verdicts
+need every job).
+
     python -m pipeclog.power_archive pack --archive DIR JOB.nc ...
     python -m pipeclog.power_archive status --archive DIR --block JSON [--seed S]
+    python -m pipeclog.power_archive interim --archive DIR --block JSON --table OUT.md
 """
 
 from __future__ import annotations
@@ -96,10 +102,14 @@ def _read(npz: Path) -> tuple[dict, dict]:
     return index, arrays
 
 
-def pack(paths, archive_dir, allow_dirty: bool = False) -> list[Path]:
+def pack(paths, archive_dir, allow_dirty: bool = False, skipped: list | None = None
+         ) -> list[Path]:
     """Add the job datasets ``paths`` to the archives in ``archive_dir`` (one per setting),
     replacing entries of the same job, keeping the others. Jobs made from a checkout with
-    uncommitted changes are refused unless ``allow_dirty``. Returns the archives written."""
+    uncommitted changes are refused unless ``allow_dirty``. A job restored from an archive
+    (attribute ``restored_from``) is already archived and is left out (appended to
+    ``skipped``), so packing every job file of a run adds only the ones it simulated.
+    Returns the archives written."""
     archive_dir = Path(archive_dir)
     by_setting: dict[str, list[tuple[str, xr.Dataset]]] = {}
     for path in sorted(str(p) for p in paths):
@@ -109,6 +119,10 @@ def pack(paths, archive_dir, allow_dirty: bool = False) -> list[Path]:
             raise PowerArchiveError(f"{path}: cannot be read as a power job ({err})") from err
         if "spec" not in ds.attrs or "setting" not in ds.attrs:
             raise PowerArchiveError(f"{path}: not a power job dataset (no spec or setting)")
+        if "restored_from" in ds.attrs:
+            if skipped is not None:
+                skipped.append(path)
+            continue
         commit = str(ds.attrs.get("git_commit", "unknown"))
         if not allow_dirty and (commit.endswith("-dirty") or commit == "unknown"):
             raise PowerArchiveError(f"{path}: made by git {commit}, not a committed checkout "
@@ -237,6 +251,38 @@ def status(archive_dir, block: dict, seed: int = DEFAULT_SEED) -> str:
     return "\n".join(lines)
 
 
+def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED) -> tuple[str, xr.Dataset]:
+    """The per-scene table over the jobs archived with today's spec, headed with how many
+    jobs and trials it holds and which jobs are missing; and its summary dataset."""
+    block = power.block_with_defaults(block)
+    srcs = sources(archive_dir)
+    sets, missing = [], []
+    all_jobs = power.jobs(block)
+    for sid, scene, chunk in all_jobs:
+        job = power.job_id(sid, scene, chunk)
+        spec = power.spec_of(block, sid, scene, chunk, seed)
+        hit = source_of(srcs, job, spec)
+        if hit:
+            sets.append(restore(hit[0], job, spec))
+        else:
+            missing.append(job)
+    if not sets:
+        raise PowerArchiveError(f"{archive_dir}: holds no job of this block")
+    res = power.summarize(sets, block, partial=True)
+    head = [
+        "# Interim: the power study's archived jobs",
+        "",
+        f"Not the study's report (its verdicts wait for every job): {len(sets)} of "
+        f"{len(all_jobs)} jobs archived, {res.attrs['trials_of_asked']} trials. "
+        f"Made by `python -m pipeclog.power_archive interim` ({res.attrs['source']}); "
+        f"jobs from git {', '.join(c[:10] for c in json.loads(res.attrs['job_commits']))}.",
+        "",
+        "Missing: " + (", ".join(missing) if missing else "none") + ".",
+        "",
+    ]
+    return "\n".join(head) + power.table(res), res
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pipeclog.power_archive",
                                  description=__doc__.split("\n")[0])
@@ -250,11 +296,24 @@ def main(argv=None) -> int:
     s.add_argument("--archive", required=True, help="archive directory (config power.archive)")
     s.add_argument("--block", required=True, help="JSON of the config's power block")
     s.add_argument("--seed", type=int, default=DEFAULT_SEED, help="the config's seed")
+    t = sub.add_parser("interim", help="per-scene table over the archived jobs (a study "
+                                       "not yet finished)")
+    t.add_argument("--archive", required=True, help="archive directory (config power.archive)")
+    t.add_argument("--block", required=True, help="JSON of the config's power block")
+    t.add_argument("--seed", type=int, default=DEFAULT_SEED, help="the config's seed")
+    t.add_argument("--table", required=True, help="markdown file to write")
     a = ap.parse_args(argv)
     try:
         if a.cmd == "pack":
-            for npz in pack(a.jobs, a.archive, allow_dirty=a.allow_dirty):
+            skipped: list = []
+            for npz in pack(a.jobs, a.archive, allow_dirty=a.allow_dirty, skipped=skipped):
                 print(npz)
+            if skipped:
+                print(f"left out {len(skipped)} job(s) restored from the archive",
+                      file=sys.stderr)
+        elif a.cmd == "interim":
+            text, _ = interim(a.archive, json.loads(a.block), a.seed)
+            io.write_text(text, a.table)
         else:
             print(status(a.archive, json.loads(a.block), a.seed))
     except PowerArchiveError as err:

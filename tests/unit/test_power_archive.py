@@ -127,3 +127,44 @@ def test_the_run_command_restores_from_the_archive(jobs, tmp_path):
     assert power.main(["run", "--spec", json.dumps(spec), "--out", str(out2), "--from-archive",
                        str(tmp_path / "a" / f"{sid}.npz"), "--job", job]) == 2
     assert not out2.exists()
+
+
+def test_packing_leaves_out_restored_jobs(jobs, tmp_path):
+    b, paths = jobs
+    power_archive.pack(paths.values(), tmp_path / "a")
+    sid, k, c = power.jobs(b)[0]
+    job = power.job_id(sid, k, c)
+    spec = power.spec_of(b, sid, k, c)
+    restored = convergence.write_netcdf(
+        power_archive.restore(tmp_path / "a" / f"{sid}.npz", job, spec),
+        tmp_path / "run" / f"{job}.nc")
+    skipped: list = []
+    assert power_archive.pack([restored], tmp_path / "b", skipped=skipped) == []
+    assert skipped == [str(restored)] and not (tmp_path / "b").exists()
+    # packed again with the archive it came from, the entry keeps its original attributes
+    power_archive.pack([restored, paths[job]], tmp_path / "a")
+    entry = next(e for e in power_archive.load_index(tmp_path / "a" / f"{sid}.json")["jobs"]
+                 if e["job"] == job)
+    assert "restored_from" not in entry["attrs"]
+
+
+def test_interim_summarizes_the_archived_jobs_and_names_the_missing(jobs, tmp_path):
+    b, paths = jobs
+    first = sorted(paths)[:3]  # three of the four jobs: one chunk of one setting missing
+    power_archive.pack([paths[j] for j in first], tmp_path)
+    (missing,) = sorted(set(paths) - set(first))
+    text, res = power_archive.interim(tmp_path, b)
+    assert f"Missing: {missing}." in text and "3 of 4 jobs archived" in text
+    sid = missing.split("/")[0]
+    a = list(res.setting.values).index(sid)
+    have = 5 - 3 if missing.endswith("chunk0") else 3  # chunks of 3 trials out of 5
+    assert int(res["n_pairs"].values[a, 0]) == have
+    assert res.attrs["trials_of_asked"] == f"{5 + have} of 10"
+    # with every job the interim numbers are the report's
+    power_archive.pack([paths[missing]], tmp_path)
+    _, full = power_archive.interim(tmp_path, b)
+    want = power.summarize([xr.load_dataset(p) for p in paths.values()], b)
+    np.testing.assert_array_equal(full["J"].values, want["J"].values)
+    np.testing.assert_array_equal(full["dJ"].values, want["dJ"].values)
+    with pytest.raises(PowerArchiveError, match="holds no job"):
+        power_archive.interim(tmp_path / "empty", b)

@@ -93,6 +93,10 @@ def test_packed_jobs_are_restored_elsewhere_and_stale_ones_rerun(tmp_path):
     second = tmp_path / "second"
     out = snakemake(second, "power_status", "-c1", configfile=cfg)
     assert "ref: 1 of 1 jobs archived" in out and "left: 0 jobs" in out
+    snakemake(second, "power_interim", "-c1", configfile=cfg)
+    interim = (second / "results/ci/paper_checks/speed_accuracy_interim.md").read_text()
+    assert "2 of 2 jobs archived" in interim and "Missing: none." in interim
+    assert "| fast | D/d=" in interim
     snakemake(second, "results/ci/power/jobs/ref/scene0-chunk0.nc",
               "results/ci/power/jobs/fast/scene0-chunk0.nc", "-c2",
               configfile=cfg)
