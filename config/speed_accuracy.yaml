@@ -9,8 +9,8 @@
 # (`convergence` is the knob screening with this study's results first: the table
 # paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
-# 37,000 core-s in all (10 core-hours: at N = 50 the reference 5,200, converged 4,300, newton
-# ~3,000, paper 1,900; at N = 500 paper 13,700, dep_fast 3,800, fast 2,100),
+# 44,000 core-s in all (12 core-hours: at N = 50 the reference 5,200, converged 4,300, fine
+# 7,100, newton 3,000, paper 1,900; at N = 500 paper 13,700, dep_fast 3,800, fast 2,100),
 # more than a session: run it in parts and keep each part's jobs in the archive below
 #   snakemake --cores 2 power_pack --configfile config/config.yaml config/speed_accuracy.yaml
 #   (every job; after part of a run: python -m pipeclog.power_archive pack --archive
@@ -52,7 +52,9 @@ power:
     reference: {solver: nncg, residual_tol: 1.0e-6, dt: 2.5e-4}
     paper: {preset: paper}
     fast: {preset: fast}
-    fine: {preset: fine, trials: 256}
+    # a preset too: 1024 pairs a scene, as its discordance at 256 (0.06-0.22) asks for
+    # 240-906 for a half-width of 0.03 (~1.8 core-s a trial)
+    fine: {preset: fine, trials: 1024}
     # converged contact problems at the paper's time step
     converged: {solver: nncg, residual_tol: 1.0e-6}
     # the same target by the proximal Newton hand-over (engine/newton.py): 1.4-1.8x cheaper
