@@ -251,6 +251,24 @@ def status(archive_dir, block: dict, seed: int = DEFAULT_SEED) -> str:
     return "\n".join(lines)
 
 
+def _jobs_text(jobs) -> str:
+    """Job ids grouped by setting and scene: 'paper/scene4 chunks 1-21; fast/scene0 chunk 3'."""
+    by: dict = {}
+    for j in jobs:
+        head, chunk = j.rsplit("-chunk", 1)
+        by.setdefault(head, []).append(int(chunk))
+    out = []
+    for head, cs in by.items():
+        cs = sorted(cs)
+        runs, start = [], cs[0]
+        for a, b in zip(cs, cs[1:] + [None], strict=True):
+            if b != a + 1:
+                runs.append(f"{start}" if start == a else f"{start}-{a}")
+                start = b
+        out.append(f"{head} chunk{'s' if len(cs) > 1 else ''} {', '.join(runs)}")
+    return "; ".join(out)
+
+
 def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED) -> tuple[str, xr.Dataset]:
     """The per-scene table over the jobs archived with today's spec, headed with how many
     jobs and trials it holds and which jobs are missing; and its summary dataset."""
@@ -277,7 +295,8 @@ def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED) -> tuple[str, xr
         f"Made by `python -m pipeclog.power_archive interim` ({res.attrs['source']}); "
         f"jobs from git {', '.join(c[:10] for c in json.loads(res.attrs['job_commits']))}.",
         "",
-        "Missing: " + (", ".join(missing) if missing else "none") + ".",
+        "Missing: " + (_jobs_text(missing) if missing else "none") + ".",
+        "",
         "",
     ]
     return "\n".join(head) + power.table(res), res

@@ -154,7 +154,8 @@ def test_interim_summarizes_the_archived_jobs_and_names_the_missing(jobs, tmp_pa
     power_archive.pack([paths[j] for j in first], tmp_path)
     (missing,) = sorted(set(paths) - set(first))
     text, res = power_archive.interim(tmp_path, b)
-    assert f"Missing: {missing}." in text and "3 of 4 jobs archived" in text
+    assert f"Missing: {missing.replace('-chunk', ' chunk ')}." in text
+    assert "3 of 4 jobs archived" in text
     sid = missing.split("/")[0]
     a = list(res.setting.values).index(sid)
     have = 5 - 3 if missing.endswith("chunk0") else 3  # chunks of 3 trials out of 5
