@@ -335,6 +335,16 @@ $defs:
         minimum: 0.0
         maximum: 100.0
         description: "disk-wall friction (1), the same for every point of the sweep; the mu axis is then the disk-disk friction mu_p (absent: mu_w = mu_p = mu). Recorded as the datasets' mu_w attribute; to vary mu_w, one sweep per value"
+      dispersity:
+        type: number
+        minimum: 0.0
+        maximum: 0.25
+        default: 0.0
+        description: "polydisperse disks (beyond the paper): the relative standard deviation of the diameters (1), their mean being d; 0 = every disk of diameter d (the paper). Each trial draws its diameters from its own seed; recorded as the datasets' dispersity attribute and per trial in disk_diameter"
+      size_distribution:
+        enum: [uniform, gaussian]
+        default: uniform
+        description: "the diameters' distribution when dispersity > 0: uniform on d (1 +- sqrt(3) dispersity), or gaussian (normal, redrawn outside d (1 +- 2 dispersity))"
       N:
         type: array
         minItems: 1

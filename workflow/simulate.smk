@@ -27,6 +27,7 @@ rule simulate:
         observables=lambda w: " ".join(grid.observables(config["sweeps"][w.sweep])),
         seed=config["seed"],
         mu_w=lambda w: grid.mu_w_option(config["sweeps"][w.sweep]),
+        sizes=lambda w: grid.size_option(config["sweeps"][w.sweep]),
         restore=lambda w: " ".join(
             f"--from-archive {p}" for p in _archive.source_of(_ARCHIVED, w)
         ),
@@ -40,7 +41,8 @@ rule simulate:
         "NUMBA_NUM_THREADS={threads} python -m pipeclog.workflow_cli simulate-chunk"
         " --sweep {wildcards.sweep} --settings-hash {wildcards.hash}"
         " --d {wildcards.d} --D-over-d {wildcards.D_over_d} --mu {wildcards.mu}"
-        " --N {wildcards.N} {params.mu_w} --trials {wildcards.start}:{wildcards.stop}"
+        " --N {wildcards.N} {params.mu_w} {params.sizes}"
+        " --trials {wildcards.start}:{wildcards.stop}"
         " --accuracy {params.accuracy} --engine {params.engine:q}"
         " --observables {params.observables} --seed {params.seed} --threads {threads}"
         " {params.restore} --output {output.chunk} > {log} 2>&1"

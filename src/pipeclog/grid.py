@@ -297,7 +297,7 @@ def check_config(config: dict) -> dict:
                 for mu in sweep["mu"]:
                     for N in sweep["N"]:
                         PipePoint(float(sweep["d"]), float(D_over_d), float(mu), int(N),
-                                  mu_w=sweep.get("mu_w"))
+                                  mu_w=sweep.get("mu_w"), **size_spec(sweep))
         except ValueError as err:
             raise ConfigError(f"config key {where}: {err}") from None
     _check_campaign(config)
@@ -437,6 +437,26 @@ def mu_w_option(sweep: dict) -> str:
     return "" if sweep.get("mu_w") is None else f"--mu-w {fmt(sweep['mu_w'])}"
 
 
+def size_spec(sweep: dict) -> dict:
+    """The sweep's disk sizes as PipePoint keywords: {} for monodisperse disks (the paper),
+    else dispersity and size_distribution."""
+    w = float(sweep.get("dispersity", 0.0) or 0.0)
+    if w == 0:
+        return {}
+    return {"dispersity": w, "size_distribution": str(sweep.get("size_distribution",
+                                                                "uniform"))}
+
+
+def size_option(sweep: dict) -> str:
+    """The simulate job's ``--dispersity``/``--size-distribution`` options (none if
+    monodisperse)."""
+    spec = size_spec(sweep)
+    if not spec:
+        return ""
+    return (f"--dispersity {fmt(spec['dispersity'])} "
+            f"--size-distribution {spec['size_distribution']}")
+
+
 def observables(sweep: dict) -> list[str]:
     groups = list(sweep.get("observables", ["core"]))
     return groups if "core" in groups else ["core", *groups]
@@ -451,6 +471,7 @@ def settings_spec(sweep: dict, seed: int) -> dict:
     }
     if sweep.get("mu_w") is not None:  # only then: sweeps with mu_w = mu keep their hash
         spec["mu_w"] = float(sweep["mu_w"])
+    spec.update(size_spec(sweep))  # likewise: monodisperse sweeps keep their hash
     return spec
 
 

@@ -13,8 +13,10 @@ final contacts ``contacts[m, 6] = (i, j, n_x, n_y, f_n, f_t)`` with j = -1 the l
 
 Definitions (Zhou et al., Fig. 1(d), Eq. 1, Fig. 5 and the supplement):
 
+* phi_b = N pi d^2 / (4 h_p D), the disks' area over the bed's (polydisperse: the sum of
+  pi d_i^2 / 4 over the disks).
 * force-carrying contact: f_n > FORCE_EPS G, with G = rho pi R^2 g the weight of one disk per
-  metre of thickness. The same test defines a "positive" normal force for N_f and the bulk
+  metre of thickness (of mean diameter d when polydisperse). The same test defines a "positive" normal force for N_f and the bulk
   forces, so a contact the solver left at round-off does not count.
 * the arch closest to the bottom end: the lowest chain of force-carrying contacts that joins
   the left wall to the right wall through disks. Among all chains from a disk touching x = 0 to
@@ -86,9 +88,17 @@ def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
     p = res.point
     h_p_i = res.stat("h_p_i")
     with np.errstate(divide="ignore", invalid="ignore"):
-        phi_b = p.N * np.pi * p.d**2 / (4.0 * h_p_i * p.D)
+        if res.diameters is None:
+            phi_b = p.N * np.pi * p.d**2 / (4.0 * h_p_i * p.D)
+        else:  # polydisperse: the disks' own areas
+            phi_b = np.pi * np.sum(res.diameters**2, axis=1) / (4.0 * h_p_i * p.D)
     healthy = healthy_trials(res)
+    sizes = {} if res.diameters is None else {
+        "disk_count": np.full(len(res.trials), p.N, np.int32),
+        "disk_diameter": res.diameters.ravel(),
+    }
     return {
+        **sizes,
         "outcome": res.outcome,
         "h_p_i": h_p_i,
         "h_p_f": res.stat("h_p_f"),

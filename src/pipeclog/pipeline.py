@@ -44,7 +44,8 @@ from .settings import EngineSettings
 from .soft_model import SoftSettings, run_soft_trials
 from .stats import outcome_counts, wilson
 
-CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash", "mu_w")
+CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash", "mu_w",
+              "dispersity", "size_distribution")
 COST = ("wall_seconds", "core_seconds", "cpu_seconds")
 
 
@@ -113,9 +114,11 @@ def simulate_chunk(
                 "seed": int(seed),
                 "observables": groups,
                 **({"mu_w": point.mu_w} if point.mu_w is not None else {}),
+                **_sizes(point),
             }
         ),
         **_wall_friction(point),
+        **_sizes(point),
     )
     return io.annotate(ds)
 
@@ -124,6 +127,14 @@ def _wall_friction(point) -> dict:
     """The ``mu_w`` attribute of a chunk whose wall friction differs from ``mu`` (its ``mu``
     coordinate is then the disk-disk friction mu_p); none when mu_w = mu_p = mu."""
     return {} if point.mu_w is None else {"mu_w": float(point.mu_w)}
+
+
+def _sizes(point) -> dict:
+    """The ``dispersity`` and ``size_distribution`` attributes of a polydisperse chunk; none
+    when every disk has diameter d (the paper's disks)."""
+    if point.dispersity == 0:
+        return {}
+    return {"dispersity": float(point.dispersity), "size_distribution": point.size_distribution}
 
 
 def _check_consistent(chunks, paths):
@@ -188,8 +199,9 @@ def aggregate(
         out[name] = (io.POINT_DIMS, arr)
     _add_counts(out)
     attrs = {k: chunks[0].attrs.get(k, "") for k in CONSISTENT}
-    if attrs["mu_w"] == "":
-        del attrs["mu_w"]  # mu_w = mu_p = mu: the mu coordinate is both frictions
+    for key in ("mu_w", "dispersity", "size_distribution"):
+        if attrs[key] == "":
+            del attrs[key]  # mu_w = mu_p = mu; monodisperse disks
     commits = sorted({c.attrs.get("git_commit", "unknown") for c in chunks})
     cfg = (
         sweep_config

@@ -10,6 +10,14 @@ plus two diameters.
 A trial's random numbers come only from its coordinates and index (numpy SeedSequence with
 spawn key (d in um, D/d in 1e-6, mu in 1e-6, N, trial)), never from the job that ran it, so a
 trial's result does not depend on how trials are split into chunks.
+
+Polydisperse disks (``PipePoint.dispersity`` > 0, beyond the paper): each trial draws its N
+diameters first, from the same generator, with mean d and relative standard deviation
+``dispersity`` (``size_distribution`` "uniform": uniform on d (1 +- sqrt(3) dispersity);
+"gaussian": normal, redrawn outside d (1 +- 2 dispersity), so its standard deviation is 0.88
+dispersity d), then the lateral positions (each disk between the walls) and the rows (each
+row's pitch the two radii plus the gap). With ``dispersity`` = 0 no diameter is drawn and the
+trial is the monodisperse one, bit for bit.
 """
 
 from __future__ import annotations
@@ -32,6 +40,10 @@ SEED_RULE = (
 )
 DEFAULT_SEED = 20250101
 DEFAULT_GAP = 0.1  # prescribed vertical gap between rows, in units of d
+SIZE_DISTRIBUTIONS = ("uniform", "gaussian")
+MAX_DISPERSITY = 0.25  # 1: relative standard deviation of the diameters, at most
+# the largest diameter a distribution can draw, over d, at relative standard deviation w
+_SPREAD = {"uniform": np.sqrt(3.0), "gaussian": 2.0}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,6 +57,8 @@ class PipePoint:
     mu_w: float | None = None  # 1, disk-wall friction if different from mu
     density: float = STEEL_DENSITY  # kg/m^3
     gap: float = DEFAULT_GAP  # 1, vertical row gap over d
+    dispersity: float = 0.0  # 1, relative standard deviation of the diameters (0: all d)
+    size_distribution: str = "uniform"  # of the diameters, when dispersity > 0
 
     def __post_init__(self):
         check_number("d", self.d, 1e-5, 1.0, "m", open_low=False)
@@ -56,6 +70,22 @@ class PipePoint:
         check_number("gap", self.gap, 0.0, 10.0, "1")
         if isinstance(self.N, bool) or not isinstance(self.N, int | np.integer) or self.N < 1:
             raise ValueError(f"N={self.N!r}: must be an integer >= 1")
+        check_number("dispersity", self.dispersity, 0.0, MAX_DISPERSITY, "1")
+        if self.size_distribution not in SIZE_DISTRIBUTIONS:
+            raise ValueError(f"size_distribution={self.size_distribution!r}: one of "
+                             f"{list(SIZE_DISTRIBUTIONS)}")
+        if self.d_max >= self.D:
+            raise ValueError(
+                f"D_over_d={self.D_over_d!r}: the largest disk of dispersity={self.dispersity} "
+                f"({self.size_distribution}) is {self.d_max / self.d:.3g} d, which does not fit "
+                f"the pipe: allowed D_over_d > {self.d_max / self.d:.3g}")
+
+    @property
+    def d_max(self) -> float:
+        """m: the largest diameter the size distribution can draw (d if monodisperse)."""
+        if self.dispersity == 0:
+            return self.d
+        return self.d * (1.0 + _SPREAD[self.size_distribution] * self.dispersity)
 
     @property
     def D(self) -> float:
@@ -80,17 +110,41 @@ def seed_sequence(point: PipePoint, trial: int, seed: int = DEFAULT_SEED):
     return np.random.SeedSequence(entropy=int(seed), spawn_key=key)
 
 
-def initial_column(point: PipePoint, rng: np.random.Generator):
-    """Centres (x[N], y[N]) in m of the initial column, bottom row just above the plate."""
+def disk_diameters(point: PipePoint, rng: np.random.Generator) -> np.ndarray:
+    """The N diameters (m) of a trial; no draw from ``rng`` when the point is monodisperse."""
+    d, w, n = point.d, point.dispersity, point.N
+    if w == 0:
+        return np.full(n, d)
+    if point.size_distribution == "uniform":
+        return d * (1.0 + np.sqrt(3.0) * w * (2.0 * rng.random(n) - 1.0))
+    z = rng.standard_normal(n)
+    out = np.abs(z) > 2.0
+    while out.any():  # truncated at two standard deviations: redraw those outside
+        z[out] = rng.standard_normal(int(out.sum()))
+        out = np.abs(z) > 2.0
+    return d * (1.0 + w * z)
+
+
+def initial_column(point: PipePoint, rng: np.random.Generator, diameters=None):
+    """Centres (x[N], y[N]) in m of the initial column, bottom row just above the plate, for
+    disks of these ``diameters`` (default: all d)."""
     d = point.d
     D = point.D
-    x = 0.5 * d + (D - d) * rng.random(point.N)
-    y = 0.5 * d + point.gap * d + d * (1.0 + point.gap) * np.arange(point.N)
-    return x, y
+    if diameters is None or point.dispersity == 0:
+        x = 0.5 * d + (D - d) * rng.random(point.N)
+        y = 0.5 * d + point.gap * d + d * (1.0 + point.gap) * np.arange(point.N)
+        return x, y
+    r = 0.5 * np.asarray(diameters, float)
+    x = r + (D - 2.0 * r) * rng.random(point.N)
+    pitch = np.concatenate([[r[0] + point.gap * d], r[1:] + r[:-1] + point.gap * d])
+    return x, np.cumsum(pitch)
 
 
 def pipe_height(point: PipePoint) -> float:
-    return point.d * (1.0 + point.gap) * point.N + 2.0 * point.d
+    """m: the walls' height, two of the largest diameters above the tallest initial column."""
+    if point.dispersity == 0:
+        return point.d * (1.0 + point.gap) * point.N + 2.0 * point.d
+    return (point.d_max + point.gap * point.d) * point.N + 2.0 * point.d_max
 
 
 @dataclasses.dataclass
@@ -110,6 +164,7 @@ class TrialResults:
     H: float
     wall_seconds: float
     threads: int
+    diameters: np.ndarray | None = None  # m, [T, N]: each trial's disks (None: all d)
 
     def stat(self, name):
         return self.stats[:, engine.STAT_NAMES.index(name)]
@@ -138,17 +193,22 @@ def phase_params(point: PipePoint, settings: EngineSettings):
     return H, kernel_params(point, settings.deposition())[1], p
 
 
-def prepare(point: PipePoint, trials, seed=DEFAULT_SEED):
+def prepare(point: PipePoint, trials, seed=DEFAULT_SEED, diameters=False):
+    """Initial centres X0[T, N], Y0 (m) and solver seeds[T] of the trials; with
+    ``diameters``, also the diameters DIAM[T, N] (m)."""
     trials = np.asarray(trials, dtype=np.int64)
     T, n = len(trials), point.N
     X0 = np.empty((T, n))
     Y0 = np.empty((T, n))
+    DIAM = np.empty((T, n))
     seeds = np.empty(T, np.uint64)
     for k, t in enumerate(trials):
         seq = seed_sequence(point, int(t), seed)
-        X0[k], Y0[k] = initial_column(point, np.random.default_rng(seq))
+        rng = np.random.default_rng(seq)
+        DIAM[k] = disk_diameters(point, rng)
+        X0[k], Y0[k] = initial_column(point, rng, DIAM[k])
         seeds[k] = seq.generate_state(1, np.uint64)[0]
-    return X0, Y0, seeds
+    return (X0, Y0, seeds, DIAM) if diameters else (X0, Y0, seeds)
 
 
 def batch_arrays(point: PipePoint, trials, seed, keep_state):
@@ -157,9 +217,9 @@ def batch_arrays(point: PipePoint, trials, seed, keep_state):
     if isinstance(trials, int | np.integer):
         trials = np.arange(int(trials))
     trials = np.asarray(trials, dtype=np.int64)
-    X0, Y0, seeds = prepare(point, trials, seed)
+    X0, Y0, seeds, DIAM = prepare(point, trials, seed, diameters=True)
     T, n = X0.shape
-    RAD = np.full((T, n), 0.5 * point.d)
+    RAD = np.full((T, n), 0.5 * point.d) if point.dispersity == 0 else 0.5 * DIAM
     RHO = np.full((T, n), point.density)
     cap = engine.contact_capacity(n)
     stats = np.zeros((T, engine.NSTATS))
@@ -195,7 +255,8 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
     _warn_unhealthy(point, settings, stats)
     return TrialResults(point, settings, trials, int(seed), stats,
                         disks if keep_state else None, conts if keep_state else None,
-                        point.D, H, wall, threads)
+                        point.D, H, wall, threads,
+                        diameters=2.0 * RAD if point.dispersity > 0 else None)
 
 
 class ConvergenceWarning(UserWarning):
@@ -233,9 +294,9 @@ def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = N
     """One trial, serially, with snapshots of the discharge at the given times (s after the
     plate's removal; a time past the end shows the final state)."""
     settings = settings or EngineSettings()
-    X0, Y0, seeds = prepare(point, [trial], seed)
+    X0, Y0, seeds, DIAM = prepare(point, [trial], seed, diameters=True)
     n = point.N
-    rad = np.full(n, 0.5 * point.d)
+    rad = np.full(n, 0.5 * point.d) if point.dispersity == 0 else 0.5 * DIAM[0]
     rho = np.full(n, point.density)
     H, pd, p = phase_params(point, settings)
     cap = engine.contact_capacity(n)
@@ -251,6 +312,7 @@ def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = N
                      snap_disk, snap_cont, snap_nc)
     n_contacts = int(stats[engine.STAT_NAMES.index("contacts_final")])
     return dict(stats=stats, disk=disk, contacts=cont[:n_contacts], snap_steps=steps,
+                diameters=2.0 * rad,
                 snap_disk=snap_disk, snap_contacts=snap_cont, snap_nc=snap_nc, D=point.D, H=H,
                 dt=settings.dt)
 

@@ -74,7 +74,8 @@ def run_soft_trials(point: PipePoint, trials, settings: SoftSettings | None = No
     trials, X0, Y0, _, RAD, RHO, stats, disks, conts = batch_arrays(point, trials, seed,
                                                                      keep_state)
     H = pipe_height(point)
-    dt = s.time_step(point.density * np.pi * (0.5 * point.d) ** 2)
+    # the lightest disk sets the stable step (all d when monodisperse)
+    dt = s.time_step(point.density * np.pi * float(RAD.min()) ** 2)
     mu_w = point.mu if point.mu_w is None else point.mu_w
     wall, threads = run_timed(threads, lambda: soft.run_soft_batch(
         X0, Y0, RAD, RHO, point.D, H, s.stiffness, s.kt_ratio * s.stiffness,
@@ -82,4 +83,5 @@ def run_soft_trials(point: PipePoint, trials, settings: SoftSettings | None = No
         int(s.settle_seconds / dt), s.stop_speed, int(s.discharge_seconds / dt),
         s.flow_speed, s.check_every, stats, disks, conts, keep_state))
     return TrialResults(point, s, trials, int(seed), stats, disks if keep_state else None,
-                        conts if keep_state else None, point.D, H, wall, threads)
+                        conts if keep_state else None, point.D, H, wall, threads,
+                        diameters=2.0 * RAD if point.dispersity > 0 else None)

@@ -148,9 +148,9 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     to rest after a flow is found later). ``keep_states``: each problem also holds
     ``state`` (what its solve starts from, for ``solve_again``) and ``bodies`` (rad, im, iI)."""
     settings = settings or EngineSettings()
-    X0, Y0, seeds = prepare(point, [trial_index], seed)
+    X0, Y0, seeds, DIAM = prepare(point, [trial_index], seed, diameters=True)
     n = point.N
-    rad = np.full(n, 0.5 * point.d)
+    rad = 0.5 * DIAM[0]
     rho = np.full(n, point.density)
     _, pd, pdis = phase_params(point, settings)
     im, iI = engine.inverse_mass_and_inertia(rad, rho)

@@ -21,7 +21,7 @@ variables:
      flag_values: [0, 1, 2], flag_meanings: flowed clogged undecided}
   h_p_i:    {dims: [trial], units: m, long_name: bed height before discharge (top of highest disk), dtype: f8, group: core}
   h_p_f:    {dims: [trial], units: m, long_name: bed height after discharge (0 if empty), dtype: f8, group: core}
-  phi_b:    {dims: [trial], units: "1", long_name: "bulk packing fraction N pi d^2 / (4 h_p_i D)", dtype: f8, group: core}
+  phi_b:    {dims: [trial], units: "1", long_name: "bulk packing fraction N pi d^2 / (4 h_p_i D) (polydisperse: the sum over the disks of pi d_i^2 / (4 h_p_i D))", dtype: f8, group: core}
   t_clog:   {dims: [trial], units: s, long_name: time of the clog after the plate's removal (NaN if none), dtype: f8, group: core}
   t_end:    {dims: [trial], units: s, long_name: time after the plate's removal at which the run ended, dtype: f8, group: core}
   remaining: {dims: [trial], units: "1", long_name: disks left in the pipe, dtype: i4, group: core}
@@ -38,6 +38,8 @@ variables:
   max_speed_end: {dims: [trial], units: m s-1, long_name: largest disk speed at the end of the run, dtype: f8, group: core}
   final_converged: {dims: [trial], units: "1", long_name: 1 if the Gauss-Seidel of the deciding last step reached its tolerance, dtype: i1, group: core}
   release_speed: {dims: [trial], units: m s-1, long_name: largest disk speed when the plate is removed, dtype: f8, group: core}
+  disk_count: {dims: [trial], units: "1", long_name: "disks of the trial whose diameters disk_diameter holds (polydisperse sweeps only)", dtype: i4, group: core, sample_dimension: trial_disk}
+  disk_diameter: {dims: [trial_disk], units: m, long_name: "diameter of a disk of the trial, bottom of the initial column first (polydisperse sweeps only)", dtype: f8, group: core}
   healthy:  {dims: [trial], units: "1", long_name: "1 if the bed was quiet at release (largest speed below 1e-3 m/s), the deciding last step converged and no contact overflowed; J leaves the others out", dtype: i1, group: core}
 
   # ---- arch: clogged trials only (NaN / -1 otherwise)
@@ -63,6 +65,7 @@ variables:
   # the flat C-order index, into the dims of the count variable, of the instance a sample
   # belongs to (chunk files: the position along trial; sweep files: into D_over_d, mu, N, trial)
   arch_contact_instance: {dims: [arch_contact], units: "1", long_name: flat index of the instance (dims of arch_contact_count) an arch contact belongs to, dtype: i8, group: arch}
+  trial_disk_instance: {dims: [trial_disk], units: "1", long_name: flat index of the instance (dims of disk_count) a disk diameter belongs to, dtype: i8, group: core}
   bulk_contact_instance: {dims: [bulk_contact], units: "1", long_name: flat index of the instance (dims of bulk_contact_count) a bulk contact belongs to, dtype: i8, group: bulk}
 
   # ---- cost: one value per chunk file (dims []); sweep files hold their sums over

@@ -116,6 +116,20 @@ def simulate_parser():
         help="number of disks (integer >= 1)",
     )
     p.add_argument(
+        "--dispersity",
+        default=0.0,
+        type=_number("--dispersity", 0.0, 0.25),
+        help="relative standard deviation of the disk diameters, their mean being --d "
+        "(dimensionless, 0 to 0.25; default 0: every disk of diameter d)",
+    )
+    p.add_argument(
+        "--size-distribution",
+        dest="size_distribution",
+        default="uniform",
+        choices=["uniform", "gaussian"],
+        help="the diameters' distribution when --dispersity > 0 (default uniform)",
+    )
+    p.add_argument(
         "--trials",
         required=True,
         type=_trials,
@@ -208,8 +222,10 @@ def main_simulate_chunk(argv=None) -> int:
     sweep = {"accuracy": a.accuracy, "observables": a.observables, **a.engine}
     if a.mu_w is not None:
         sweep["mu_w"] = a.mu_w
+    if a.dispersity > 0:
+        sweep.update(dispersity=a.dispersity, size_distribution=a.size_distribution)
     try:
-        point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w)
+        point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w, **grid.size_spec(sweep))
         settings = grid.engine_settings(sweep)
     except ValueError as err:
         p.error(str(err))

@@ -31,14 +31,15 @@ def force_rtol(tol):
     return 100 * tol
 
 
-def run_disks(x, y, D, mu, base=True, rho=None, H=1.0, mu_w=None, mu_b=None, **settings):
+def run_disks(x, y, D, mu, base=True, rho=None, H=1.0, mu_w=None, mu_b=None, rad=None,
+              **settings):
     """Run hand-placed disks through the protocol kernel; returns (stats dict, disk, contacts).
     ``mu`` is the disk-disk friction; the wall's (``mu_w``) and the plate's (``mu_b``) default
-    to it."""
+    to it; radii ``rad`` (m) default to R_DISK."""
     x = np.asarray(x, float)
     y = np.asarray(y, float)
     n = len(x)
-    rad = np.full(n, R_DISK)
+    rad = np.full(n, R_DISK) if rad is None else np.asarray(rad, float)
     rho = np.full(n, RHO) if rho is None else np.asarray(rho, float)
     s = EngineSettings(**settings)
     mu_w = mu if mu_w is None else mu_w
