@@ -16,8 +16,9 @@ Definitions (Zhou et al., Fig. 1(d), Eq. 1, Fig. 5 and the supplement):
 * phi_b = N pi d^2 / (4 h_p D), the disks' area over the bed's (polydisperse: the sum of
   pi d_i^2 / 4 over the disks).
 * force-carrying contact: f_n > FORCE_EPS G, with G = rho pi R^2 g the weight of one disk per
-  metre of thickness (of mean diameter d when polydisperse). The same test defines a "positive" normal force for N_f and the bulk
-  forces, so a contact the solver left at round-off does not count.
+  metre of thickness (of mean diameter d when polydisperse). The same test defines a
+  "positive" normal force for N_f and the bulk forces, so a contact the solver left at
+  round-off does not count.
 * the arch closest to the bottom end: the lowest chain of force-carrying contacts that joins
   the left wall to the right wall through disks. Among all chains from a disk touching x = 0 to
   a disk touching x = D (disk-disk contacts as graph edges) it is the one whose highest disk

@@ -28,6 +28,11 @@ CONTACT = {"rigid_warm": {}, "rigid_cold": {"cold_start": True},
            "soft_k1e9": {"model": "soft", "stiffness": 1e9, "restitution": 0.1}}
 for _name in CONTACT:
     MUS[_name], NS[_name] = [0.4, 0.6], [25]
+# the wider-range study (beyond the paper): D/d outside 2 ... 3, arches of 2 to 6 disks
+WIDE = {"wide_mono": 0.0, "wide_poly10": 0.1, "wide_poly20": 0.2}
+for _name in WIDE:
+    MUS[_name], NS[_name] = [0.4], [50]
+XS = {name: [1.5, 2.0, 2.5, 3.0, 4.0, 5.0] for name in WIDE}
 DS = {"n40_d12": 0.012}
 T = 12
 G = 6.0  # N/m, about the weight of a 10 mm steel disk
@@ -35,14 +40,14 @@ G = 6.0  # N/m, about the weight of a 10 mm steel disk
 
 def make_sweep(name, clogs=True, seed=0):
     rng = np.random.default_rng(seed)
-    x, mus, Ns = np.array(X), np.array(MUS[name]), np.array(NS[name])
+    x, mus, Ns = np.array(XS.get(name, X)), np.array(MUS[name]), np.array(NS[name])
     shape = (len(x), len(mus), len(Ns), T)
     xx = np.broadcast_to(x[:, None, None, None], shape)
     p = np.where(xx > 2.45, 0.7, 0.05) if clogs else np.zeros(shape)
     outcome = (rng.random(shape) < p).astype(np.int8)
     clog = outcome == 1
     nan = np.full(shape, np.nan)
-    theta = theory.theta_eq1(xx)
+    theta = np.arccos(np.clip(0.5 * xx - 0.5, -1, 1))  # Eq. 1 where it exists
     per = {
         "outcome": outcome,
         "healthy": np.ones(shape, np.int8),
@@ -51,7 +56,8 @@ def make_sweep(name, clogs=True, seed=0):
         "phi_b": 0.8 + 0.01 * rng.random(shape),
         "t_clog": np.where(clog, 0.1, np.nan),
         "arch_found": clog.astype(np.int8),
-        "arch_size": np.where(clog, 3, -1).astype(np.int32),
+        "arch_size": np.where(clog, rng.integers(2, 7, shape) if name in WIDE else 3,
+                              -1).astype(np.int32),
         "arch_y": np.where(clog, 0.03, nan),
         "theta_left": np.where(clog, theta + rng.normal(0, 0.03, shape), nan),
         "theta_right": np.where(clog, theta + rng.normal(0, 0.03, shape), nan),
@@ -160,6 +166,8 @@ def inputs(request, tmp_path_factory):
         ds = make_sweep(name, clogs=request.param)
         if name in CONTACT:
             ds.attrs["engine_settings"] = json.dumps(CONTACT[name])
+        if WIDE.get(name):
+            ds.attrs.update(dispersity=WIDE[name], size_distribution="uniform")
         io.write_dataset(ds, root / f"sweeps/{name}.nc")
     for name in probes.PROBES:
         io.write_dataset(
@@ -224,8 +232,9 @@ def test_registry_covers_the_issue():
         "figS6b",
         "clog_movie",
     }
-    assert set(figures.FIGURES) == wanted | {"contact_model"}  # and one study beyond the paper
-    assert figures.FIGURES["contact_model"].study
+    beyond = {"contact_model", "polydisperse"}  # the studies beyond the paper
+    assert set(figures.FIGURES) == wanted | beyond
+    assert all(figures.FIGURES[f].study for f in beyond)
     outs = figures.all_outputs()
     assert "figures/clog_movie.gif" in outs
     assert all(f"figures/{f}.{e}" in outs for f in wanted - {"clog_movie"} for e in ("png", "pdf"))
@@ -339,3 +348,26 @@ def test_configured_figures_and_missing_groups():
     sweeps["mu_scan"] = {"observables": ["core", "arch"]}
     with pytest.raises(ValueError, match=r"sweeps.mu_scan.observables.*add \['bulk'\]"):
         figures.configured({"sweeps": sweeps})
+
+
+def test_eq1_is_refused_where_no_three_disk_arch_exists():
+    assert float(theory.theta_eq1(2.0)) == pytest.approx(np.pi / 3)
+    assert float(theory.theta_eq1(3.0)) == 0.0
+    for bad in (1.0, 3.2, [2.5, 4.0]):
+        with pytest.raises(ValueError, match="allowed 1 < D/d <= 3"):
+            theory.theta_eq1(bad)
+
+
+def test_arch_size_shares_count_the_clogs_by_arch_size(inputs):
+    from pipeclog.figures import beyond
+
+    ds = io.open_dataset(inputs / "sweeps/wide_poly10.nc")
+    x, share, n = beyond.arch_size_shares(ds, mu=0.4, N=50)
+    sizes = ds["arch_size"].values[:, 0, 0, :]
+    clog = (ds["outcome"].values[:, 0, 0, :] == 1) & (ds["arch_found"].values[:, 0, 0, :] == 1)
+    for i in range(len(x)):
+        s = sizes[i][clog[i]]
+        assert n[i] == len(s)
+        if len(s):
+            np.testing.assert_allclose(share[i], [np.mean(s == 2), np.mean(s == 3),
+                                                  np.mean(s == 4), np.mean(s >= 5)])

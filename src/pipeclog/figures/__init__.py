@@ -74,6 +74,9 @@ FIGURES = {
                tuple(f"sweeps/{s}" for s in ("rigid_warm", "rigid_cold", "soft_k1e7",
                                              "soft_k3e7", "soft_k1e8", "soft_k1e9")),
                study="config/contact_model.yaml"),
+        Figure("polydisperse", "beyond:plot_polydisperse",
+               ("sweeps/wide_mono", "sweeps/wide_poly10", "sweeps/wide_poly20"),
+               study="config/config.yaml (sweeps wide_*)"),
     )
 }
 
@@ -86,6 +89,9 @@ NEEDS = {
     "n40_d12": ("core",),
     "n40_d10": ("core", "arch", "bulk"),
     "mu_scan": ("core", "arch", "bulk"),
+    "wide_mono": ("core", "arch"),
+    "wide_poly10": ("core", "arch"),
+    "wide_poly20": ("core", "arch"),
 }
 
 

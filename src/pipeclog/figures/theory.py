@@ -13,12 +13,19 @@ G_DEFAULT = 9.81  # m/s^2, if a dataset does not record its engine settings
 
 
 def theta_eq1(D_over_d):
-    """Eq. 1: angle of a symmetric three-disk arch, theta = arccos(0.5 D/d - 0.5)."""
-    return np.arccos(np.clip(0.5 * np.asarray(D_over_d, float) - 0.5, -1.0, 1.0))
+    """Eq. 1: angle of a symmetric three-disk arch of equal disks, theta = arccos(0.5 D/d -
+    0.5). It exists only for 1 < D/d <= 3 (beyond 3 the middle disk falls through); refused
+    outside."""
+    x = np.asarray(D_over_d, float)
+    if np.any((x <= 1.0) | (x > D_OVER_D_TOP)):
+        raise ValueError(f"Eq. 1: D/d = {x[(x <= 1.0) | (x > D_OVER_D_TOP)].ravel()[0]:g} has no "
+                         "symmetric three-disk arch: allowed 1 < D/d <= 3")
+    return np.arccos(0.5 * x - 0.5)
 
 
 def D_over_d_eq8(mu):
-    """Eq. 8: stability threshold D/d = max((3 - mu^2) / (1 + mu^2), 2)."""
+    """Eq. 8: stability threshold D/d = max((3 - mu^2) / (1 + mu^2), 2) of the three-disk
+    arches of equal disks; it says nothing beyond D/d = 3, where no such arch fits."""
     mu = np.asarray(mu, float)
     return np.maximum((3.0 - mu**2) / (1.0 + mu**2), 2.0)
 
