@@ -122,6 +122,46 @@ sweeps:
     observables: [core]
     accuracy: fast
     sweep_figure: false  # run by paper_checks only, not by `snakemake figures`
+  # ---- beyond the paper (figure polydisperse): a wider D/d range, and disks of unequal
+  # sizes (dispersity: the diameters' relative standard deviation, mean d; uniform law),
+  # three sweeps equal but for it; 39 jobs, ~5 core-minutes with the fast preset
+  wide_mono:
+    description: "Beyond the paper: J(D/d) for 1.5 <= D/d <= 5, equal disks, mu = 0.4, N = 50"
+    d: 0.01
+    D_over_d: &wide [1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0, 3.25, 3.5, 3.75, 4.0, 4.5, 5.0]
+    mu: [0.4]
+    N: [50]
+    trials: 128
+    chunk: 128
+    observables: [core, arch]
+    accuracy: fast
+    sweep_figure: false  # drawn together in figure polydisperse
+  wide_poly10:
+    description: "Beyond the paper: J(D/d), diameters of relative standard deviation 0.1 (uniform)"
+    d: 0.01
+    D_over_d: *wide
+    mu: [0.4]
+    N: [50]
+    dispersity: 0.1
+    size_distribution: uniform
+    trials: 128
+    chunk: 128
+    observables: [core, arch]
+    accuracy: fast
+    sweep_figure: false
+  wide_poly20:
+    description: "Beyond the paper: J(D/d), diameters of relative standard deviation 0.2 (uniform)"
+    d: 0.01
+    D_over_d: *wide
+    mu: [0.4]
+    N: [50]
+    dispersity: 0.2
+    size_distribution: uniform
+    trials: 128
+    chunk: 128
+    observables: [core, arch]
+    accuracy: fast
+    sweep_figure: false
 # The decide loop (`pipeclog decide`, paper_checks/README.md): more trials where a claim is
 # undecided, at most 5 looks (every interval of the checks at 1 - 0.05/5 = 99%), at most
 # 5000 core-s (estimated from each point's measured cost) and 1024 trials a point. This is
