@@ -41,6 +41,7 @@ DELEGATED = {
 # internal names in error messages -> the options a user typed
 OPTION_NAMES = {
     "D_over_d": "--D-over-d", "mu_w": "--mu-w", "mu": "--mu", "N": "--N", "d": "--d",
+    "dispersity": "--dispersity", "size_distribution": "--size-distribution",
     "engine setting dt": "--dt", "engine setting tol": "--tol",
     "engine setting max_iter": "--max-iter",
     "engine setting max_discharge_steps": "--max-discharge-steps",
@@ -103,6 +104,12 @@ def cmd_simulate(argv):
     ap.add_argument("--mu-w", type=float,
                     help="disk-wall friction, dimensionless, >= 0 (default: --mu)")
     ap.add_argument("--N", type=int, required=True, help="number of disks, a count >= 1")
+    ap.add_argument("--dispersity", type=float, default=0.0,
+                    help="relative standard deviation of the disk diameters, their mean being "
+                    "--d (dimensionless, 0 to 0.25; default 0: equal disks, the paper's)")
+    ap.add_argument("--size-distribution", dest="size_distribution", default="uniform",
+                    choices=["uniform", "gaussian"],
+                    help="the diameters' law when --dispersity > 0 (default uniform)")
     ap.add_argument("--trials", type=int, default=100, help="number of trials (default 100)")
     ap.add_argument("--first-trial", type=int, default=0,
                     help="index of the first trial (default 0; seeds derive from the index)")
@@ -113,7 +120,8 @@ def cmd_simulate(argv):
     _add_engine_options(ap)
     a = ap.parse_args(argv)
     try:
-        point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w)
+        point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w, dispersity=a.dispersity,
+                          size_distribution=a.size_distribution)
         if a.trials < 1:
             raise ValueError(f"--trials={a.trials}: must be >= 1")
         if a.first_trial < 0:
@@ -151,7 +159,8 @@ def cmd_simulate(argv):
     out = dict(J=J, ci_low=lo, ci_high=hi, trials=len(o), clogged=clogged, flowed=flowed,
                undecided=undecided, unhealthy=unhealthy, seconds_per_trial=wall / len(o),
                core_seconds_per_trial=core_seconds / len(o), threads=threads,
-               point=dict(d=a.d, D_over_d=a.D_over_d, mu=a.mu, mu_w=a.mu_w, N=a.N),
+               point=dict(d=a.d, D_over_d=a.D_over_d, mu=a.mu, mu_w=a.mu_w, N=a.N,
+                          dispersity=a.dispersity, size_distribution=a.size_distribution),
                seed=a.seed, settings=settings.as_dict())
     if a.json:
         print(json.dumps(out))
