@@ -342,7 +342,8 @@ def test_tiny_probe_run_has_the_paper_frames():
 def test_configured_figures_and_missing_groups():
     sweeps = {n: {"observables": list(g)} for n, g in figures.NEEDS.items()}
     paper = {f for f, fig in figures.FIGURES.items() if not fig.study}
-    assert set(figures.configured({"sweeps": sweeps})) == paper
+    # NEEDS names the wider-range study's sweeps too: its figure is configured with them
+    assert set(figures.configured({"sweeps": sweeps})) == paper | {"polydisperse"}
     only_n = figures.configured({"sweeps": {"n_scan": {}}})
     assert "fig2a" in only_n and "fig3b" in only_n and "fig2b" not in only_n
     sweeps["mu_scan"] = {"observables": ["core", "arch"]}
