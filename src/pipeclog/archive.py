@@ -48,9 +48,11 @@ KEEP_TRIAL = (
     "h_p_i", "h_p_f", "phi_b", "t_clog", "t_end", "max_penetration", "release_speed",
     "max_speed_end", "arch_found", "arch_size", "arch_y", "theta_left", "theta_right", "t_f",
     "N_f_pp", "N_f_pw", "arch_contact_count", "bulk_contact_count",
+    "disk_count",  # polydisperse chunks only
 )
 KEEP_SAMPLE = {"arch_contact": ("arch_fn", "arch_ft", "arch_kind", "arch_angle"),
-               "bulk_contact": ("bulk_fn",)}
+               "bulk_contact": ("bulk_fn",),
+               "trial_disk": ("disk_diameter",)}
 COORDS = ("d", "D_over_d", "mu", "N")
 COST = ("wall_seconds", "core_seconds", "cpu_seconds")
 FORMAT = 1

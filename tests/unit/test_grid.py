@@ -54,8 +54,13 @@ def check(config):
 def test_shipped_configs_load(name):
     config = grid.load_config(CONFIGS / f"{name}.yaml")
     # the figures' sweeps; the default config adds the onset_* refinement sweeps of the checks
+    # and the wide_* sweeps beyond the paper (polydisperse disks, 1.5 <= D/d <= 5)
     assert SWEEPS <= set(config["sweeps"])
-    assert all(n in SWEEPS or n.startswith("onset_") for n in config["sweeps"])
+    assert all(n in SWEEPS or n.startswith(("onset_", "wide_")) for n in config["sweeps"])
+    wide = {n: s for n, s in config["sweeps"].items() if n.startswith("wide_")}
+    if name == "config":
+        assert sorted(s.get("dispersity", 0.0) for s in wide.values()) == [0.0, 0.1, 0.2]
+        assert all(min(s["D_over_d"]) <= 1.5 and max(s["D_over_d"]) >= 5 for s in wide.values())
     for sweep in config["sweeps"]:
         assert grid.chunk_paths(config, sweep)
 

@@ -75,3 +75,26 @@ def test_sizes_that_do_not_fit_are_refused_naming_the_option(capsys):
                                           "--trials", "0:1", "--dispersity", "0.4",
                                           "--output", "x.nc"])
     assert "--dispersity='0.4' is out of range" in capsys.readouterr().err
+
+
+def test_a_campaign_archive_keeps_the_diameters(sweep, tmp_path):
+    import shutil
+
+    from pipeclog import archive
+
+    _, chunks, _ = sweep
+    # where rule simulate writes a chunk: results/<name>/chunks/<sweep>/<hash>/<file>
+    paths = []
+    for c in chunks:
+        dest = tmp_path / "results" / "x" / "chunks" / "s" / "h" / c.name
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        paths.append(shutil.copy(c, dest))
+    npz = tmp_path / "part.npz"
+    archive.pack(paths, npz, part="p", allow_dirty=True)
+    got = archive.restore(npz, paths[1])
+    want = io.open_dataset(paths[1])
+    np.testing.assert_array_equal(got["disk_diameter"].values,
+                                  want["disk_diameter"].values.astype(np.float32))
+    np.testing.assert_array_equal(got["trial_disk_instance"].values,
+                                  want["trial_disk_instance"].values)
+    assert float(got.attrs["dispersity"]) == 0.15
