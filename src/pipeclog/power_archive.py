@@ -26,6 +26,7 @@ need every job).
     python -m pipeclog.power_archive pack --archive DIR JOB.nc ...
     python -m pipeclog.power_archive status --archive DIR --block JSON [--seed S]
     python -m pipeclog.power_archive interim --archive DIR --block JSON --table OUT.md
+        [--reference SETTING]   (pair against another setting, e.g. the paper preset)
 """
 
 from __future__ import annotations
@@ -269,16 +270,36 @@ def _jobs_text(jobs) -> str:
     return "; ".join(out)
 
 
-def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED) -> tuple[str, xr.Dataset]:
-    """The per-scene table over the jobs archived with today's spec, headed with how many
-    jobs and trials it holds and which jobs are missing; and its summary dataset."""
+def against(block: dict, reference: str) -> dict:
+    """The block with every scene paired against ``reference`` (a setting of the block) in
+    place of its own reference: the same jobs, read from another side (e.g. a candidate
+    against the ``paper`` preset rather than against the converged reference)."""
     block = power.block_with_defaults(block)
+    if reference not in block["settings"]:
+        raise PowerArchiveError(f"reference {reference!r}: not one of power.settings "
+                                f"{sorted(block['settings'])}")
+    out = json.loads(json.dumps(block))
+    out["reference"] = reference
+    for sc in out["scenes"]:
+        sc.pop("reference", None)  # a scene the reference did not run at gives no pairs
+    return out
+
+
+def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED,
+            reference: str | None = None) -> tuple[str, xr.Dataset]:
+    """The per-scene table over the jobs archived with today's spec, headed with how many
+    jobs and trials it holds and which jobs are missing; and its summary dataset. With
+    ``reference``, every scene is paired against that setting (``against``)."""
+    block = power.block_with_defaults(block)
+    jobs_block = block
+    if reference is not None:
+        block = against(block, reference)
     srcs = sources(archive_dir)
     sets, missing = [], []
-    all_jobs = power.jobs(block)
+    all_jobs = power.jobs(jobs_block)  # the jobs the study asks for
     for sid, scene, chunk in all_jobs:
         job = power.job_id(sid, scene, chunk)
-        spec = power.spec_of(block, sid, scene, chunk, seed)
+        spec = power.spec_of(jobs_block, sid, scene, chunk, seed)
         hit = source_of(srcs, job, spec)
         if hit:
             sets.append(restore(hit[0], job, spec))
@@ -288,7 +309,8 @@ def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED) -> tuple[str, xr
         raise PowerArchiveError(f"{archive_dir}: holds no job of this block")
     res = power.summarize(sets, block, partial=True)
     head = [
-        "# Interim: the power study's archived jobs",
+        "# Interim: the power study's archived jobs"
+        + (f", paired against `{reference}`" if reference else ""),
         "",
         f"Not the study's report (its verdicts wait for every job): {len(sets)} of "
         f"{len(all_jobs)} jobs archived, {res.attrs['trials_of_asked']} trials. "
@@ -321,6 +343,8 @@ def main(argv=None) -> int:
     t.add_argument("--block", required=True, help="JSON of the config's power block")
     t.add_argument("--seed", type=int, default=DEFAULT_SEED, help="the config's seed")
     t.add_argument("--table", required=True, help="markdown file to write")
+    t.add_argument("--reference", help="pair every scene against this setting instead of the "
+                                       "study's reference (e.g. paper)")
     a = ap.parse_args(argv)
     try:
         if a.cmd == "pack":
@@ -331,7 +355,7 @@ def main(argv=None) -> int:
                 print(f"left out {len(skipped)} job(s) restored from the archive",
                       file=sys.stderr)
         elif a.cmd == "interim":
-            text, _ = interim(a.archive, json.loads(a.block), a.seed)
+            text, _ = interim(a.archive, json.loads(a.block), a.seed, a.reference)
             io.write_text(text, a.table)
         else:
             print(status(a.archive, json.loads(a.block), a.seed))

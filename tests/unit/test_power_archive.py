@@ -169,3 +169,17 @@ def test_interim_summarizes_the_archived_jobs_and_names_the_missing(jobs, tmp_pa
     np.testing.assert_array_equal(full["dJ"].values, want["dJ"].values)
     with pytest.raises(PowerArchiveError, match="holds no job"):
         power_archive.interim(tmp_path / "empty", b)
+
+
+def test_interim_against_another_setting_pairs_the_same_jobs(jobs, tmp_path):
+    b, paths = jobs
+    power_archive.pack(paths.values(), tmp_path)
+    text, res = power_archive.interim(tmp_path, b, reference="fast")
+    assert "paired against `fast`" in text and "Missing: none." in text
+    flipped = power_archive.interim(tmp_path, b)[1]
+    a_ref, a_fast = (list(res.setting.values).index(s) for s in ("ref", "fast"))
+    # ref against fast is minus fast against ref, on the same pairs
+    assert res["dJ"].values[a_ref, 0] == pytest.approx(-flipped["dJ"].values[a_fast, 0])
+    assert res["n_pairs"].values[a_ref, 0] == flipped["n_pairs"].values[a_fast, 0]
+    with pytest.raises(PowerArchiveError, match="not one of power.settings"):
+        power_archive.interim(tmp_path, b, reference="nope")
