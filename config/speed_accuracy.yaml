@@ -9,8 +9,8 @@
 # (`convergence` is the knob screening with this study's results first: the table
 # paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
-# 44,000 core-s in all (12 core-hours: at N = 50 the reference 5,200, converged 4,300, fine
-# 7,100, newton 3,000, paper 1,900; at N = 500 paper 13,700, dep_fast 3,800, fast 2,100),
+# 52,000 core-s in all (14.5 core-hours: at N = 50 the reference 5,200, converged 4,300, fine
+# 7,100, newton 3,000, paper 1,900; at N = 500 paper 20,100, dep_fast 4,000, fast 3,100),
 # more than a session: run it in parts and keep each part's jobs in the archive below
 #   snakemake --cores 2 power_pack --configfile config/config.yaml config/speed_accuracy.yaml
 #   (every job; after part of a run: python -m pipeclog.power_archive pack --archive
@@ -32,10 +32,12 @@ power:
     - {D_over_d: 2.7, mu: 0.3}   # just above its Eq. 8 boundary, (3 - mu^2)/(1 + mu^2) = 2.67
     # the paper's largest N, the campaign's main cost: the presets and the cheap deposition,
     # against the paper preset (a converged reference costs ~50 core-s a trial there); J is
-    # about 0.25 at D/d = 2.46 and 0.9 at 2.5 (8 fast trials each). 1408 pairs for a
-    # half-width of 0.03 at the discordance measured on the first 64 (0.35); jobs of 64
-    # trials (~10 core-min with paper), so a session can stop between them
-    - {D_over_d: 2.48, mu: 0.4, N: 500, trials: 1408, chunk: 64,
+    # about 0.25 at D/d = 2.46 and 0.9 at 2.5 (8 fast trials each). 2048 pairs for a
+    # half-width of 0.03: the discordance is 0.47 on the first 285-292 pairs (fast and
+    # dep_fast against paper: at J ~ 0.6 as good as independent outcomes, 2 J (1 - J)), which
+    # asks for ~1990; jobs of 64 trials (~10 core-min with paper), so a session can stop
+    # between them
+    - {D_over_d: 2.48, mu: 0.4, N: 500, trials: 2048, chunk: 64,
        settings: [paper, fast, dep_fast], reference: paper}
   trials: 1792   # the scenes where J is near 1/2 (discordance up to 0.39 at 1536 pairs, so
                  # up to ~1670 pairs for a half-width of 0.03); 1280 where it is not (the
