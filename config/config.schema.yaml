@@ -287,7 +287,7 @@ properties:
             D_over_d: {type: number, exclusiveMinimum: 1, maximum: 100, description: "pipe width over disk diameter (1)"}
             mu: {type: number, minimum: 0, maximum: 10, description: "friction coefficient (1)"}
             N: {type: integer, minimum: 2, maximum: 100000, description: "disks per trial at this scene (default power.N)"}
-            trials: {type: integer, minimum: 1, maximum: 1000000, description: "at most this many trials per setting at this scene"}
+            trials: {type: integer, minimum: 1, maximum: 1000000, description: "trials per setting at this scene (default power.trials; a setting's own trials cap it)"}
             chunk: {type: integer, minimum: 1, maximum: 1000000, description: "trials per job at this scene (default power.chunk)"}
             settings: {type: array, minItems: 1, items: {type: string}, description: "the settings run at this scene (default all)"}
             reference: {type: string, description: "this scene's reference setting (default power.reference)"}

@@ -109,11 +109,13 @@ def engine_of(block: dict, sid: str) -> EngineSettings:
 
 
 def trials_of(block: dict, sid: str, scene: int | None = None) -> int:
-    """A setting's trials (its own count, else the block's), capped by the scene's count."""
-    T = int((block["settings"][sid] or {}).get("trials", block["trials"]))
+    """A setting's trials at a scene: the scene's count (else the block's), capped by the
+    setting's own count if it has one (a costly setting may run fewer)."""
+    T = int(block["trials"])
     if scene is not None and "trials" in block["scenes"][scene]:
-        T = min(T, int(block["scenes"][scene]["trials"]))
-    return T
+        T = int(block["scenes"][scene]["trials"])
+    own = (block["settings"][sid] or {}).get("trials")
+    return T if own is None else min(T, int(own))
 
 
 def scene_settings(block: dict, scene: int) -> list[str]:

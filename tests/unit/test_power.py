@@ -208,3 +208,17 @@ def test_free_fall_is_exact_at_theta_half_and_lags_g_h_t_over_2_at_theta_one():
 def test_disk_on_the_plate_stays_at_rest():
     v, e = accuracy.at_rest(preset("fast"))
     assert v < 1e-12 and e < 1e-20
+
+
+def test_a_scene_sets_its_trials_and_a_setting_may_cap_them():
+    block = power.block_with_defaults({
+        "N": 10, "trials": 100, "chunk": 50,
+        "scenes": [{"D_over_d": 2.6, "mu": 0.4}, {"D_over_d": 2.5, "mu": 0.4, "trials": 300},
+                   {"D_over_d": 2.7, "mu": 0.3, "trials": 60}],
+        "reference": "ref",
+        "settings": {"ref": {"solver": "nncg"}, "fine": {"preset": "fine", "trials": 80}},
+    })
+    assert [power.trials_of(block, "ref", k) for k in range(3)] == [100, 300, 60]
+    assert [power.trials_of(block, "fine", k) for k in range(3)] == [80, 80, 60]
+    ref_jobs = [j for j in power.jobs(block) if j[0] == "ref" and j[1] == 1]
+    assert len(ref_jobs) == 6  # a scene may ask for more trials than the block's default
