@@ -9,8 +9,8 @@
 # (`convergence` is the knob screening with this study's results first: the table
 # paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
-# 52,000 core-s in all (14.5 core-hours: at N = 50 the reference 5,200, converged 4,300, fine
-# 7,100, newton 3,000, paper 1,900; at N = 500 paper 20,100, dep_fast 4,000, fast 3,100),
+# 47,000 core-s in all (13 core-hours: at N = 50 the reference 5,200, converged 4,300, fine
+# 7,100, newton 3,000, paper 1,900; at N = 500 paper 17,400, dep_fast 3,800, fast 2,800),
 # more than a session: run it in parts and keep each part's jobs in the archive below
 #   snakemake --cores 2 power_pack --configfile config/config.yaml config/speed_accuracy.yaml
 #   (every job; after part of a run: python -m pipeclog.power_archive pack --archive
