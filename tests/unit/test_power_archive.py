@@ -110,12 +110,16 @@ def test_bad_inputs_are_refused_with_the_reason(jobs, tmp_path):
         power_archive.restore(npz, job, spec)
 
 
+def _first_job(b):
+    """(setting, job id, spec) of the block's first job."""
+    sid, k, c = power.jobs(b)[0]
+    return sid, power.job_id(sid, k, c), power.spec_of(b, sid, k, c)
+
+
 def test_the_run_command_restores_from_the_archive(jobs, tmp_path):
     b, paths = jobs
     power_archive.pack(paths.values(), tmp_path / "a")
-    sid, k, c = power.jobs(b)[0]
-    job = power.job_id(sid, k, c)
-    spec = power.spec_of(b, sid, k, c)
+    sid, job, spec = _first_job(b)
     out = tmp_path / "out.nc"
     assert power.main(["run", "--spec", json.dumps(spec), "--out", str(out), "--from-archive",
                        str(tmp_path / "a" / f"{sid}.npz"), "--job", job]) == 0
@@ -132,9 +136,7 @@ def test_the_run_command_restores_from_the_archive(jobs, tmp_path):
 def test_packing_leaves_out_restored_jobs(jobs, tmp_path):
     b, paths = jobs
     power_archive.pack(paths.values(), tmp_path / "a")
-    sid, k, c = power.jobs(b)[0]
-    job = power.job_id(sid, k, c)
-    spec = power.spec_of(b, sid, k, c)
+    sid, job, spec = _first_job(b)
     restored = convergence.write_netcdf(
         power_archive.restore(tmp_path / "a" / f"{sid}.npz", job, spec),
         tmp_path / "run" / f"{job}.nc")
