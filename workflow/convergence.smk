@@ -17,6 +17,7 @@ import json
 import re
 
 from pipeclog import convergence as _conv
+from pipeclog import power as _power
 
 _CONV_BLOCK = _conv.block_with_defaults(config.get("convergence", {}))
 _CONV_IDS = [s.id for s in _conv.settings_of(_CONV_BLOCK)]
@@ -26,6 +27,10 @@ CONVERGENCE = [
     f"{RESULTS}/figures/speed_accuracy.png",
     f"{RESULTS}/paper_checks/speed_accuracy.md",
 ]
+# the power study (below) also pairs every setting against this one (the paper preset), if
+# it runs one besides its reference
+_POWER_VS = _power.second_view(config["power"]) if "power" in config else None
+_POWER_VS_NC = [f"{RESULTS}/power/power_against_{_POWER_VS}.nc"] if _POWER_VS else []
 
 
 rule convergence_setting:
@@ -56,6 +61,7 @@ rule convergence:
         # with a power study, its results open the report and the figure
         power=f"{RESULTS}/power/power.nc" if "power" in config else [],
         accuracy=f"{RESULTS}/power/accuracy.json" if "power" in config else [],
+        vs=_POWER_VS_NC,
     output:
         nc=CONVERGENCE[0],
         figure=report(
@@ -69,7 +75,8 @@ rule convergence:
     params:
         block=json.dumps(_CONV_BLOCK),
         power=lambda w, input: (
-            f"--power {input.power} --accuracy {input.accuracy}" if input.power else ""
+            f"--power {input.power} --accuracy {input.accuracy}"
+            + (f" --power-against {input.vs}" if input.vs else "") if input.power else ""
         ),
     threads: 1
     resources:
@@ -100,7 +107,6 @@ rule convergence:
 #   snakemake -c1 power_status --configfile ...    which jobs are archived, stale, missing
 #   snakemake -c1 power_interim --configfile ...   per-scene table over the archived jobs
 
-from pipeclog import power as _power
 from pipeclog import power_archive as _power_archive
 
 _POWER_BLOCK = _power.block_with_defaults(config["power"]) if "power" in config else None
@@ -155,10 +161,12 @@ rule power_report:
     output:
         nc=f"{RESULTS}/power/power.nc",
         table=f"{RESULTS}/paper_checks/speed_accuracy_power.md",
+        vs=_POWER_VS_NC,
     log:
         f"{RESULTS}/logs/power/report.log",
     params:
         block=json.dumps(_POWER_BLOCK),
+        vs=lambda w, output: f"--against-nc {output.vs}" if output.vs else "",
     threads: 1
     resources:
         mem_mb=2000,
@@ -167,7 +175,7 @@ rule power_report:
         "../envs/environment.yaml"
     shell:
         "python -m pipeclog.power report --block {params.block:q} --inputs {input}"
-        " --nc {output.nc} --table {output.table} > {log} 2>&1"
+        " --nc {output.nc} --table {output.table} {params.vs} > {log} 2>&1"
 
 
 rule power_accuracy:

@@ -782,6 +782,8 @@ def main(argv=None) -> int:
     p.add_argument("--table", required=True)
     p.add_argument("--power", help="the power study's dataset (pipeclog.power; optional)")
     p.add_argument("--accuracy", help="its errors without sampling (pipeclog.accuracy JSON)")
+    p.add_argument("--power-against", help="the power study paired against the paper preset "
+                                           "(pipeclog.power report --against-nc; optional)")
     a = ap.parse_args(argv)
     if a.cmd == "run":
         spec = json.loads(a.spec)
@@ -802,7 +804,9 @@ def main(argv=None) -> int:
         from . import power
 
         head, _, rest = text.partition("\n\n")
-        text = (head + "\n\n" + power.section(power_ds, accuracy) + "\n## Knob screening\n\n"
+        vs = xr.load_dataset(a.power_against) if a.power_against else None
+        text = (head + "\n\n" + power.section(power_ds, accuracy, vs)
+                + "\n## Knob screening\n\n"
                 + rest.replace("\n## ", "\n### "))
     io.write_text(text, a.table)
     print(f"wrote {a.nc}, {a.figure}, {a.table}")

@@ -154,6 +154,30 @@ def jobs(block: dict) -> list[tuple[str, int, int]]:
     return out
 
 
+def against(block: dict, reference: str) -> dict:
+    """The block with every scene paired against ``reference`` (a setting of the block) in
+    place of its own reference: the same jobs read from another side (a candidate against
+    the ``paper`` preset rather than against the converged reference). A scene the
+    reference did not run at gives no pairs."""
+    block = block_with_defaults(block)
+    if reference not in block["settings"]:
+        raise ValueError(f"reference {reference!r}: not one of power.settings "
+                         f"{sorted(block['settings'])}")
+    out = json.loads(json.dumps(block))
+    out["reference"] = reference
+    for sc in out["scenes"]:
+        sc.pop("reference", None)
+    return out
+
+
+def second_view(block: dict) -> str | None:
+    """The setting the report also pairs every other against: ``paper`` (what a campaign
+    would swap for a cheaper preset) when the block runs it and it is not the reference."""
+    block = block_with_defaults(block)
+    return ("paper" if "paper" in block["settings"] and block["reference"] != "paper"
+            else None)
+
+
 def job_id(sid: str, scene: int, chunk: int) -> str:
     return f"{sid}/scene{scene}-chunk{chunk}"
 
@@ -417,14 +441,17 @@ def is_preset(ds, sid) -> bool:
     return set(spec) <= {"preset", "trials"}
 
 
-def verdict(ds, a) -> str:
+def verdict(ds, a, scenes=None) -> str:
     """'equivalent': at every scene the 95% interval of dJ lies inside +-margin; 'differs': at
     some scene McNemar's p is below 0.05 / scenes (Bonferroni over the scenes); otherwise
-    'not resolved' (the intervals are too wide to say either)."""
+    'not resolved' (the intervals are too wide to say either). ``scenes``: a mask, to judge
+    on those scenes only (e.g. one N)."""
     margin = float(ds.attrs["equivalence_margin"])
     if str(ds.setting.values[a]) == ds.attrs["reference"]:
         return "reference"
     m = compared(ds, a)
+    if scenes is not None:
+        m = m & np.asarray(scenes, bool)
     if not m.any():
         return "not compared"
     if np.any(ds["mcnemar_p"].values[a][m] < 0.05 / m.sum()):
@@ -522,8 +549,9 @@ def summary_table(ds, acc: dict | None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def section(ds, acc: dict | None) -> str:
-    """The power study's part of paper_checks/speed_accuracy.md."""
+def section(ds, acc: dict | None, vs: xr.Dataset | None = None) -> str:
+    """The power study's part of paper_checks/speed_accuracy.md; ``vs``: the same jobs
+    summarized against ``second_view`` (against_section)."""
     block = json.loads(ds.attrs["block"])
     w = float(ds.attrs["target_half_width"])
     margin = float(ds.attrs["equivalence_margin"])
@@ -576,6 +604,7 @@ def section(ds, acc: dict | None) -> str:
         "",
         *recommend(ds, acc),
         "",
+        *([against_section(vs, acc)] if vs is not None else []),
         "### Per scene",
         "",
         table(ds),
@@ -647,6 +676,56 @@ def recommend(ds, acc) -> list[str]:
         lines.append("- No candidate is equivalent to the reference, passes the deterministic "
                      "checks and costs less than `paper`: no new preset.")
     return lines
+
+
+def against_section(vs: xr.Dataset, acc: dict | None) -> str:
+    """The same jobs paired against another setting (``second_view``: the paper preset):
+    dJ per scene, and per N whether a setting may stand in for it, by the same rules."""
+    ref = vs.attrs["reference"]
+    S = vs.sizes["scene"]
+    Ns = vs.N.values if "N" in vs.coords else np.full(S, int(vs.attrs["N"]))
+    margin = float(vs.attrs["equivalence_margin"])
+    w = float(vs.attrs["target_half_width"])
+    rows = [a for a in order(vs) if str(vs.setting.values[a]) != ref and compared(vs, a).any()]
+    head = " | ".join(_scene_label(vs, k) for k in range(S))
+    lines = [
+        f"### Against the `{ref}` preset",
+        "",
+        f"The same jobs paired against `{ref}` (what a campaign would swap for a cheaper "
+        f"setting): dJ = J - J_{ref} [Newcombe paired 95%] at each scene (*wide*: half-width "
+        f"above {w:g}), and the verdict at each N by the rules above with `{ref}` in place "
+        "of the reference.",
+        "",
+        f"| setting | {head} | verdict |",
+        "|---|" + "---|" * S + "---|",
+    ]
+    texts = []
+    for a in rows:
+        sid = str(vs.setting.values[a])
+        cells = []
+        for k in range(S):
+            if not compared(vs, a)[k]:
+                cells.append("–")
+                continue
+            hw = float(vs["half_width"].values[a, k])
+            cells.append(f"{vs['dJ'].values[a, k]:+.3f} [{vs['dJ_low'].values[a, k]:+.3f}, "
+                         f"{vs['dJ_high'].values[a, k]:+.3f}]"
+                         + ("" if hw <= w + 1e-12 else " *wide*"))
+        per_n = [f"N = {n}: {verdict(vs, a, Ns == n)}" for n in sorted({int(x) for x in Ns})
+                 if (compared(vs, a) & (Ns == n)).any()]
+        lines.append(f"| {'**' + sid + '**' if is_preset(vs, sid) else sid} | "
+                     + " | ".join(cells) + f" | {'; '.join(per_n)} |")
+        ok, why = passes_deterministic(vs, acc, a)
+        if any(v.endswith("equivalent") for v in per_n):
+            at = ", ".join(v.split(":")[0] for v in per_n if v.endswith("equivalent"))
+            texts.append(f"- `{sid}` ({_cost(vs, a):.3f} core-s per trial at N = "
+                         f"{vs.attrs['N']}) may stand in for `{ref}` for J at {at} (every "
+                         f"interval inside +-{margin:g})"
+                         + (f"; it fails the deterministic checks: {why}" if not ok else "")
+                         + ".")
+    if not texts:
+        texts.append(f"- No setting is equivalent to `{ref}` at any N.")
+    return "\n".join(lines) + "\n\n" + "\n".join(texts) + "\n"
 
 
 def plot_panels(ds, acc, axes):
@@ -729,6 +808,8 @@ def main(argv=None) -> int:
     p.add_argument("--inputs", nargs="+", required=True, help="job datasets (.nc)")
     p.add_argument("--nc", required=True, help="study dataset to write (.nc)")
     p.add_argument("--table", required=True, help="markdown table to write")
+    p.add_argument("--against-nc", help="also write the summary paired against the paper "
+                                        "preset (second_view) to this .nc")
     a = ap.parse_args(argv)
     if a.cmd == "run" and a.from_archive:
         from . import power_archive
@@ -751,8 +832,16 @@ def main(argv=None) -> int:
     block = json.loads(a.block)
     sets = [xr.load_dataset(f) for f in a.inputs]
     res = summarize(sets, block)
+    text = table(res)
+    if a.against_nc:
+        other = second_view(block)
+        if other is None:
+            ap.error("--against-nc: the block runs no paper setting besides its reference")
+        vs = summarize(sets, against(block, other))
+        convergence.write_netcdf(vs, a.against_nc)
+        text += f"\n## Paired against `{other}`\n\n" + table(vs)
     convergence.write_netcdf(res, a.nc)
-    io.write_text(table(res), a.table)
+    io.write_text(text, a.table)
     return 0
 
 
@@ -760,4 +849,5 @@ if __name__ == "__main__":
     sys.exit(main())
 
 
-__all__ = ["DEFAULTS", "PHASE_SETTINGS", "jobs", "spec_of", "run", "summarize", "table"]
+__all__ = ["DEFAULTS", "PHASE_SETTINGS", "against", "jobs", "spec_of", "run", "summarize",
+           "table"]

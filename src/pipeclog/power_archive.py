@@ -271,18 +271,11 @@ def _jobs_text(jobs) -> str:
 
 
 def against(block: dict, reference: str) -> dict:
-    """The block with every scene paired against ``reference`` (a setting of the block) in
-    place of its own reference: the same jobs, read from another side (e.g. a candidate
-    against the ``paper`` preset rather than against the converged reference)."""
-    block = power.block_with_defaults(block)
-    if reference not in block["settings"]:
-        raise PowerArchiveError(f"reference {reference!r}: not one of power.settings "
-                                f"{sorted(block['settings'])}")
-    out = json.loads(json.dumps(block))
-    out["reference"] = reference
-    for sc in out["scenes"]:
-        sc.pop("reference", None)  # a scene the reference did not run at gives no pairs
-    return out
+    """``power.against``, its error a PowerArchiveError."""
+    try:
+        return power.against(block, reference)
+    except ValueError as err:
+        raise PowerArchiveError(str(err)) from None
 
 
 def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED,

@@ -171,6 +171,38 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
     assert plot  # imported: the combined figure's entry point exists
 
 
+def test_the_report_also_pairs_every_setting_against_paper(tiny_study, tmp_path):
+    b, sets, res = tiny_study
+    assert power.second_view(b) == "paper"
+    assert power.second_view({**b, "reference": "paper"}) is None
+    vs = power.summarize(sets, power.against(b, "paper"))
+    names = list(vs.setting.values)
+    assert list(vs.reference.values) == ["paper"] * 3
+    # the reference against paper is minus paper against the reference, on the same pairs
+    np.testing.assert_allclose(vs["dJ"].values[names.index("ref"), :2],
+                               -res["dJ"].values[names.index("paper"), :2])
+    # the scene whose own reference was paper reads the same from either side
+    fast = names.index("fast")
+    assert vs["dJ"].values[fast, 2] == res["dJ"].values[fast, 2]
+    text = power.against_section(vs, None)
+    head = next(ln for ln in text.splitlines() if ln.startswith("| setting"))
+    rows = {ln.split("|")[1].strip(): ln for ln in text.splitlines()
+            if ln.startswith("| ") and not ln.startswith("| setting")}
+    assert set(rows) == {"**fast**", "dep_fast", "ref"}  # paper itself has no row
+    assert all(r.count("|") == head.count("|") for r in rows.values())
+    assert "N = 10: " in rows["**fast**"] and "N = 14: " in rows["**fast**"]
+    assert "N = 14" not in rows["dep_fast"] and rows["dep_fast"].count("| – |") == 1
+    # verdicts per N are the study's rules on that N's scenes only
+    for a in (fast, names.index("dep_fast")):
+        for n, mask in ((10, [True, True, False]), (14, [False, False, True])):
+            v = power.verdict(vs, a, mask)
+            if (power.compared(vs, a) & mask).any():
+                assert f"N = {n}: {v}" in rows["**fast**" if a == fast else "dep_fast"]
+    assert "### Against the `paper` preset" in power.section(res, None, vs)
+    with pytest.raises(ValueError, match="reference 'nope': not one of power.settings"):
+        power.against(b, "nope")
+
+
 def test_labels_placed_do_not_overlap():
     from pipeclog.figures import style
 
