@@ -574,7 +574,8 @@ def plot(ds: xr.Dataset, out, power_ds: xr.Dataset | None = None, accuracy: dict
                  f"scenes x {ds.sizes['trial']} trials; reference "
                  + ", ".join(f"{k} = {_fmt(v)}" for k, v in ref.items()))
     ax.legend(loc="upper right", ncol=3)
-    style.place_labels(ax, cost, err, [str(v) for v in ds["label"].values])
+    style.place_labels(ax, cost, err, [str(v) for v in ds["label"].values],
+                       bars=list(zip(cost, err - lo, err + hi, strict=True)))
     return style.save(fig, out)
 
 

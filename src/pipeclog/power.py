@@ -760,8 +760,8 @@ def plot_panels(ds, acc, axes):
     ax.set_ylabel(r"$|J - J_{\rm ref}|$ at the scene where it is largest (95% paired)")
     ax.set_title("(a) error in J, paired against the reference")
     style.plain_log_ticks(ax)
-    style.place_labels(ax, cost, dj, names)
     ax.legend(loc="upper right", fontsize=5.5)
+    style.place_labels(ax, cost, dj, names, bars=list(zip(cost, near, far, strict=True)))
     ax = axes[1]
     if acc:
         err = np.array([max(acc[n]["step_velocity"], 1e-16) for n in names])
@@ -776,8 +776,8 @@ def plot_panels(ds, acc, axes):
         ax.set_ylabel("velocity error on recorded hard steps")
         ax.set_title("(b) error without sampling")
         style.plain_log_ticks(ax)
-        style.place_labels(ax, cost, err, names)
         ax.legend(loc="lower left", fontsize=5.5)
+        style.place_labels(ax, cost, err, names)
 
 
 def _front(ax, cost, err):

@@ -213,11 +213,23 @@ def test_labels_placed_do_not_overlap():
     ax.plot(x, y, "o")
     ax.set_xlim(0.5, 3)
     ax.set_ylim(0, 1)
-    style.place_labels(ax, x, y, [f"setting {i}" for i in range(5)])
+    bars = [(1.1, 0.3, 0.9), (2.0, 0.05, 0.6)]  # error bars through two of the points
+    ax.legend(["points"], loc="upper right")
+    style.place_labels(ax, x, y, [f"setting {i}" for i in range(5)], bars=bars)
     r = fig.canvas.get_renderer()
     boxes = [t.get_window_extent(r) for t in ax.texts]
     assert len(boxes) == 5
     assert not any(boxes[i].overlaps(boxes[j]) for i in range(5) for j in range(i + 1, 5))
+    # nor a marker (a square of +-2.5 points), an error bar or the legend
+    px = fig.dpi / 72
+    marks = [ax.transData.transform((a, b)) for a, b in zip(x, y, strict=True)]
+    for b in boxes:
+        assert not any(b.x0 < cx + 2.5 * px and cx - 2.5 * px < b.x1 and b.y0 < cy + 2.5 * px
+                       and cy - 2.5 * px < b.y1 for cx, cy in marks)
+        for bx, lo, hi in bars:
+            (cx, y0), (_, y1) = ax.transData.transform([(bx, lo), (bx, hi)])
+            assert not (b.x0 < cx < b.x1 and b.y0 < y1 and y0 < b.y1)
+        assert not b.overlaps(ax.get_legend().get_window_extent(r))
 
 
 def test_arch_threshold_of_a_converged_setting_is_the_static_balance():

@@ -140,15 +140,31 @@ _LABEL_OFFSETS = [(dx * r, dy * r) for r in (1.0, 1.8, 2.8, 4.0)
                   for dx, dy in ((5, 3), (5, -9), (-5, 3), (-5, -9), (0, 8), (0, -14))]
 
 
-def place_labels(ax, xs, ys, texts, fontsize=5.5):
-    """Label the points (xs[i], ys[i]) so no two labels overlap: each takes the nearest
-    offset (of a fixed list, in order) whose box meets no label placed before it and stays
-    inside the axes; the points are labelled from left to right. A point with no free place
-    gets its nearest offset and a leader line. Deterministic (no randomness)."""
+def place_labels(ax, xs, ys, texts, fontsize=5.5, bars=None, marker=3.0):
+    """Label the points (xs[i], ys[i]) so no two labels overlap, nor a label the markers
+    (squares of half-side ``marker`` points around every point), the error bars ``bars``
+    (x, low, high) or the legend (draw it first): each takes the nearest offset (of a fixed
+    list, in order) whose box meets none of those and stays inside the axes; the points are
+    labelled from left to right. A point with no free place gets the offset meeting the
+    fewest, and a leader line. Deterministic (no randomness)."""
+    from matplotlib.transforms import Bbox
+
     fig = ax.figure
     renderer = fig.canvas.get_renderer()
     inside = ax.get_window_extent(renderer)
+    px = fig.dpi / 72.0  # display pixels per point
     placed = []
+    for x, y in zip(xs, ys, strict=True):
+        if np.isfinite(x) and np.isfinite(y):
+            cx, cy = ax.transData.transform((x, y))
+            h = marker * px
+            placed.append(Bbox([[cx - h, cy - h], [cx + h, cy + h]]))
+    for x, lo, hi in (bars or []):
+        if np.isfinite(x) and np.isfinite(lo) and np.isfinite(hi):
+            (cx, y0), (_, y1) = ax.transData.transform([(x, lo), (x, hi)])
+            placed.append(Bbox([[cx - 0.8 * px, min(y0, y1)], [cx + 0.8 * px, max(y0, y1)]]))
+    if ax.get_legend() is not None:
+        placed.append(ax.get_legend().get_window_extent(renderer))
     for i in np.argsort(np.asarray(xs, float), kind="stable"):
         best = None
         for dx, dy in _LABEL_OFFSETS:
