@@ -119,3 +119,24 @@ def test_packed_jobs_are_restored_elsewhere_and_stale_ones_rerun(tmp_path):
     fast = xr.load_dataset(third / "results/ci/power/jobs/fast/scene0-chunk0.nc")
     ref = xr.load_dataset(third / "results/ci/power/jobs/ref/scene0-chunk0.nc")
     assert "restored_from" not in fast.attrs and ref.attrs["restored_from"] == "ref.npz"
+
+
+def test_power_report_pairs_every_setting_against_paper_too(tmp_path):
+    block = {**POWER_BLOCK, "settings": {**POWER_BLOCK["settings"], "paper": {}}}
+    cfg = _power_config(tmp_path, block, "vs")
+    snakemake(tmp_path, "results/ci/power/power_against_paper.nc", "-c2", configfile=cfg)
+    res = xr.load_dataset(tmp_path / "results/ci/power/power.nc")
+    vs = xr.load_dataset(tmp_path / "results/ci/power/power_against_paper.nc")
+    assert res.attrs["reference"] == "ref" and vs.attrs["reference"] == "paper"
+    names = list(vs.setting.values)
+    # the same pairs read from the other side
+    assert float(vs["dJ"].values[names.index("ref"), 0]) == -float(
+        res["dJ"].values[names.index("paper"), 0])
+    md = (tmp_path / "results/ci/paper_checks/speed_accuracy_power.md").read_text()
+    assert "## Paired against `paper`" in md
+    # the knob report reads it (dry run: the input is there), and a study without paper
+    # has no such output
+    assert "power_against_paper.nc" in snakemake(tmp_path, "convergence", "-n", configfile=cfg)
+    plain = _power_config(tmp_path, POWER_BLOCK, "plain")
+    assert "power_against" not in snakemake(tmp_path, "power_report", "-n", "-F",
+                                            configfile=plain)
