@@ -410,6 +410,11 @@ $defs:
         enum: [fast, paper, fine]
         default: paper
         description: "engine preset of the rigid model (pipeclog.settings.PRESETS); the keys below override it"
+      cost_ratio:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 100.0
+        description: "cost of a trial with this sweep's engine settings over the accuracy preset's, as measured (e.g. by the speed/accuracy study), for the projections (campaign parts, pipeclog bench) and the SLURM runtimes only; it changes no result. Absent: 1 (1)"
       # ---- engine overrides (pipeclog.settings.EngineSettings; absent = the preset's value)
       dt: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2, description: "time step (s)"}
       theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}

@@ -343,15 +343,17 @@ def presets_of(cfg_path):
 
 def project(cfg_path, costs, accuracy=None):
     """(core-seconds of a config's trials, number of simulation jobs) from per-N costs of
-    each sweep's preset (``costs[preset][N]``), or of the preset ``accuracy`` for every
-    sweep. Job start-up (`job_overhead`) comes on top per job; plotting is not included."""
+    each sweep's preset (``costs[preset][N]``) times its ``cost_ratio``
+    (``grid.cost_ratio``), or of the preset ``accuracy`` for every sweep. Job start-up
+    (`job_overhead`) comes on top per job; plotting is not included."""
     cfg = load_config(cfg_path)
     total = 0.0
     jobs = 0
     for sweep in (cfg.get("sweeps") or {}).values():
         cost = costs[accuracy or sweep.get("accuracy", "paper")]
+        ratio = 1.0 if accuracy else grid.cost_ratio(sweep)
         for N, _Dd, _mu, t, nj in sweep_points({"sweeps": {"s": sweep}}):
-            total += _cost(cost, N) * t
+            total += _cost(cost, N) * t * ratio
             jobs += nj
     return total, jobs
 

@@ -350,7 +350,7 @@ def part_cost_seconds(config: dict, part: str, model: dict | None = None) -> flo
     for piece in config["campaign"]["parts"][part]:
         sweep = config["sweeps"][piece["sweep"]]
         per_trial = {N: trial_cost_seconds(N, sweep.get("accuracy", "paper"), model)
-                     for N in sweep["N"]}
+                     * cost_ratio(sweep) for N in sweep["N"]}
         for D_over_d, mu, N in part_points(sweep, piece.get("select")):
             for a, b in chunk_ranges(sweep, N, D_over_d, mu):
                 total += model["job_overhead_seconds"] + (b - a) * per_trial[N]
@@ -553,7 +553,7 @@ def runtime_minutes(config: dict, wildcards) -> int:
     trials = int(wildcards.stop) - int(wildcards.start)
     threads = max(1, int(jobs.get("threads", 1)))
     model = load_cost_model(jobs.get("cost_file"))
-    per_trial = trial_cost_seconds(int(wildcards.N), accuracy, model)
+    per_trial = trial_cost_seconds(int(wildcards.N), accuracy, model) * cost_ratio(sweep)
     per_trial *= float(jobs.get("runtime_scale", 1.0))
     seconds = model["job_overhead_seconds"] + trials * per_trial / (
         threads * 0.9 if threads > 1 else 1.0)
@@ -584,6 +584,13 @@ def load_cost_model(path=None) -> dict:
     model.setdefault("job_overhead_seconds", 0.0)
     model.setdefault("ratio_to_paper", {})
     return model
+
+
+def cost_ratio(sweep: dict) -> float:
+    """The sweep's measured cost over its preset's (``cost_ratio``, default 1): engine
+    overrides the cost model has no figures for (e.g. the paper preset with the fast
+    preset's deposition) are priced as the preset times it."""
+    return float(sweep.get("cost_ratio", 1.0))
 
 
 def trial_cost_seconds(N: int, accuracy: str = "paper", model: dict | None = None) -> float:

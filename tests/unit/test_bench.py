@@ -80,6 +80,11 @@ def test_projection_counts_every_trial_and_job_of_a_config(tmp_path):
     assert jobs == 12
     # every sweep priced as fast: sweep b at 1.5 x 3 = 4.5 s a trial, 2 x 5 x 4.5 = 45
     assert bench.project(cfg_path, costs, "fast") == (pytest.approx(13.0 + 45.0, rel=1e-12), 12)
+    # a sweep's measured cost_ratio scales its own price (not when every sweep is forced to
+    # one preset): sweep b at a quarter of the paper preset's cost, 40 / 4 = 10
+    cfg_path.write_text(HAND_CONFIG + "    cost_ratio: 0.25\n")
+    assert bench.project(cfg_path, costs) == (pytest.approx(13.0 + 10.0, rel=1e-12), 12)
+    assert bench.project(cfg_path, costs, "fast") == (pytest.approx(13.0 + 45.0, rel=1e-12), 12)
     # between measured sizes the cost is interpolated on the log-log line: at the geometric
     # mean of 10 and 20 it is the geometric mean of the costs
     assert bench._cost(costs["fast"], np.sqrt(200.0)) == pytest.approx(np.sqrt(0.75), rel=1e-12)

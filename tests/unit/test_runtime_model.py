@@ -124,3 +124,23 @@ def test_bench_writes_a_cost_model_the_runtimes_read(tmp_path):
     assert grid.trial_cost_seconds(500, "paper", loaded) == 20.0
     assert grid.trial_cost_seconds(500, "fine", loaded) == pytest.approx(9.07 * 20.0)
     assert "node" in loaded["source"]
+
+
+def test_a_sweep_with_its_own_measured_cost_ratio_is_priced_with_it():
+    cfg = paper_config()
+    model = grid.load_cost_model()
+    sweep = cfg["sweeps"]["n_scan"]
+    ratio = float(sweep.get("cost_ratio", 1.0))
+    before = grid.runtime_minutes(cfg, job(500, 0, 250))
+    part = grid.part_cost_seconds(cfg, "n500_a")
+    sweep["cost_ratio"] = ratio / 4
+    after = grid.runtime_minutes(cfg, job(500, 0, 250))
+    assert after == math.ceil(3 * (model["job_overhead_seconds"] + 250 * model[
+        "seconds_per_trial"]["paper"][500] * ratio / 4) / 60) and after < before / 3
+    chunks = len(grid.part_chunks(cfg, "n500_a"))
+    overhead = chunks * model["job_overhead_seconds"]
+    assert grid.part_cost_seconds(cfg, "n500_a") == pytest.approx(
+        overhead + (part - overhead) / 4)
+    # a result-neutral key: the chunks (their settings hash) do not change
+    assert grid.settings_hash(sweep, 1) == grid.settings_hash(
+        {k: v for k, v in sweep.items() if k != "cost_ratio"}, 1)
