@@ -10,15 +10,11 @@
 # simulation job costs ~1.5 core-s besides its trials (interpreter, imports, kernel cache,
 # file; `pipeclog bench`). Results do not depend on the chunking.
 # Engine settings: the paper preset (Methods: dt = 5e-4 s, N_s = 2000 discharge steps, clog
-# below 1e-6 m/s): paper_checks/speed_accuracy.md finds no cheaper preset whose J matches a
-# converged reference better (every preset, this one included, is within ~0.05). n_scan, whose
-# only figure is J, deposits its beds with the fast preset's settings (see there): at N = 500,
-# where its jobs cost most, the fast preset itself moves J (-0.04 against paper) but its
-# deposition alone does not.
+# below 1e-6 m/s) for every sweep: paper_checks/speed_accuracy.md finds no cheaper preset whose
+# J matches a converged reference better (every preset, this one included, is within ~0.05).
 #
-# The campaign (~11 core-hours projected by the cost model, n40 included: ~6 h on 2 cores,
-# more as measured) runs in parts (`campaign` below), each within ~1 h on 2 cores; a part's
-# chunks are archived in
+# The campaign (~29 core-hours projected by `pipeclog bench`: ~15 h on 2 cores) runs in parts
+# (`campaign` below), each within ~1 h on 2 cores; a part's chunks are archived in
 # paper_checks/paper/campaign/<part>.npz and committed, so the parts can run in any order, on
 # any machine, and later runs restore them instead of simulating:
 #   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml   # one part; commit
@@ -45,21 +41,7 @@ sweeps:
     trials: {default: 500, 500: 300}
     chunk: 100
     observables: [core, arch]
-    # J only (Fig. 2(a)): the paper preset's discharge after the fast preset's deposition (dt =
-    # 1e-3 s, tol = 1e-3 tested every 10 sweeps, its step cap for the same 3 s): the power
-    # study's `dep_fast`, whose J is equivalent to the paper preset's at every scene, N = 50
-    # and N = 500 (paper_checks/speed_accuracy.md, "Against the `paper` preset"), at 0.22-0.27
-    # times its cost (cost_ratio: its 1.86 against 8.35 core-s per N = 500 trial, and 0.05
-    # against 0.2 at N = 50; most of a trial is the deposition's landing shocks). Not for the
-    # sweeps whose arches and forces are figures, nor for the onset sweeps: that deposition
-    # releases the bed still creeping (~6e-6 m/s), and a bare three-disk arch then falls even
-    # at 1.3 times its threshold friction.
     accuracy: paper
-    deposition_dt: 1.0e-3
-    deposition_tol: 1.0e-3
-    deposition_check_every: 10
-    max_settle_steps: 3000
-    cost_ratio: 0.23
   mu_scan:
     description: "Fig. 2(b,c), S1, S2, S4-S6: J(D/d) and arches for all mu at N = 50, d = 10 mm"
     d: 0.01
@@ -150,10 +132,10 @@ sweeps:
     observables: [core]
     accuracy: paper
     sweep_figure: false
-# The campaign's parts: each a set of grid points, ~0.5-1.0 core-hours as the cost model
-# projects them (each preset's measured cost per N at D/d = 2.6, times the sweep's
-# cost_ratio); measured, the first part cost ~2x its projection (flowing trials at small D/d
-# run longer), so each stays within ~1 h on 2 cores. Bulk
+# The campaign's parts: each a set of grid points, ~0.4-1.9 core-hours as the cost model
+# projects them (the paper preset's measured cost per N at D/d = 2.6); measured, the first
+# part cost ~2x its projection (flowing trials at small D/d run longer), so each stays within
+# ~2 h on 2 cores. Bulk
 # contacts are archived only where Fig. S6 reads them (n40_d10 at its D/d family, mu_scan at
 # D/d = 2.7).
 campaign:
@@ -184,14 +166,26 @@ campaign:
       - {sweep: n_scan, select: {N: [100]}}
       - {sweep: onset_N, select: {N: [100]}}
     n_d:
-      - {sweep: n_scan, select: {N: [200]}}
+      - {sweep: n_scan, select: {N: [200], D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6]}}
     n_e:
+      - {sweep: n_scan, select: {N: [200], D_over_d: [2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]}}
+    n_f:
       - {sweep: onset_N, select: {N: [200]}}
     n500_a:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.0, 2.1, 2.2, 2.3]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2, 2.1]}}
     n500_b:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.4, 2.5, 2.55, 2.6]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.2, 2.3]}}
     n500_c:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.65, 2.7, 2.73, 2.75]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.4, 2.5]}}
     n500_d:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.8, 2.85, 2.9, 2.95, 3.0]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.55, 2.6]}}
+    n500_e:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.65, 2.7]}}
+    n500_f:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.73, 2.75]}}
+    n500_g:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.8, 2.85]}}
+    n500_h:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.9, 2.95]}}
+    n500_i:
+      - {sweep: n_scan, select: {N: [500], D_over_d: [3]}}

@@ -85,22 +85,6 @@ def test_paper_config_is_table2():
         assert sweep["accuracy"] == "paper"
 
 
-def test_the_campaigns_n_scan_runs_the_setting_the_study_measured_against_paper():
-    # config/paper.yaml's n_scan deposits with the fast preset's settings: exactly the power
-    # study's dep_fast (its J paired against the paper preset), and every other sweep is the
-    # paper preset as it is
-    from pipeclog import power
-
-    cfg = grid.load_config(CONFIGS / "paper.yaml")["sweeps"]
-    study = yaml.safe_load((CONFIGS / "speed_accuracy.yaml").read_text())["power"]
-    block = power.block_with_defaults(study)
-    assert grid.engine_settings(cfg["n_scan"]) == power.engine_of(block, "dep_fast")
-    assert grid.engine_settings(cfg["n_scan"]) != power.engine_of(block, "paper")
-    for name, sweep in cfg.items():
-        if name != "n_scan":
-            assert grid.engine_settings(sweep) == power.engine_of(block, "paper"), name
-
-
 def test_paper_campaign_parts_cover_every_point_once():
     config = grid.load_config(CONFIGS / "paper.yaml")
     config["name"] = "paper"

@@ -14,7 +14,7 @@ from pipeclog import bench, grid
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def job(N, start, stop, sweep="n40_d10"):  # a paper-preset sweep (N comes from the job)
+def job(N, start, stop, sweep="n_scan"):
     return SimpleNamespace(sweep=sweep, N=N, start=start, stop=stop, d="0.01", D_over_d="2.6",
                            mu="0.4")
 
@@ -55,7 +55,7 @@ def test_the_presets_are_priced_apart():
     assert fast == 1.22 and paper == 11.1
     assert fine == pytest.approx(9.07 * paper)  # speed_accuracy.md's ratio at N = 50
     cfg = paper_config()
-    cfg["sweeps"]["n40_d10"]["accuracy"] = "fast"
+    cfg["sweeps"]["n_scan"]["accuracy"] = "fast"
     assert grid.runtime_minutes(cfg, job(500, 0, 250)) == math.ceil(
         3 * (model["job_overhead_seconds"] + 250 * fast) / 60)
 
@@ -131,10 +131,10 @@ def test_a_sweep_with_its_own_measured_cost_ratio_is_priced_with_it():
     model = grid.load_cost_model()
     sweep = cfg["sweeps"]["n_scan"]
     ratio = float(sweep.get("cost_ratio", 1.0))
-    before = grid.runtime_minutes(cfg, job(500, 0, 250, "n_scan"))
+    before = grid.runtime_minutes(cfg, job(500, 0, 250))
     part = grid.part_cost_seconds(cfg, "n500_a")
     sweep["cost_ratio"] = ratio / 4
-    after = grid.runtime_minutes(cfg, job(500, 0, 250, "n_scan"))
+    after = grid.runtime_minutes(cfg, job(500, 0, 250))
     assert after == math.ceil(3 * (model["job_overhead_seconds"] + 250 * model[
         "seconds_per_trial"]["paper"][500] * ratio / 4) / 60) and after < before / 3
     chunks = len(grid.part_chunks(cfg, "n500_a"))
