@@ -15,9 +15,10 @@
 # Paired against this preset (the power study, 2048 pairs at N = 500, D/d = 2.48), the fast
 # preset moves J by -0.017 [-0.047, +0.014] at N = 500 (and by at most 0.015 at N = 50) at a
 # sixth of the cost: equivalent at a 0.05 margin. n_scan's N = 500 points, which only Fig. 2(a)
-# and the drop at 2.73 read, could run it (~2 core-hours projected instead of ~16), once a sweep can
-# set its engine per N; its other points feed the pooled onset and arch claims, where the fast
-# preset is known wrong (a bare three-disk arch does not hold below 1.3 times its threshold).
+# and the drop at 2.73 read, could run it (~2 core-hours projected instead of ~16), once a
+# sweep can set its engine per N; its other points feed the pooled onset and arch claims,
+# where the fast preset is known wrong (a bare three-disk arch does not hold below 1.3 times
+# its threshold).
 #
 # The campaign (~29 core-hours projected by `pipeclog bench`: ~15 h on 2 cores) runs in parts
 # (`campaign` below), each within ~1 h on 2 cores; a part's chunks are archived in
