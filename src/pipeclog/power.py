@@ -711,13 +711,14 @@ def against_section(vs: xr.Dataset, acc: dict | None) -> str:
             cells.append(f"{vs['dJ'].values[a, k]:+.3f} [{vs['dJ_low'].values[a, k]:+.3f}, "
                          f"{vs['dJ_high'].values[a, k]:+.3f}]"
                          + ("" if hw <= w + 1e-12 else " *wide*"))
-        per_n = [f"N = {n}: {verdict(vs, a, Ns == n)}" for n in sorted({int(x) for x in Ns})
+        per_n = [(n, verdict(vs, a, Ns == n)) for n in sorted({int(x) for x in Ns})
                  if (compared(vs, a) & (Ns == n)).any()]
         lines.append(f"| {'**' + sid + '**' if is_preset(vs, sid) else sid} | "
-                     + " | ".join(cells) + f" | {'; '.join(per_n)} |")
+                     + " | ".join(cells) + " | "
+                     + "; ".join(f"N = {n}: {v}" for n, v in per_n) + " |")
         ok, why = passes_deterministic(vs, acc, a)
-        if any(v.endswith("equivalent") for v in per_n):
-            at = ", ".join(v.split(":")[0] for v in per_n if v.endswith("equivalent"))
+        at = ", ".join(f"N = {n}" for n, v in per_n if v == "equivalent")
+        if at:
             texts.append(f"- `{sid}` ({_cost(vs, a):.3f} core-s per trial at N = "
                          f"{vs.attrs['N']}) may stand in for `{ref}` for J at {at} (every "
                          f"interval inside +-{margin:g})"
