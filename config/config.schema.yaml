@@ -406,10 +406,14 @@ $defs:
           settle_seconds: {type: number, minimum: 0.0, maximum: 100.0, description: "deposition time at most (s)"}
           discharge_seconds: {type: number, minimum: 0.0, maximum: 100.0, description: "discharge time at most (s)"}
       accuracy:
-        type: string
-        enum: [fast, paper, fine]
+        description: "engine preset of the rigid model (pipeclog.settings.PRESETS): one for every N, or a mapping N -> preset (a 'default' key, else paper, covers the other N; each N's chunks then carry their own settings hash); the keys below override it"
         default: paper
-        description: "engine preset of the rigid model (pipeclog.settings.PRESETS); the keys below override it"
+        oneOf:
+          - {type: string, enum: [fast, paper, fine]}
+          - type: object
+            minProperties: 1
+            propertyNames: {pattern: "^([0-9]+|default)$"}
+            additionalProperties: {type: string, enum: [fast, paper, fine]}
       cost_ratio:
         type: number
         exclusiveMinimum: 0.0

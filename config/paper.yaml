@@ -10,18 +10,19 @@
 # simulation job costs ~1.5 core-s besides its trials (interpreter, imports, kernel cache,
 # file; `pipeclog bench`). Results do not depend on the chunking.
 # Engine settings: the paper preset (Methods: dt = 5e-4 s, N_s = 2000 discharge steps, clog
-# below 1e-6 m/s) for every sweep: paper_checks/speed_accuracy.md finds no cheaper preset whose
-# J matches a converged reference better (every preset, this one included, is within ~0.05).
-# Paired against this preset (the power study, 2048 pairs at N = 500, D/d = 2.48), the fast
-# preset moves J by -0.017 [-0.047, +0.014] at N = 500 (and by at most 0.015 at N = 50) at a
-# sixth of the cost: equivalent at a 0.05 margin. n_scan's N = 500 points, which only Fig. 2(a)
-# and the drop at 2.73 read, could run it (~2 core-hours projected instead of ~16), once a
-# sweep can set its engine per N; its other points feed the pooled onset and arch claims,
-# where the fast preset is known wrong (a bare three-disk arch does not hold below 1.3 times
-# its threshold).
+# below 1e-6 m/s) everywhere but n_scan's N = 500 points, which run the fast preset
+# (`accuracy: {default: paper, 500: fast}`): paired against the paper preset in the power
+# study (paper_checks/speed_accuracy.md; 2048 pairs at N = 500, D/d = 2.48) it moves J by
+# -0.017 [-0.047, +0.014] at a sixth of the cost (and by at most 0.015 at N = 50): equivalent
+# in J at a 0.05 margin. It does change the packing and the arch angles (Kolmogorov-Smirnov
+# p < 1e-40 for phi_b and theta at N = 500), and a bare three-disk arch does not hold with it
+# below 1.3 times its friction threshold; so it runs only where J alone is read: n_scan's
+# N = 500 points feed Fig. 2(a) and the drop at 2.73 (paper_checks/published.yaml), and the
+# arch claims read n_scan at N <= 200 only. The onset and arch claims' points stay at paper.
 #
-# The campaign (~29 core-hours projected by `pipeclog bench`: ~15 h on 2 cores) runs in parts
-# (`campaign` below), each within ~1 h on 2 cores; a part's chunks are archived in
+# The campaign (11.6 core-hours projected by the cost model, `campaign_status`; the first part,
+# n40, cost 3x its projection, BENCHMARKS.md) runs in parts (`campaign` below), each projected
+# at 0.4-1.4 core-hours; a part's chunks are archived in
 # paper_checks/paper/campaign/<part>.npz and committed, so the parts can run in any order, on
 # any machine, and later runs restore them instead of simulating:
 #   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml   # one part; commit
@@ -48,7 +49,7 @@ sweeps:
     trials: {default: 500, 500: 300}
     chunk: 100
     observables: [core, arch]
-    accuracy: paper
+    accuracy: {default: paper, 500: fast}  # see "Engine settings" above
   mu_scan:
     description: "Fig. 2(b,c), S1, S2, S4-S6: J(D/d) and arches for all mu at N = 50, d = 10 mm"
     d: 0.01
@@ -178,21 +179,12 @@ campaign:
       - {sweep: n_scan, select: {N: [200], D_over_d: [2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]}}
     n_f:
       - {sweep: onset_N, select: {N: [200]}}
+    # n_scan's N = 500 at the fast preset: ~0.4 core-hours projected a part
     n500_a:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2, 2.1]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.0, 2.1, 2.2, 2.3]}}
     n500_b:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.2, 2.3]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.4, 2.5, 2.55, 2.6]}}
     n500_c:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.4, 2.5]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.65, 2.7, 2.73, 2.75, 2.8]}}
     n500_d:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.55, 2.6]}}
-    n500_e:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.65, 2.7]}}
-    n500_f:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.73, 2.75]}}
-    n500_g:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.8, 2.85]}}
-    n500_h:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [2.9, 2.95]}}
-    n500_i:
-      - {sweep: n_scan, select: {N: [500], D_over_d: [3]}}
+      - {sweep: n_scan, select: {N: [500], D_over_d: [2.85, 2.9, 2.95, 3.0]}}

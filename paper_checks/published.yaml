@@ -412,7 +412,9 @@ claims:
       our 0.05 rad; the per-mu means are the measurement to compare with its figure.
 
   # decision: "clogging is mediated by a three-particle arch" for 2 < D/d < 3: the share of
-  # clogs with an identified arch whose arch has three disks, within 0.05 of 1. Kept.
+  # clogs with an identified arch whose arch has three disks, within 0.05 of 1. Kept. n_scan
+  # counts at N <= 200 only: config/paper.yaml runs its N = 500 points at the fast preset,
+  # which leaves J unchanged but not the arches (config/paper.yaml, "Engine settings").
   - id: three_disk_arches
     claim: Every clog for 2 < D/d < 3 is mediated by a three-disk arch.
     source: Results (discussion of Fig. 3); Fig. 3(c)
@@ -420,7 +422,12 @@ claims:
     published: 1.0
     statistic: {kind: arch_share, size: 3, open_range: [2.0, 3.0]}
     data:
-      - {sweep: n_scan}
+      - {sweep: n_scan, select: {N: 25}}
+      - {sweep: n_scan, select: {N: 40}}
+      - {sweep: n_scan, select: {N: 50}}
+      - {sweep: n_scan, select: {N: 75}}
+      - {sweep: n_scan, select: {N: 100}}
+      - {sweep: n_scan, select: {N: 200}}
       - {sweep: mu_scan}
       - {sweep: n40_d10}
       - {sweep: n40_d12}

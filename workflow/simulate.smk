@@ -22,7 +22,7 @@ rule simulate:
     benchmark:
         "results/{cfg}/benchmarks/simulate/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.tsv"
     params:
-        accuracy=lambda w: config["sweeps"][w.sweep]["accuracy"],
+        accuracy=lambda w: grid.accuracy_at(config["sweeps"][w.sweep], w.N),
         engine=lambda w: grid.engine_json(config, w.sweep),
         observables=lambda w: " ".join(grid.observables(config["sweeps"][w.sweep])),
         seed=config["seed"],

@@ -338,21 +338,23 @@ def _cost(cost_per_N, N):
 
 def presets_of(cfg_path):
     cfg = load_config(cfg_path)
-    return {sw.get("accuracy", "paper") for sw in (cfg.get("sweeps") or {}).values()}
+    return {grid.accuracy_at(sw, N) for sw in (cfg.get("sweeps") or {}).values()
+            for N in sw.get("N", [])}
 
 
 def project(cfg_path, costs, accuracy=None):
     """(core-seconds of a config's trials, number of simulation jobs) from per-N costs of
-    each sweep's preset (``costs[preset][N]``) times its ``cost_ratio``
+    each sweep's preset at that N (``costs[preset][N]``, ``grid.accuracy_at``) times its
+    ``cost_ratio``
     (``grid.cost_ratio``), or of the preset ``accuracy`` for every sweep. Job start-up
     (`job_overhead`) comes on top per job; plotting is not included."""
     cfg = load_config(cfg_path)
     total = 0.0
     jobs = 0
     for sweep in (cfg.get("sweeps") or {}).values():
-        cost = costs[accuracy or sweep.get("accuracy", "paper")]
         ratio = 1.0 if accuracy else grid.cost_ratio(sweep)
         for N, _Dd, _mu, t, nj in sweep_points({"sweeps": {"s": sweep}}):
+            cost = costs[accuracy or grid.accuracy_at(sweep, N)]
             total += _cost(cost, N) * t * ratio
             jobs += nj
     return total, jobs
@@ -372,24 +374,24 @@ def run_point_costs(results, run_cfg_path, job_s):
     root = Path(results) / "benchmarks" / "simulate"
     if not root.is_dir():
         raise FileNotFoundError(f"--from-run {results}: no {root} (run the workflow first)")
-    presets = {name: sw.get("accuracy", "paper")
-               for name, sw in grid.load_config(run_cfg_path)["sweeps"].items()}
+    sweeps = grid.load_config(run_cfg_path)["sweeps"]
     sums = {}
     total = 0.0
     jobs = 0
     for f in sorted(root.glob("*/*/*.tsv")):
         m = _CHUNK_NAME.search(f.name)
         sweep = f.parent.parent.name
-        if not m or sweep not in presets:
+        if not m or sweep not in sweeps:
             continue
+        pre = grid.accuracy_at(sweeps[sweep], int(m["N"]))
         lines = f.read_text().splitlines()
         header, values = lines[0].split("\t"), lines[-1].split("\t")
         cpu = float(values[header.index("cpu_time")])
         trials = int(m["b"]) - int(m["a"])
         # a point simulated by sweeps of different presets keeps the first preset read
         key = (float(m["d"]), float(m["Dd"]), float(m["mu"]), int(m["N"]))
-        c, t, pre = sums.get(key, (0.0, 0, presets[sweep]))
-        if pre == presets[sweep]:
+        c, t, first = sums.get(key, (0.0, 0, pre))
+        if first == pre:
             sums[key] = (c + max(cpu - job_s, 0.0), t + trials, pre)
         total += cpu
         jobs += 1
@@ -411,9 +413,9 @@ def project_from_run(cfg_path, costs, per_point, accuracy=None):
     measured = 0
     trials = 0
     for sweep in (cfg.get("sweeps") or {}).values():
-        target = accuracy or sweep.get("accuracy", "paper")
         d = float(sweep["d"])
         for N, Dd, mu, t, _ in sweep_points({"sweeps": {"s": sweep}}):
+            target = accuracy or grid.accuracy_at(sweep, N)
             hit = per_point.get((d, Dd, mu, N))
             if hit and hit[1] in costs and target in costs:
                 total += t * hit[0] * _cost(costs[target], N) / _cost(costs[hit[1]], N)

@@ -17,7 +17,6 @@ outcomes differ (Wilson 95%).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 import numpy as np
@@ -29,7 +28,7 @@ from .stats import newcombe_paired_difference, outcome_counts, paired_counts, wi
 
 
 def settings(ds) -> dict:
-    return json.loads(ds.attrs.get("engine_settings", "{}"))
+    return io.engine_settings(ds)
 
 
 def is_soft(ds) -> bool:

@@ -284,6 +284,14 @@ def check_config(config: dict) -> dict:
                     f"config key {where}.trials: no trial count for N={missing} "
                     "(give each N or a 'default')"
                 )
+        accuracy = sweep.get("accuracy")
+        if isinstance(accuracy, dict):
+            accuracy = sweep["accuracy"] = {str(k): v for k, v in accuracy.items()}
+            extra = [k for k in accuracy if k != "default" and int(k) not in sweep["N"]]
+            if extra:
+                raise ConfigError(
+                    f"config key {where}.accuracy: N={extra} not in {where}.N {sweep['N']}"
+                )
         grid_keys = {(_seed_key(x), _seed_key(m), int(n)) for x, m, n in points(sweep)}
         for e in sweep.get("extra_trials", []):
             if (_seed_key(e["D_over_d"]), _seed_key(e["mu"]), int(e["N"])) not in grid_keys:
@@ -292,7 +300,8 @@ def check_config(config: dict) -> dict:
                     f"mu={e['mu']}, N={e['N']} is not a grid point of the sweep"
                 )
         try:
-            engine_settings(sweep)
+            for N in sweep["N"]:
+                engine_settings(sweep, N)
             for D_over_d in sweep["D_over_d"]:
                 for mu in sweep["mu"]:
                     for N in sweep["N"]:
@@ -349,7 +358,7 @@ def part_cost_seconds(config: dict, part: str, model: dict | None = None) -> flo
     total = 0.0
     for piece in config["campaign"]["parts"][part]:
         sweep = config["sweeps"][piece["sweep"]]
-        per_trial = {N: trial_cost_seconds(N, sweep.get("accuracy", "paper"), model)
+        per_trial = {N: trial_cost_seconds(N, accuracy_at(sweep, N), model)
                      * cost_ratio(sweep) for N in sweep["N"]}
         for D_over_d, mu, N in part_points(sweep, piece.get("select")):
             for a, b in chunk_ranges(sweep, N, D_over_d, mu):
@@ -380,15 +389,37 @@ def part_hashes(config: dict, part: str) -> list[str]:
     return sorted({Path(p).parent.name for p in part_chunks(config, part)})
 
 
-def engine_settings(sweep: dict):
-    """The sweep's engine settings: EngineSettings (rigid, a preset and overrides) or, with
-    ``model: soft``, pipeclog.soft_model.SoftSettings."""
+def accuracy_at(sweep: dict, N: int) -> str:
+    """The sweep's engine preset at N: ``accuracy`` names one preset for every N, or maps N to
+    a preset (a 'default' key, else the paper preset, covers the other N)."""
+    accuracy = sweep.get("accuracy", "paper")
+    if isinstance(accuracy, dict):
+        return str(accuracy.get(str(int(N)), accuracy.get(int(N),
+                                                          accuracy.get("default", "paper"))))
+    return str(accuracy)
+
+
+def accuracy_per_N(sweep: dict) -> bool:
+    """Whether the sweep's preset depends on N (``accuracy`` a mapping of two or more
+    presets over its N)."""
+    return len({accuracy_at(sweep, N) for N in sweep["N"]}) > 1
+
+
+def engine_settings(sweep: dict, N: int | None = None):
+    """The sweep's engine settings at N: EngineSettings (rigid, its preset at N and the
+    overrides) or, with ``model: soft``, pipeclog.soft_model.SoftSettings. N may be left out
+    only when the preset is the same for every N."""
     if sweep.get("model", "rigid") == "soft":
         from .soft_model import SoftSettings
 
         return SoftSettings(**(sweep.get("soft") or {}))
+    if N is None:
+        if isinstance(sweep.get("accuracy"), dict):
+            raise ValueError(f"accuracy={sweep['accuracy']} sets the preset per N: "
+                             "the engine settings need an N")
+        N = 0
     overrides = {k: sweep[k] for k in ENGINE_KEYS if k in sweep}
-    return preset(sweep.get("accuracy", "paper"), **overrides)
+    return preset(accuracy_at(sweep, N), **overrides)
 
 
 def trials_for(sweep: dict, N: int) -> int:
@@ -462,10 +493,11 @@ def observables(sweep: dict) -> list[str]:
     return groups if "core" in groups else ["core", *groups]
 
 
-def settings_spec(sweep: dict, seed: int) -> dict:
-    """Everything besides point and trial index that decides a chunk's content."""
+def settings_spec(sweep: dict, seed: int, N: int | None = None) -> dict:
+    """Everything besides point and trial index that decides a chunk's content (of a chunk
+    of N disks: the preset may depend on N, ``accuracy_at``)."""
     spec = {
-        "engine": engine_settings(sweep).as_dict(),
+        "engine": engine_settings(sweep, N).as_dict(),
         "seed": int(seed),
         "observables": observables(sweep),
     }
@@ -475,8 +507,10 @@ def settings_spec(sweep: dict, seed: int) -> dict:
     return spec
 
 
-def settings_hash(sweep: dict, seed: int) -> str:
-    return config_hash(settings_spec(sweep, seed))[:10]
+def settings_hash(sweep: dict, seed: int, N: int | None = None) -> str:
+    """The hash of ``settings_spec``: the chunk directory. A sweep whose preset is the same
+    for every N has one hash, whichever way ``accuracy`` names it."""
+    return config_hash(settings_spec(sweep, seed, N))[:10]
 
 
 def points(sweep: dict):
@@ -489,11 +523,12 @@ def points(sweep: dict):
 def chunk_paths(config: dict, name: str, points_wanted=None) -> list[str]:
     """The chunk files of a sweep (of its points in ``points_wanted``, if given)."""
     sweep = config["sweeps"][name]
-    h = settings_hash(sweep, config.get("seed", DEFAULT_SEED))
+    hashes = {N: settings_hash(sweep, config.get("seed", DEFAULT_SEED), N) for N in sweep["N"]}
     out = []
     for D_over_d, mu, N in points(sweep):
         if points_wanted is not None and (D_over_d, mu, N) not in points_wanted:
             continue
+        h = hashes[N]
         for a, b in chunk_ranges(sweep, N, D_over_d, mu):
             out.append(
                 CHUNK.format(
@@ -540,7 +575,7 @@ def runtime_minutes(config: dict, wildcards) -> int:
                                       / (threads x 0.9 if threads > 1))
 
     ``cost(N, preset)``: core-seconds per trial measured by ``pipeclog bench`` for the sweep's
-    ``accuracy`` preset (``trial_cost_seconds``; src/pipeclog/costs.yaml, or the file
+    preset at N (``accuracy_at``, ``trial_cost_seconds``; src/pipeclog/costs.yaml, or the file
     ``jobs.cost_file`` names), start-up the bench's measured job overhead; 0.9 the measured
     parallel efficiency of a batch (92-94% on 2 cores). Config keys (all optional):
     ``jobs.runtime_safety`` (default 3: the bench prices one D/d per N, other D/d cost up to
@@ -549,7 +584,7 @@ def runtime_minutes(config: dict, wildcards) -> int:
     slower than the measuring machine the cluster's nodes are)."""
     jobs = config.get("jobs") or {}
     sweep = (config.get("sweeps") or {}).get(getattr(wildcards, "sweep", None)) or {}
-    accuracy = sweep.get("accuracy", "paper")
+    accuracy = accuracy_at(sweep, int(wildcards.N))
     trials = int(wildcards.stop) - int(wildcards.start)
     threads = max(1, int(jobs.get("threads", 1)))
     model = load_cost_model(jobs.get("cost_file"))

@@ -395,6 +395,21 @@ def provenance_attrs(title: str, command=None, **extra) -> dict:
     return attrs
 
 
+def engine_settings(ds, N: int | None = None) -> dict:
+    """A dataset's engine settings (its ``engine_settings`` attribute, {} if none): at N for
+    a sweep whose preset depends on N ({"by_N": {N: settings}}, pipeline.aggregate); without
+    N, the settings that every N shares."""
+    raw = ds.attrs.get("engine_settings")
+    settings = json.loads(raw) if raw else {}
+    if "by_N" not in settings:
+        return settings
+    per = settings["by_N"]
+    if N is not None:
+        return dict(per[str(int(N))])
+    first, *rest = per.values()
+    return {k: v for k, v in first.items() if all(r.get(k) == v for r in rest)}
+
+
 def describe_provenance(path) -> str:
     """How a file was made and how to regenerate it (for ``pipeclog provenance FILE``)."""
     ds = open_dataset(path)

@@ -46,6 +46,9 @@ from .stats import outcome_counts, wilson
 
 CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash", "mu_w",
               "dispersity", "size_distribution")
+# what a sweep whose preset depends on N (config ``accuracy: {N: preset}``, grid.accuracy_at)
+# lets differ between its N, and only between them
+PER_N = ("engine_settings", "settings_hash")
 COST = ("wall_seconds", "core_seconds", "cpu_seconds")
 
 
@@ -137,8 +140,8 @@ def _sizes(point) -> dict:
     return {"dispersity": float(point.dispersity), "size_distribution": point.size_distribution}
 
 
-def _check_consistent(chunks, paths):
-    for key in (*CONSISTENT, "d"):
+def _check_consistent(chunks, paths, keys=(*CONSISTENT, "d")):
+    for key in keys:
         values = {}
         for ds, path in zip(chunks, paths, strict=True):
             v = float(ds["d"]) if key == "d" else ds.attrs.get(key)
@@ -157,7 +160,12 @@ def aggregate(
     if not paths:
         raise ValueError("aggregate: no chunk files given")
     chunks = [io.open_dataset(p, kind="chunk") for p in paths]
-    _check_consistent(chunks, paths)
+    cfg = (
+        sweep_config
+        if isinstance(sweep_config, str) or sweep_config is None
+        else (io.canonical_json(sweep_config))
+    )
+    by_N = _settings_by_N(chunks, paths, json.loads(cfg) if cfg else {})
     axes = {k: np.unique([c[k].values for c in chunks]) for k in io.POINT_DIMS}
     axes["trial"] = np.unique(np.concatenate([c["trial"].values for c in chunks]))
     shape = tuple(len(v) for v in axes.values())
@@ -199,15 +207,11 @@ def aggregate(
         out[name] = (io.POINT_DIMS, arr)
     _add_counts(out)
     attrs = {k: chunks[0].attrs.get(k, "") for k in CONSISTENT}
+    attrs.update(by_N)
     for key in ("mu_w", "dispersity", "size_distribution"):
         if attrs[key] == "":
             del attrs[key]  # mu_w = mu_p = mu; monodisperse disks
     commits = sorted({c.attrs.get("git_commit", "unknown") for c in chunks})
-    cfg = (
-        sweep_config
-        if isinstance(sweep_config, str) or sweep_config is None
-        else (io.canonical_json(sweep_config))
-    )
     out.attrs = io.provenance_attrs(
         f"pipeclog sweep {sweep or '-'}: clogging of disks in a 2D vertical pipe",
         command=command,
@@ -220,6 +224,33 @@ def aggregate(
         **({"regenerate": regenerate} if regenerate else {}),
     )
     return io.annotate(out)
+
+
+def _settings_by_N(chunks, paths, sweep_config: dict) -> dict:
+    """Check that the chunks agree on what decides their content, and return the sweep's
+    per-N attributes: none when they agree on everything. A sweep whose config sets its preset
+    per N (``accuracy`` a mapping) may differ in engine settings and settings hash between N,
+    never within one; its ``engine_settings`` attribute is then {"by_N": {N: settings}} (JSON)
+    and its ``settings_hash`` "N=<N>:<hash>" pairs, space-separated."""
+    if not isinstance(sweep_config.get("accuracy"), dict):
+        _check_consistent(chunks, paths)
+        return {}
+    _check_consistent(chunks, paths, keys=(*(k for k in CONSISTENT if k not in PER_N), "d"))
+    groups = {}
+    for c, path in zip(chunks, paths, strict=True):
+        groups.setdefault(int(c["N"]), ([], []))
+        groups[int(c["N"])][0].append(c)
+        groups[int(c["N"])][1].append(path)
+    for cs, ps in groups.values():
+        _check_consistent(cs, ps, keys=PER_N)
+    first = {N: groups[N][0][0].attrs for N in sorted(groups)}
+    if len({a.get("engine_settings") for a in first.values()}) == 1:
+        return {}
+    return {
+        "engine_settings": io.canonical_json(
+            {"by_N": {str(N): json.loads(a["engine_settings"]) for N, a in first.items()}}),
+        "settings_hash": " ".join(f"N={N}:{a['settings_hash']}" for N, a in first.items()),
+    }
 
 
 def _gather_samples(out, chunks, where, shape, sample):

@@ -85,6 +85,12 @@ def test_projection_counts_every_trial_and_job_of_a_config(tmp_path):
     cfg_path.write_text(HAND_CONFIG + "    cost_ratio: 0.25\n")
     assert bench.project(cfg_path, costs) == (pytest.approx(13.0 + 10.0, rel=1e-12), 12)
     assert bench.project(cfg_path, costs, "fast") == (pytest.approx(13.0 + 45.0, rel=1e-12), 12)
+    # a preset per N: sweep a paper at N = 20 (2.0 s a trial), fast at N = 10 as before:
+    # 2 points x (4 x 0.5 + 3 x 2.0) = 16
+    cfg_path.write_text(HAND_CONFIG.replace("    accuracy: fast\n",
+                                            "    accuracy: {default: fast, 20: paper}\n"))
+    assert bench.project(cfg_path, costs) == (pytest.approx(16.0 + 40.0, rel=1e-12), 12)
+    assert bench.presets_of(cfg_path) == {"fast", "paper"}
     # between measured sizes the cost is interpolated on the log-log line: at the geometric
     # mean of 10 and 20 it is the geometric mean of the costs
     assert bench._cost(costs["fast"], np.sqrt(200.0)) == pytest.approx(np.sqrt(0.75), rel=1e-12)

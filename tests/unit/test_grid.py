@@ -82,7 +82,10 @@ def test_paper_config_is_table2():
             # the onset_* refinement points (ours, for the checks): 256 trials a point
             want = 256 if name.startswith("onset_") else (300 if N == 500 else 500)
             assert grid.trials_for(sweep, N) == want
-        assert sweep["accuracy"] == "paper"
+            # the paper preset, but where the power study found the fast one J-equivalent and
+            # only J is read (config/paper.yaml, "Engine settings")
+            fast = (name, N) == ("n_scan", 500)
+            assert grid.accuracy_at(sweep, N) == ("fast" if fast else "paper"), (name, N)
 
 
 def test_paper_campaign_parts_cover_every_point_once():
@@ -162,6 +165,16 @@ BAD = [
         lambda c: c["sweeps"]["s"].update(trials={20: 3, 30: 1}),
         r"sweeps\.s\.trials: N=\['30'\] not in",
     ),
+    (
+        "accuracy map, unknown preset",
+        lambda c: c["sweeps"]["s"].update(accuracy={"default": "paper", 20: "best"}),
+        r"sweeps\.s\.accuracy",
+    ),
+    (
+        "accuracy map extra N",
+        lambda c: c["sweeps"]["s"].update(accuracy={"default": "paper", 30: "fast"}),
+        r"sweeps\.s\.accuracy: N=\['30'\] not in",
+    ),
     ("bad sweep name", lambda c: c["sweeps"].update({"2x": c["sweeps"]["s"]}), r"2x"),
     (
         "extra trials off the grid",
@@ -236,6 +249,47 @@ def test_settings_hash_is_per_sweep():
     # the chunk layout ignores trials and free text: only physics moves a sweep
     changed["sweeps"]["a"]["description"] = "x"
     assert grid.chunk_paths(changed, "a") == grid.chunk_paths(config, "a")
+
+
+def test_accuracy_per_N_gives_each_N_its_presets_chunks_and_price():
+    """accuracy {default: paper, 40: fast}: the N = 20 chunks are the paper sweep's (same
+    settings hash), the N = 40 ones the fast sweep's; each N is priced at its own preset."""
+    def sweep_with(accuracy):
+        config = base()
+        config["sweeps"]["s"].update(N=[20, 40], accuracy=accuracy)
+        return check(config)
+
+    mixed = sweep_with({"default": "paper", 40: "fast"})
+    paper, fast = sweep_with("paper"), sweep_with("fast")
+    s = mixed["sweeps"]["s"]
+    assert grid.accuracy_per_N(s) and not grid.accuracy_per_N(paper["sweeps"]["s"])
+    assert [grid.accuracy_at(s, N) for N in (20, 40)] == ["paper", "fast"]
+    assert grid.engine_settings(s, 40) == grid.engine_settings(fast["sweeps"]["s"])
+    assert grid.engine_settings(s, 20) != grid.engine_settings(s, 40)
+    with pytest.raises(ValueError, match="per N"):
+        grid.engine_settings(s)
+
+    def at(config, N):
+        return {p for p in grid.chunk_paths(config, "s") if f"_N{N}_" in p}
+
+    assert at(mixed, 20) == at(paper, 20) and at(mixed, 40) == at(fast, 40)
+    assert at(mixed, 20).isdisjoint(at(fast, 20))
+    # without a default key the other N run the paper preset, the schema's default
+    assert grid.accuracy_at(sweep_with({40: "fast"})["sweeps"]["s"], 20) == "paper"
+    # the price of a job follows its N's preset (cost model: src/pipeclog/costs.yaml)
+    from types import SimpleNamespace
+
+    model = grid.load_cost_model()
+
+    def minutes(config, N):
+        config["jobs"] = {"runtime_floor_minutes": 1}
+        return grid.runtime_minutes(config, SimpleNamespace(sweep="s", start=0, stop=5000,
+                                                            N=N))
+
+    assert minutes(mixed, 40) == minutes(fast, 40) < minutes(paper, 40)
+    assert minutes(mixed, 20) == minutes(paper, 20)
+    assert grid.trial_cost_seconds(40, "fast", model) < grid.trial_cost_seconds(40, "paper",
+                                                                                model)
 
 
 def test_paths_match_the_rules_and_wildcards():

@@ -111,6 +111,38 @@ def test_aggregate_refuses_mixed_settings(tmp_path):
         aggregate([a, b])
 
 
+def test_aggregate_keeps_per_N_settings_apart(tmp_path):
+    """A sweep whose preset depends on N (config accuracy {N: preset}) may mix engine settings
+    between its N, never within one N, and records each N's settings."""
+    def chunk(name, N, trials, dt, h):
+        ds = fake_chunk(2.5, 0.4, N, trials, [1] * len(trials))
+        ds.attrs.update(engine_settings=io.canonical_json({"dt": dt, "g": 9.81}),
+                        settings_hash=h)
+        return write(tmp_path, name, ds)
+
+    a, b = chunk("a.nc", 10, [0, 1], 5e-4, "paperhash"), chunk("b.nc", 20, [0], 1e-3, "fasthash")
+    per_N = {"sweep": "x", "accuracy": {"default": "paper", "20": "fast"}}
+    with pytest.raises(io.DatasetError, match="disagree on engine_settings"):
+        aggregate([a, b], sweep_config={"sweep": "x", "accuracy": "paper"})
+    ds = aggregate([a, b], sweep_config=per_N)
+    assert io.engine_settings(ds, 10) == {"dt": 5e-4, "g": 9.81}
+    assert io.engine_settings(ds, 20) == {"dt": 1e-3, "g": 9.81}
+    assert io.engine_settings(ds) == {"g": 9.81}  # what every N shares
+    assert ds.attrs["settings_hash"] == "N=10:paperhash N=20:fasthash"
+    c = chunk("c.nc", 20, [1], 5e-4, "paperhash")  # N = 20 at two settings: refused
+    with pytest.raises(io.DatasetError, match=r"disagree on engine_settings: .*b\.nc.*c\.nc"):
+        aggregate([a, b, c], sweep_config=per_N)
+    # the other attributes must agree across every N, as in any sweep
+    other = fake_chunk(2.5, 0.4, 30, [0], [1])
+    other.attrs.update(seed=2)
+    with pytest.raises(io.DatasetError, match="disagree on seed"):
+        aggregate([a, b, write(tmp_path, "d.nc", other)], sweep_config=per_N)
+    # one preset for every N: the attributes of a plain sweep
+    plain = aggregate([a, chunk("e.nc", 20, [0], 5e-4, "paperhash")], sweep_config=per_N)
+    assert plain.attrs["engine_settings"] == io.canonical_json({"dt": 5e-4, "g": 9.81})
+    assert plain.attrs["settings_hash"] == "paperhash"
+
+
 @pytest.mark.parametrize("damage", ["truncate", "missing"])
 def test_aggregate_names_a_bad_file(tmp_path, damage):
     good = write(tmp_path, "good.nc", fake_chunk(2.5, 0.4, 10, [0], [1]))

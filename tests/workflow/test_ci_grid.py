@@ -7,6 +7,7 @@ by their own tests and by CI's `all` target. Sized for ~2 minutes on 2 shared co
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import signal
@@ -94,6 +95,9 @@ def test_every_sweep_dataset(run, config):
         assert float(ds.d) == sweep["d"]
         for N in sweep["N"]:
             assert (ds.n_trials.sel(N=N) == grid.trials_for(sweep, N)).all()
+            # each N ran its own preset (n_scan: fast at N = 10, paper at N = 20)
+            want = json.loads(io.canonical_json(grid.engine_settings(sweep, N).as_dict()))
+            assert io.engine_settings(ds, N) == want, (name, N)
         for var in ds.variables:
             assert ds[var].attrs.get("units"), f"{name}: {var} lacks units"
             assert ds[var].attrs["units"] == io.spec(var).units

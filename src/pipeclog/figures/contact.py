@@ -5,8 +5,7 @@ engine settings the dataset records."""
 
 from __future__ import annotations
 
-import json
-
+from .. import io
 from ..soft_model import SoftSettings
 from . import data, style
 from .probability import _errorbar, _J_axes
@@ -14,7 +13,7 @@ from .probability import _errorbar, _J_axes
 
 def variant(ds, tex: bool = True) -> str:
     """A curve's label from its dataset's engine settings (TeX for the figure, or plain)."""
-    s = json.loads(ds.attrs.get("engine_settings", "{}"))
+    s = io.engine_settings(ds)
     if s.get("model") != "soft":
         return "rigid, cold start" if s.get("cold_start") else "rigid, warm start"
     stop = float(s.get("stop_speed", SoftSettings().stop_speed))

@@ -9,10 +9,9 @@ variable's dims of each sample's trial. Nothing here simulates.
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 
+from .. import io
 from ..stats import wilson
 from .theory import G_DEFAULT, free_flow_time
 
@@ -66,9 +65,8 @@ def disk_diameter(ds) -> float:
 
 
 def gravity(ds) -> float:
-    raw = ds.attrs.get("engine_settings")
     try:
-        return float(json.loads(raw)["g"]) if raw else G_DEFAULT
+        return float(io.engine_settings(ds).get("g", G_DEFAULT))
     except (ValueError, KeyError, TypeError):
         return G_DEFAULT
 
