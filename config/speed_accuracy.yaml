@@ -36,8 +36,9 @@ power:
     # half-width of 0.03: the discordance is 0.47 on the first 285-292 pairs (fast and
     # dep_fast against paper: at J ~ 0.6 as good as independent outcomes, 2 J (1 - J)), which
     # asks for ~1990; jobs of 64 trials (~10 core-min with paper), so a session can stop
-    # between them
-    - {D_over_d: 2.48, mu: 0.4, N: 500, trials: 2048, chunk: 64,
+    # between them. 2304: at 2048 trials fast's interval against paper was 0.0305 wide on each
+    # side (1817 pairs decided in both at a discordance of 0.44, which asks for 1879)
+    - {D_over_d: 2.48, mu: 0.4, N: 500, trials: 2304, chunk: 64,
        settings: [paper, fast, dep_fast], reference: paper}
   trials: 1792   # the scenes where J is near 1/2 (discordance up to 0.39 at 1536 pairs, so
                  # up to ~1670 pairs for a half-width of 0.03); 1280 where it is not (the
