@@ -232,6 +232,37 @@ def test_labels_placed_do_not_overlap():
         assert not b.overlaps(ax.get_legend().get_window_extent(r))
 
 
+def test_a_dense_cluster_gets_labels_off_each_other_with_leaders():
+    """Twenty-five long labels on points packed into a corner (the knob screening's panel):
+    the near offsets run out, the farther places (with leader lines) must still keep every
+    label off every other, every marker and the axes' edges."""
+    from pipeclog.figures import style
+
+    fig, axes = style.figure(6.0, 3.5)
+    ax = axes[0, 0]
+    rng = np.random.default_rng(3)
+    x = 10 ** rng.uniform(-1.0, -0.5, 25)
+    y = rng.uniform(0.02, 0.08, 25)
+    ax.plot(x, y, "o", ms=4)
+    ax.set_xscale("log")
+    ax.set_xlim(0.03, 3)
+    ax.set_ylim(0, 0.6)
+    style.place_labels(ax, x, y, [f"knob_{i}=value{i}" for i in range(25)])
+    r = fig.canvas.get_renderer()
+    boxes = [style._text_box(t, r) for t in ax.texts]  # the text, not its leader line
+    inside = ax.get_window_extent(r)
+    assert len(boxes) == 25
+    assert not any(boxes[i].overlaps(boxes[j]) for i in range(25) for j in range(i + 1, 25))
+    assert all(inside.x0 <= b.x0 and b.x1 <= inside.x1 and inside.y0 <= b.y0
+               and b.y1 <= inside.y1 for b in boxes)
+    marks = [ax.transData.transform((a, b)) for a, b in zip(x, y, strict=True)]
+    h = 2.5 * fig.dpi / 72
+    for b in boxes:
+        assert not any(b.x0 < cx + h and cx - h < b.x1 and b.y0 < cy + h and cy - h < b.y1
+                       for cx, cy in marks)
+    assert any(t.arrow_patch is not None for t in ax.texts)  # some sit farther, with a leader
+
+
 def test_arch_threshold_of_a_converged_setting_is_the_static_balance():
     # the bisection lands on mu_c = 3 sin th / (1 + 3 cos th) (bare) and on the loaded arch's
     # threshold within 1e-4: a wrong friction law or torque moves it by far more

@@ -138,6 +138,20 @@ def plain_log_ticks(ax):
 # offsets (points) tried around a marker, nearest first
 _LABEL_OFFSETS = [(dx * r, dy * r) for r in (1.0, 1.8, 2.8, 4.0)
                   for dx, dy in ((5, 3), (5, -9), (-5, 3), (-5, -9), (0, 8), (0, -14))]
+# then farther, with a leader line: rings of growing radius (points), upward first (the free
+# space of a cost-error plot is above its points), flattened because labels are wide
+_FAR_OFFSETS = [(round(r * np.cos(np.radians(a)), 1), round(0.7 * r * np.sin(np.radians(a)), 1))
+                for r in (30, 42, 56, 72, 90, 110, 135, 165)
+                for a in (90, 70, 110, 50, 130, 30, 150, 10, 170, -10, -170, -30, -150, -90)]
+
+
+def _text_box(t, renderer):
+    """The box of an annotation's text alone (an Annotation's own extent covers its leader
+    line, which ends on the point it labels)."""
+    from matplotlib.text import Text
+
+    t.update_positions(renderer)  # what Annotation.get_window_extent does first
+    return Text.get_window_extent(t, renderer)
 
 
 def place_labels(ax, xs, ys, texts, fontsize=5.5, bars=None, marker=3.0):
@@ -145,8 +159,9 @@ def place_labels(ax, xs, ys, texts, fontsize=5.5, bars=None, marker=3.0):
     (squares of half-side ``marker`` points around every point), the error bars ``bars``
     (x, low, high) or the legend (draw it first): each takes the nearest offset (of a fixed
     list, in order) whose box meets none of those and stays inside the axes; the points are
-    labelled from left to right. A point with no free place gets the offset meeting the
-    fewest, and a leader line. Deterministic (no randomness)."""
+    labelled from left to right. A point with no free place near it takes the nearest free
+    place farther off (rings of growing radius, upward first) with a leader line; one with
+    none at all, the offset meeting the fewest. Deterministic (no randomness)."""
     from matplotlib.transforms import Bbox
 
     fig = ax.figure
@@ -165,20 +180,26 @@ def place_labels(ax, xs, ys, texts, fontsize=5.5, bars=None, marker=3.0):
             placed.append(Bbox([[cx - 0.8 * px, min(y0, y1)], [cx + 0.8 * px, max(y0, y1)]]))
     if ax.get_legend() is not None:
         placed.append(ax.get_legend().get_window_extent(renderer))
+    leader = dict(arrowstyle="-", lw=0.3, color="0.5", shrinkA=1, shrinkB=2)
     for i in np.argsort(np.asarray(xs, float), kind="stable"):
         best = None
-        for dx, dy in _LABEL_OFFSETS:
-            t = ax.annotate(texts[i], (xs[i], ys[i]), xytext=(dx, dy),
-                            textcoords="offset points", fontsize=fontsize,
-                            ha="left" if dx > 0 else ("right" if dx < 0 else "center"))
-            box = t.get_window_extent(renderer).expanded(1.05, 1.15)
-            free = not any(box.overlaps(b) for b in placed) and (
-                inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0
-                and box.y1 <= inside.y1)
-            if free:
-                best = (t, box)
+        for far, offsets in ((False, _LABEL_OFFSETS), (True, _FAR_OFFSETS)):
+            for dx, dy in offsets:
+                t = ax.annotate(texts[i], (xs[i], ys[i]), xytext=(dx, dy),
+                                textcoords="offset points", fontsize=fontsize,
+                                ha="left" if dx > 0 else ("right" if dx < 0 else "center"),
+                                va="center" if far else "baseline",
+                                arrowprops=leader if far else None)
+                box = _text_box(t, renderer).expanded(1.05, 1.15)
+                free = not any(box.overlaps(b) for b in placed) and (
+                    inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0
+                    and box.y1 <= inside.y1)
+                if free:
+                    best = (t, box)
+                    break
+                t.remove()
+            if best is not None:
                 break
-            t.remove()
         if best is None:  # no free place: the one inside the axes meeting the fewest labels
             scored = []
             for dx, dy in _LABEL_OFFSETS:
@@ -195,5 +216,5 @@ def place_labels(ax, xs, ys, texts, fontsize=5.5, bars=None, marker=3.0):
                             textcoords="offset points", fontsize=fontsize,
                             ha="left" if dx >= 0 else "right",
                             arrowprops=dict(arrowstyle="-", lw=0.3, color="0.5"))
-            best = (t, t.get_window_extent(renderer))
+            best = (t, _text_box(t, renderer))
         placed.append(best[1])
