@@ -12,8 +12,8 @@
 # Engine settings: the paper preset (Methods: dt = 5e-4 s, N_s = 2000 discharge steps, clog
 # below 1e-6 m/s) everywhere but n_scan's N = 500 points, which run the fast preset
 # (`accuracy: {default: paper, 500: fast}`): paired against the paper preset in the power
-# study (paper_checks/speed_accuracy.md; 2048 pairs at N = 500, D/d = 2.48) it moves J by
-# -0.017 [-0.047, +0.014] at a sixth of the cost (and by at most 0.015 at N = 50): equivalent
+# study (paper_checks/speed_accuracy.md; 2304 trials at N = 500, D/d = 2.48) it moves J by
+# -0.010 [-0.039, +0.019] at a sixth of the cost (and by at most 0.015 at N = 50): equivalent
 # in J at a 0.05 margin. It does change the packing and the arch angles (Kolmogorov-Smirnov
 # p < 1e-40 for phi_b and theta at N = 500), and a bare three-disk arch does not hold with it
 # below 1.3 times its friction threshold; so it runs only where J alone is read: n_scan's

@@ -32,7 +32,7 @@ power:
     - {D_over_d: 2.7, mu: 0.3}   # just above its Eq. 8 boundary, (3 - mu^2)/(1 + mu^2) = 2.67
     # the paper's largest N, the campaign's main cost: the presets and the cheap deposition,
     # against the paper preset (a converged reference costs ~50 core-s a trial there); J is
-    # about 0.25 at D/d = 2.46 and 0.9 at 2.5 (8 fast trials each). 2048 pairs for a
+    # about 0.25 at D/d = 2.46 and 0.9 at 2.5 (8 fast trials each). First 2048 pairs for a
     # half-width of 0.03: the discordance is 0.47 on the first 285-292 pairs (fast and
     # dep_fast against paper: at J ~ 0.6 as good as independent outcomes, 2 J (1 - J)), which
     # asks for ~1990; jobs of 64 trials (~10 core-min with paper), so a session can stop
