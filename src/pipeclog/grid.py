@@ -399,12 +399,6 @@ def accuracy_at(sweep: dict, N: int) -> str:
     return str(accuracy)
 
 
-def accuracy_per_N(sweep: dict) -> bool:
-    """Whether the sweep's preset depends on N (``accuracy`` a mapping of two or more
-    presets over its N)."""
-    return len({accuracy_at(sweep, N) for N in sweep["N"]}) > 1
-
-
 def engine_settings(sweep: dict, N: int | None = None):
     """The sweep's engine settings at N: EngineSettings (rigid, its preset at N and the
     overrides) or, with ``model: soft``, pipeclog.soft_model.SoftSettings. N may be left out
@@ -413,13 +407,12 @@ def engine_settings(sweep: dict, N: int | None = None):
         from .soft_model import SoftSettings
 
         return SoftSettings(**(sweep.get("soft") or {}))
-    if N is None:
-        if isinstance(sweep.get("accuracy"), dict):
-            raise ValueError(f"accuracy={sweep['accuracy']} sets the preset per N: "
-                             "the engine settings need an N")
-        N = 0
+    if N is None and isinstance(sweep.get("accuracy"), dict):
+        raise ValueError(f"accuracy={sweep['accuracy']} sets the preset per N: "
+                         "the engine settings need an N")
     overrides = {k: sweep[k] for k in ENGINE_KEYS if k in sweep}
-    return preset(accuracy_at(sweep, N), **overrides)
+    return preset(sweep.get("accuracy", "paper") if N is None else accuracy_at(sweep, N),
+                  **overrides)
 
 
 def trials_for(sweep: dict, N: int) -> int:

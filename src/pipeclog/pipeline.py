@@ -238,9 +238,9 @@ def _settings_by_N(chunks, paths, sweep_config: dict) -> dict:
     _check_consistent(chunks, paths, keys=(*(k for k in CONSISTENT if k not in PER_N), "d"))
     groups = {}
     for c, path in zip(chunks, paths, strict=True):
-        groups.setdefault(int(c["N"]), ([], []))
-        groups[int(c["N"])][0].append(c)
-        groups[int(c["N"])][1].append(path)
+        cs, ps = groups.setdefault(int(c["N"]), ([], []))
+        cs.append(c)
+        ps.append(path)
     for cs, ps in groups.values():
         _check_consistent(cs, ps, keys=PER_N)
     first = {N: groups[N][0][0].attrs for N in sorted(groups)}

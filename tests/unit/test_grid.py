@@ -262,7 +262,6 @@ def test_accuracy_per_N_gives_each_N_its_presets_chunks_and_price():
     mixed = sweep_with({"default": "paper", 40: "fast"})
     paper, fast = sweep_with("paper"), sweep_with("fast")
     s = mixed["sweeps"]["s"]
-    assert grid.accuracy_per_N(s) and not grid.accuracy_per_N(paper["sweeps"]["s"])
     assert [grid.accuracy_at(s, N) for N in (20, 40)] == ["paper", "fast"]
     assert grid.engine_settings(s, 40) == grid.engine_settings(fast["sweeps"]["s"])
     assert grid.engine_settings(s, 20) != grid.engine_settings(s, 40)
