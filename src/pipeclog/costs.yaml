@@ -9,7 +9,7 @@
 # job_overhead_seconds: a simulate job's start-up besides its trials (interpreter, imports,
 # kernel cache, chunk file), measured by the same bench.
 # ratio_to_paper: presets the bench has no per-N figures for, priced as the paper preset's
-# cost times this ratio (fine: 9.07x the paper preset's cost per N = 50 trial, measured in one
+# cost times this ratio (fine: 8.19x the paper preset's cost per N = 50 trial, measured in one
 # run by the knob screening of paper_checks/speed_accuracy.md).
 # Regenerate on the cluster's own nodes with `pipeclog bench --save-costs FILE` and point the
 # config's jobs.cost_file at FILE.
@@ -19,4 +19,4 @@ seconds_per_trial:
   paper: {25: 0.037, 40: 0.073, 50: 0.138, 100: 0.362, 200: 1.08, 500: 11.1}
   fast: {25: 0.011, 40: 0.019, 50: 0.025, 100: 0.055, 200: 0.152, 500: 1.22}
 ratio_to_paper:
-  fine: 9.07
+  fine: 8.19

@@ -28,6 +28,12 @@ def paper_config(**jobs):
 def test_an_n500_chunk_asks_for_the_measured_cost_times_the_safety_factor():
     cfg = paper_config()
     model = grid.load_cost_model()
+    # the shipped n_scan runs its N = 500 points at fast: such a chunk is priced at fast's cost
+    fast = model["seconds_per_trial"]["fast"][500]
+    assert grid.accuracy_at(cfg["sweeps"]["n_scan"], 500) == "fast"
+    assert grid.runtime_minutes(cfg, job(500, 0, 250)) == math.ceil(
+        3 * (model["job_overhead_seconds"] + 250 * fast) / 60)
+    cfg["sweeps"]["n_scan"]["accuracy"] = "paper"  # the same chunk at the paper preset
     per_trial = model["seconds_per_trial"]["paper"][500]
     assert per_trial == 11.1  # BENCHMARKS.md, 2026-12-13: 11.1 s per N = 500 trial (paper)
     minutes = grid.runtime_minutes(cfg, job(500, 0, 250))
@@ -53,7 +59,7 @@ def test_the_presets_are_priced_apart():
     paper = grid.trial_cost_seconds(500, "paper", model)
     fine = grid.trial_cost_seconds(500, "fine", model)
     assert fast == 1.22 and paper == 11.1
-    assert fine == pytest.approx(9.07 * paper)  # speed_accuracy.md's ratio at N = 50
+    assert fine == pytest.approx(8.19 * paper)  # speed_accuracy.md's ratio at N = 50
     cfg = paper_config()
     cfg["sweeps"]["n_scan"]["accuracy"] = "fast"
     assert grid.runtime_minutes(cfg, job(500, 0, 250)) == math.ceil(
@@ -117,12 +123,12 @@ def test_bench_writes_a_cost_model_the_runtimes_read(tmp_path):
            "job_overhead_seconds": 2.0,
            "machine": {"processor": "node", "cores": 64}}
     model = bench.cost_model(out)
-    assert model["ratio_to_paper"] == {"fine": 9.07}  # the shipped ratio, fine not measured
+    assert model["ratio_to_paper"] == {"fine": 8.19}  # the shipped ratio, fine not measured
     f = tmp_path / "mine.yaml"
     f.write_text(yaml.safe_dump(model, sort_keys=False))
     loaded = grid.load_cost_model(f)
     assert grid.trial_cost_seconds(500, "paper", loaded) == 20.0
-    assert grid.trial_cost_seconds(500, "fine", loaded) == pytest.approx(9.07 * 20.0)
+    assert grid.trial_cost_seconds(500, "fine", loaded) == pytest.approx(8.19 * 20.0)
     assert "node" in loaded["source"]
 
 
@@ -130,6 +136,7 @@ def test_a_sweep_with_its_own_measured_cost_ratio_is_priced_with_it():
     cfg = paper_config()
     model = grid.load_cost_model()
     sweep = cfg["sweeps"]["n_scan"]
+    sweep["accuracy"] = "paper"  # one preset for every N (the shipped one runs N = 500 fast)
     ratio = float(sweep.get("cost_ratio", 1.0))
     before = grid.runtime_minutes(cfg, job(500, 0, 250))
     part = grid.part_cost_seconds(cfg, "n500_a")
