@@ -270,27 +270,21 @@ def check_config(config: dict) -> dict:
                         "(grid points must differ by more than 1e-6)"
                     )
                 seen[k] = v
-        trials = sweep.get("trials")
-        if isinstance(trials, dict):
-            trials = sweep["trials"] = {str(k): v for k, v in trials.items()}  # JSON-like
-            extra = [k for k in trials if k != "default" and int(k) not in sweep["N"]]
+        for key in ("trials", "accuracy"):  # the keys that may map N -> value
+            values = sweep.get(key)
+            if not isinstance(values, dict):
+                continue
+            values = sweep[key] = {str(k): v for k, v in values.items()}  # JSON-like
+            extra = [k for k in values if k != "default" and int(k) not in sweep["N"]]
             if extra:
                 raise ConfigError(
-                    f"config key {where}.trials: N={extra} not in {where}.N {sweep['N']}"
+                    f"config key {where}.{key}: N={extra} not in {where}.N {sweep['N']}"
                 )
-            missing = [n for n in sweep["N"] if str(n) not in trials]
-            if missing and "default" not in trials:
+            missing = [n for n in sweep["N"] if str(n) not in values]
+            if missing and "default" not in values and key == "trials":  # accuracy: paper
                 raise ConfigError(
                     f"config key {where}.trials: no trial count for N={missing} "
                     "(give each N or a 'default')"
-                )
-        accuracy = sweep.get("accuracy")
-        if isinstance(accuracy, dict):
-            accuracy = sweep["accuracy"] = {str(k): v for k, v in accuracy.items()}
-            extra = [k for k in accuracy if k != "default" and int(k) not in sweep["N"]]
-            if extra:
-                raise ConfigError(
-                    f"config key {where}.accuracy: N={extra} not in {where}.N {sweep['N']}"
                 )
         grid_keys = {(_seed_key(x), _seed_key(m), int(n)) for x, m, n in points(sweep)}
         for e in sweep.get("extra_trials", []):
@@ -392,11 +386,15 @@ def part_hashes(config: dict, part: str) -> list[str]:
 def accuracy_at(sweep: dict, N: int) -> str:
     """The sweep's engine preset at N: ``accuracy`` names one preset for every N, or maps N to
     a preset (a 'default' key, else the paper preset, covers the other N)."""
-    accuracy = sweep.get("accuracy", "paper")
-    if isinstance(accuracy, dict):
-        return str(accuracy.get(str(int(N)), accuracy.get(int(N),
-                                                          accuracy.get("default", "paper"))))
-    return str(accuracy)
+    return str(_at_N(sweep.get("accuracy", "paper"), N, "paper"))
+
+
+def _at_N(value, N: int, default=None):
+    """A sweep key's value at N: the value itself, or, for a mapping N -> value, its entry
+    for N (keys as strings or integers), else its 'default' entry, else ``default``."""
+    if not isinstance(value, dict):
+        return value
+    return value.get(str(int(N)), value.get(int(N), value.get("default", default)))
 
 
 def engine_settings(sweep: dict, N: int | None = None):
@@ -416,10 +414,7 @@ def engine_settings(sweep: dict, N: int | None = None):
 
 
 def trials_for(sweep: dict, N: int) -> int:
-    trials = sweep["trials"]
-    if isinstance(trials, dict):
-        return int(trials.get(str(N), trials.get(N, trials.get("default"))))
-    return int(trials)
+    return int(_at_N(sweep["trials"], N))
 
 
 def trials_at(sweep: dict, D_over_d: float, mu: float, N: int) -> int:
