@@ -36,7 +36,7 @@ import numpy as np
 
 from . import engine, grid
 from .engine import core
-from .engine.core import WARM_SLOTS, step
+from .engine.core import WARM_SLOTS
 from .protocol import ConvergenceWarning, PipePoint, pipe_height, prepare, run_trials
 from .settings import EngineSettings, preset
 
@@ -209,7 +209,7 @@ def settled_column(N=200, D_over_d=2.6, settings=None):
     order = np.argsort(y)
     rng = np.uint64(seeds[0])
     for _ in range(s.max_settle_steps):
-        _, _, _, _, _, _, rng = step(S, W, order, n, True, p, np.uint64(rng))
+        W, _, _, _, _, _, rng = engine.advance(S, W, order, n, True, p, np.uint64(rng))
         if max(np.hypot(vx, vy).max(), (np.abs(w) * rad).max()) < s.settle_speed:
             break
     return S, W, order, p, np.uint64(rng)

@@ -161,7 +161,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
          np.zeros((cap, 2)), np.empty(cap, np.int64), np.zeros(n, np.int64),
          np.empty((n, core.WARM_SLOTS), np.int64), np.empty((n, core.WARM_SLOTS, 2)))
-    ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
+    ws_cnt, ws_r = W[5], W[7]
     order = np.argsort(y)
     rng = np.uint64(seeds[0])
     kept: list = []  # heap of (sweeps, -step, serial, _Step, R after, err, residual)
@@ -169,9 +169,14 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     serial = 0
 
     def one_step(nalive, has_base, index, phase):
-        nonlocal rng, total_it, serial
+        nonlocal rng, total_it, serial, W
         p = pd if phase == "deposition" else pdis
-        m, _, _ = core.predict(S, W, order, nalive, has_base, p)
+        while True:  # as trial.advance: more room for a step that finds more contacts
+            m, _, overflow = core.predict(S, W, order, nalive, has_base, p)
+            if not overflow:
+                break
+            W = core.grow_contacts(W, m)
+        ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
         keep = phase in phases and (phase != "discharge" or index >= discharge_after)
         st = _Step(index, phase, m, W, S, order, nalive, rng) if keep else None
         it, _, err, _, rng = core.solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im,

@@ -40,7 +40,7 @@ variables:
   release_speed: {dims: [trial], units: m s-1, long_name: largest disk speed when the plate is removed, dtype: f8, group: core}
   disk_count: {dims: [trial], units: "1", long_name: "disks of the trial whose diameters disk_diameter holds (polydisperse sweeps only)", dtype: i4, group: core, sample_dimension: trial_disk}
   disk_diameter: {dims: [trial_disk], units: m, long_name: "diameter of a disk of the trial, bottom of the initial column first (polydisperse sweeps only)", dtype: f8, group: core}
-  healthy:  {dims: [trial], units: "1", long_name: "1 if the bed was quiet at release (largest speed below 1e-3 m/s), the deciding last step converged and no contact overflowed; J leaves the others out", dtype: i1, group: core}
+  healthy:  {dims: [trial], units: "1", long_name: "1 if the bed was quiet at release (largest speed below 1e-3 m/s), the deciding last step converged and no kept contact list was cut short; J leaves the others out", dtype: i1, group: core}
 
   # ---- arch: clogged trials only (NaN / -1 otherwise)
   arch_found: {dims: [trial], units: "1", long_name: 1 if a spanning arch was identified, dtype: i1, group: arch}
@@ -79,7 +79,7 @@ variables:
   n_clogged:   {dims: [D_over_d, mu, N], units: "1", long_name: healthy trials that clogged, dtype: i4, group: aggregate}
   n_flowed:    {dims: [D_over_d, mu, N], units: "1", long_name: healthy trials that flowed out entirely, dtype: i4, group: aggregate}
   n_undecided: {dims: [D_over_d, mu, N], units: "1", long_name: healthy trials stopped at the discharge step cap without a verdict, dtype: i4, group: aggregate}
-  n_unhealthy: {dims: [D_over_d, mu, N], units: "1", long_name: "trials with healthy = 0, any outcome (bed not quiet at release, deciding step unconverged or contact overflow)", dtype: i4, group: aggregate}
+  n_unhealthy: {dims: [D_over_d, mu, N], units: "1", long_name: "trials with healthy = 0, any outcome (bed not quiet at release, deciding step unconverged or a kept contact list cut short)", dtype: i4, group: aggregate}
   J:           {dims: [D_over_d, mu, N], units: "1", long_name: "clogging probability n_clogged / (n_clogged + n_flowed), healthy decided trials only", dtype: f8, group: aggregate}
   J_low:       {dims: [D_over_d, mu, N], units: "1", long_name: lower end of the Wilson 95% interval of J, dtype: f8, group: aggregate}
   J_high:      {dims: [D_over_d, mu, N], units: "1", long_name: upper end of the Wilson 95% interval of J, dtype: f8, group: aggregate}

@@ -26,7 +26,7 @@ from pipeclog.settings import EngineSettings
 
 def run_detect(x, y, rad, D, H, alert, has_base=True, cap=None, mu=(0.5, 0.3, 0.2)):
     """detect() on disks at (x, y); returns (contacts as {(i, j): (nx, ny, gap, wn, wt, mu)},
-    the list in detection order, overflow)."""
+    the list in detection order, overflow, the count detect returned)."""
     x, y, rad = (np.asarray(a, float) for a in (x, y, rad))
     n = len(x)
     im, iI = engine.inverse_mass_and_inertia(rad, np.full(n, RHO))
@@ -35,8 +35,8 @@ def run_detect(x, y, rad, D, H, alert, has_base=True, cap=None, mu=(0.5, 0.3, 0.
     ci, cj, C = np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6))
     order = np.argsort(y, kind="stable")
     m, overflow = detect(order, n, x, y, rad, rad.max(), im, iI, has_base, p, alert, ci, cj, C)
-    found = [((int(ci[k]), int(cj[k])), tuple(C[k])) for k in range(m)]
-    return dict(found), found, overflow
+    found = [((int(ci[k]), int(cj[k])), tuple(C[k])) for k in range(min(m, cap))]
+    return dict(found), found, overflow, m
 
 
 def brute_force(x, y, rad, D, H, alert, has_base=True, mu=(0.5, 0.3, 0.2)):
@@ -96,7 +96,7 @@ def test_broad_phase_finds_exactly_the_brute_force_contacts(seed, alert):
     D = 2.6 * D_DISK
     x, y, rad = dense_packing(rng, 60, D, 0.5 * R_DISK, 1.5 * R_DISK, 1.5 * alert)
     H = 0.8 * y.max()
-    got, _, overflow = run_detect(x, y, rad, D, H, alert)
+    got, _, overflow, _ = run_detect(x, y, rad, D, H, alert)
     want = brute_force(x, y, rad, D, H, alert)
     assert not overflow
     assert set(got) == set(want)
@@ -124,32 +124,35 @@ def test_wall_ends_are_rounded(end, wall, angle):
     for dist, touching in ((R_DISK + 0.5 * a, True), (R_DISK + 2 * a, False)):
         nx, ny = inward * np.sin(angle), outward * np.cos(angle)
         x, y = xw + dist * nx, yw + dist * ny
-        got, _, _ = run_detect([x], [y], [R_DISK], D, H, a, has_base=False)
+        got, _, _, _ = run_detect([x], [y], [R_DISK], D, H, a, has_base=False)
         assert ((0, wall) in got) == touching
         if touching:
             np.testing.assert_allclose(got[(0, wall)][:3], (nx, ny, 0.5 * a), rtol=1e-12,
                                        atol=1e-15)
 
 
-def test_a_full_contact_list_is_flagged_and_keeps_the_first_contacts():
-    # With room for fewer contacts than there are, detection must say so (overflow) and keep
-    # the ones it found first, never write past the list.
+def test_a_full_contact_list_is_flagged_and_counts_every_contact():
+    # With room for fewer contacts than there are, detection must say so (overflow), keep
+    # the ones it found first, never write past the list, and count them all (the room the
+    # step is taken again with).
     rng = np.random.default_rng(4)
     D = 2.6 * D_DISK
     x, y, rad = dense_packing(rng, 20, D, R_DISK, R_DISK, 0.0)
-    _, full, overflow = run_detect(x, y, rad, D, 1.0, 1e-3)
-    assert not overflow and len(full) > 20
+    _, full, overflow, m = run_detect(x, y, rad, D, 1.0, 1e-3)
+    assert not overflow and len(full) > 20 and m == len(full)
     cap = len(full) - 5
-    _, part, overflow = run_detect(x, y, rad, D, 1.0, 1e-3, cap=cap)
-    assert overflow and part == full[:cap]
-    _, exact, overflow = run_detect(x, y, rad, D, 1.0, 1e-3, cap=len(full))
-    assert not overflow and exact == full
+    _, part, overflow, m = run_detect(x, y, rad, D, 1.0, 1e-3, cap=cap)
+    assert overflow and part == full[:cap] and m == len(full)
+    _, exact, overflow, m = run_detect(x, y, rad, D, 1.0, 1e-3, cap=len(full))
+    assert not overflow and exact == full and m == len(full)
 
 
 def test_contact_capacity_covers_every_contact_a_pipe_allows():
     # Equal disks in a pipe narrower than 3 d: a disk touches at most 6 others (the 2D kissing
     # number), so at most 3 n pairs, plus at most one wall each side and the plate per disk:
     # 6 n contacts at most; the alert distance (1e-3 m = d / 10) adds no seventh neighbour.
+    # (A step with fast disks lists more, at an alert distance that grows with their speed:
+    # the list then grows, test_engine_physics.py.)
     for n in (1, 2, 10, 500, 5000):
         assert engine.contact_capacity(n) >= 6 * n
     # a disk is the candidate of at most its 6 neighbours and 2 obstacles (a wall, the

@@ -19,7 +19,7 @@ from conftest import (
 
 from pipeclog import engine
 from pipeclog.engine.core import BASE, WARM_SLOTS, step
-from pipeclog.protocol import PipePoint, run_trials
+from pipeclog.protocol import PipePoint, pipe_height, prepare, run_trials
 from pipeclog.settings import EngineSettings
 
 DT = 5e-4
@@ -119,6 +119,44 @@ def test_same_seed_same_numbers_and_chunk_invariance(solver):
     np.testing.assert_array_equal(a.stats, np.vstack([c1.stats, c2.stats]))
     d = run_trials(point, np.arange(6), s, seed=1)
     assert not np.array_equal(a.stats, d.stats)
+
+
+def _column_state(point, cap):
+    X0, Y0, seeds = prepare(point, [0])
+    n = point.N
+    rad = np.full(n, R_DISK)
+    im, iI = engine.inverse_mass_and_inertia(rad, np.full(n, RHO))
+    S = (X0[0].copy(), Y0[0].copy(), np.zeros(n), np.zeros(n), np.zeros(n), rad, im, iI,
+         *(np.empty(n) for _ in range(4)))
+    W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
+         np.zeros((cap, 2)), np.empty(cap, np.int64), np.zeros(n, np.int64),
+         np.empty((n, WARM_SLOTS), np.int64), np.empty((n, WARM_SLOTS, 2)))
+    return S, W, np.argsort(S[1], kind="stable"), np.uint64(seeds[0])
+
+
+def test_a_contact_list_that_grows_changes_no_number():
+    # A step that finds more contacts than the list has rows is undone and taken again with
+    # more rows (trial.advance): a column falling onto the plate with room for one contact
+    # must follow, bit for bit, the one that had room for all from the start.
+    point = PipePoint(D_DISK, 2.6, 0.4, 30)
+    p = EngineSettings().kernel(point.D, pipe_height(point), 0.4, 0.4)
+    small = _column_state(point, 1)
+    ample = _column_state(point, engine.contact_capacity(point.N))
+    W_s, W_a = small[1], ample[1]
+    rng_s = rng_a = small[3]
+    most = 0
+    for _ in range(600):
+        W_s, m_s, it_s, _, err_s, pen_s, rng_s = engine.advance(small[0], W_s, small[2],
+                                                                point.N, True, p, rng_s)
+        W_a, m_a, it_a, _, err_a, pen_a, rng_a = engine.advance(ample[0], W_a, ample[2],
+                                                                point.N, True, p, rng_a)
+        assert (m_s, it_s, err_s, pen_s) == (m_a, it_a, err_a, pen_a)
+        most = max(most, m_s)
+    assert most > 30 and len(W_a[0]) == engine.contact_capacity(point.N)  # never grew
+    assert most <= len(W_s[0]) < 4 * most  # grew, to the room it needed
+    for a, b in zip(small[0][:5], ample[0][:5], strict=True):  # x, y, vx, vy, w
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(W_s[3][:m_s], W_a[3][:m_a])  # the impulses
 
 
 @pytest.mark.parametrize("order", ["detection", "reversed", "symmetric", "shuffled"])

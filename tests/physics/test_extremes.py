@@ -23,7 +23,7 @@ from pipeclog import engine
 from pipeclog.engine.trial import DYREL
 from pipeclog.observables import compute_observables
 from pipeclog.protocol import ConvergenceWarning, PipePoint, run_trials
-from pipeclog.settings import EngineSettings
+from pipeclog.settings import EngineSettings, preset
 
 FLOWED, CLOGGED, UNDECIDED = engine.FLOWED, engine.CLOGGED, engine.UNDECIDED
 
@@ -238,6 +238,24 @@ def test_thousand_disks_one_trial():
     assert np.pi / (4 * (1 + gap) * 2.6) <= phi < np.pi / (2 * np.sqrt(3)), phi
     assert res.outcome[0] in (CLOGGED, UNDECIDED)
     assert res.stat("overflow")[0] == 0  # contact capacity sufficed
+
+
+def test_fast_disks_in_a_wide_pipe_keep_every_contact():
+    # At dt = 1e-3 s (the fast preset) disks landing at ~10 m/s make the alert distance ~2 d
+    # (twice the fastest disk's step): in a D/d = 3 pipe a disk then lists ~15 neighbours,
+    # more than the 8 n + 16 rows a trial starts with. The list must grow: a contact left off
+    # it is no contact, disks pass through each other (overlaps of a whole diameter) and the
+    # bed is still moving at ~3 m/s when the deposition's steps run out. The campaign's seed
+    # and its first trial at N = 500, D/d = 3.0, which did exactly that while the list could
+    # not grow.
+    s = preset("fast")
+    res = run_trials(PipePoint(D_DISK, 3.0, 0.4, 500), [0], s, seed=20250101, threads=1)
+    assert res.stat("overflow")[0] == 0
+    # the bed comes to rest on the plate, well within the deposition's steps
+    assert res.stat("settled")[0] == 1 and res.stat("settle_steps")[0] < s.max_settle_steps
+    capped = res.stat("cap_hits") + res.stat("cap_hits_settle") > 0
+    assert not capped[0]  # every step converged, so the overlap bound applies
+    check_overlap(res.stat("max_penetration"), s, res.H, capped)
 
 
 # ---------------------------------------------------------------- time step

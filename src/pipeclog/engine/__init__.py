@@ -1,6 +1,6 @@
 """Physics only: numba kernels over plain arrays (no files, no xarray, no seeds policy)."""
 
-from .core import BASE, WALL_LEFT, WALL_RIGHT, inverse_mass_and_inertia
+from .core import BASE, WALL_LEFT, WALL_RIGHT, grow_contacts, inverse_mass_and_inertia
 from .trial import (
     CLOGGED,
     FLOWED,
@@ -10,6 +10,7 @@ from .trial import (
     PROFILE_PHASES,
     STAT_NAMES,
     UNDECIDED,
+    advance,
     contact_capacity,
     rescale_warm_start,
     run_batch,
@@ -19,7 +20,7 @@ from .trial import (
 
 __all__ = [
     "BASE", "WALL_LEFT", "WALL_RIGHT", "CLOGGED", "FLOWED", "UNDECIDED", "NSTATS",
-    "OUTCOME_NAMES", "PROFILE_BINS", "PROFILE_PHASES", "STAT_NAMES", "contact_capacity",
-    "inverse_mass_and_inertia", "rescale_warm_start",
+    "OUTCOME_NAMES", "PROFILE_BINS", "PROFILE_PHASES", "STAT_NAMES", "advance",
+    "contact_capacity", "grow_contacts", "inverse_mass_and_inertia", "rescale_warm_start",
     "run_batch", "run_steps", "run_trial",
 ]

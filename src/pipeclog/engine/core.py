@@ -93,7 +93,7 @@ def sort_by_height(order, nalive, key):
 @jit_inline
 def _add(C, ci, cj, m, i, j, nx, ny, gap, wn, wt, mu):
     if m >= ci.shape[0]:
-        return m, True
+        return m + 1, True  # counted, not written: the list is full
     ci[m] = i
     cj[m] = j
     C[m, 0] = nx
@@ -111,12 +111,17 @@ def detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, alert, ci, cj,
 
     ``alert`` is the larger of the setting and twice the distance the fastest disk covers in a
     step: a pair closing faster than the alert distance per step would otherwise be found
-    only once it overlaps (disks land at ~8 m/s at the bottom of a 500-disk column).
+    only once it overlaps (disks land at ~8 m/s at the bottom of a 500-disk column). It is one
+    distance for every pair because an impact within the step can pass the fastest disk's
+    speed on to a slow one; at dt = 1e-3 s and 10 m/s it is 2 d, and a disk then lists ~15
+    neighbours.
 
     Broad phase: sort and sweep along the pipe axis. The channel holds fewer than three disks
     abreast, so a disk meets only the next few in height order. Fills ``ci, cj`` (candidate,
     antagonist or wall id) and ``C[m, :] = (nx, ny, gap, W_nn, W_tt, mu)``; returns
-    (m, overflow). Contacts come out bottom-up, each disk's wall contacts first.
+    (m, overflow). Contacts come out bottom-up, each disk's wall contacts first. When there
+    are more contacts than rows, the first ones fill the rows, m counts them all and overflow
+    is set: the caller makes room for m (``grow_contacts``) and detects again.
     """
     m = 0
     overflow = False
@@ -161,6 +166,17 @@ def detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, alert, ci, cj,
                                  p.mu_p)
                 overflow |= of
     return m, overflow
+
+
+@jit
+def grow_contacts(W, m):
+    """W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r) with room for at least m contacts (and at
+    least twice the rows it had); the per-disk warm-start memory is kept. The per-contact
+    rows are filled afresh by every step's detection and warm start."""
+    ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
+    cap = max(2 * ci.shape[0], m + m // 4)
+    return (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
+            np.zeros((cap, 2)), np.empty(cap, np.int64), ws_cnt, ws_j, ws_r)
 
 
 @jit
@@ -619,7 +635,8 @@ def solver_sweeps(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, 
 def predict(S, W, order, nalive, has_base, p):
     """The first half of a step: the predicted configuration, the free velocities, the
     contacts found there and their warm start. Returns (contacts, largest overlap (m),
-    overflow)."""
+    overflow); on overflow (more contacts than W has rows) nothing has changed but the
+    scratch arrays, and m is the number of contacts to make room for."""
     x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y = S
     ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
     h = p.dt
@@ -638,6 +655,13 @@ def predict(S, W, order, nalive, has_base, p):
     sort_by_height(order, nalive, ym)
     alert = max(p.alert, 2.0 * (vmax + h * p.g) * h)
     m, overflow = detect(order, nalive, xm, ym, rad, rmax, im, iI, has_base, p, alert, ci, cj, C)
+    if overflow:
+        # undo the free velocity (the rest is scratch, and sorting again is a no-op): the
+        # state is as it was, for the step to be taken again with room for m contacts
+        for a in range(nalive):
+            i = order[a]
+            vy[i] = v0y[i]
+        return m, 0.0, True
     warm_start(m, ci, cj, R, ws_cnt, ws_j, ws_r)
     pen = 0.0
     for k in range(m):
@@ -673,12 +697,16 @@ def solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive,
 def step(S, W, order, nalive, has_base, p, rng):
     """Advance the state one time step. S = (x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y),
     W = (ci, cj, C, R, perm, ws_cnt, ws_j, ws_r). Returns (contacts, sweeps, single-contact
-    solves, residual, largest overlap (m), overflow, rng)."""
+    solves, residual, largest overlap (m), overflow, rng). On overflow the step is not taken
+    (the state is as before it) and m is the number of contacts it found: the caller gives W
+    room for them (``grow_contacts``) and steps again, as ``trial.advance`` does."""
     x, y, vx, vy, w, rad, im, iI, xm, ym, v0x, v0y = S
     ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
     h = p.dt
     th = p.theta
     m, pen, overflow = predict(S, W, order, nalive, has_base, p)
+    if overflow:
+        return m, 0, 0, 0.0, 0.0, True, rng
     it, solves, err, _, rng = solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI,
                                              order, nalive, p, rng)
     remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)

@@ -11,14 +11,20 @@ Inputs per trial: initial centres ``x0[n], y0[n]`` (m), radii ``rad[n]`` (m), de
 ``rho[n]`` (kg/m^3). As in LMGC90's 2D models a disk is a cylinder of unit thickness (1 m), so
 its mass is rho pi R^2 times 1 m and contact forces are per metre of thickness (N/m). Outputs:
 ``stats[NSTATS]`` (indices below), ``disk[n, NDISK]`` (final x, y, alive, t_f, y at release),
-``cont[cap, 6]`` (final contacts: candidate, antagonist, n_x, n_y, r_n, r_t) and optional
+``cont[rows, 6]`` (final contacts: candidate, antagonist, n_x, n_y, r_n, r_t) and optional
 snapshots during the discharge.
 """
 
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from .core import WARM_SLOTS, complementarity_residual, inverse_mass_and_inertia, step
+from .core import (
+    WARM_SLOTS,
+    complementarity_residual,
+    grow_contacts,
+    inverse_mass_and_inertia,
+    step,
+)
 
 # stats[] layout (CAP_HITS: discharge steps that hit the sweep cap; the deposition's impacts
 # are counted apart in CAP_HITS_SETTLE: they do not touch the clog decision)
@@ -65,8 +71,23 @@ NDISK = 5
 
 @jit
 def contact_capacity(n):
-    """Room for contacts: at most ~3 disk neighbours and 2 obstacles per disk in a pipe."""
+    """Room for contacts a trial starts with: at most ~3 disk neighbours and 2 obstacles per
+    disk in a pipe at rest. A step that finds more (the alert distance grows with the fastest
+    disk's speed) gets more room (``advance``)."""
     return 8 * n + 16
+
+
+@jit
+def advance(S, W, order, nalive, has_base, p, rng):
+    """One time step (``core.step``) with room for every contact it finds: a step that finds
+    more contacts than W has rows is taken again with a larger W. Returns (W, contacts,
+    sweeps, single-contact solves, residual, largest overlap (m), rng); a step that needs no
+    more room gives the same numbers as ``core.step``."""
+    while True:
+        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, has_base, p, rng)
+        if not of:
+            return W, m, it, solves, err, pen, rng
+        W = grow_contacts(W, m)
 
 
 @jit
@@ -147,7 +168,7 @@ def _export_contacts(m, ci, cj, C, R, h, out):
 
 
 @jit
-def _account(stats, cap_slot, m, it, solves, err, pen, overflow, max_iter):
+def _account(stats, cap_slot, m, it, solves, err, pen, max_iter):
     """Per-step solver bookkeeping: counts, largest residual and overlap, cap hits.
     contact_updates counts contact visits (sweeps x contacts), contact_solves the visits
     that solved (the others were skipped as unchanged); the profile bins them."""
@@ -166,17 +187,17 @@ def _account(stats, cap_slot, m, it, solves, err, pen, overflow, max_iter):
     stats[ITER_MAX] = max(stats[ITER_MAX], it)
     if it >= max_iter:
         stats[cap_slot] += 1.0
-    if overflow:
-        stats[OVERFLOW] = 1.0
 
 
 @jit
 def _snapshot(k, x, y, alive, m, ci, cj, C, R, h, snap_disk, snap_cont, snap_nc):
+    """Snapshot k of the disks and contacts; False if the contacts did not fit its rows."""
     for i in range(x.shape[0]):
         snap_disk[k, i, 0] = x[i]
         snap_disk[k, i, 1] = y[i]
         snap_disk[k, i, 2] = 1.0 if alive[i] else 0.0
     snap_nc[k] = _export_contacts(m, ci, cj, C, R, h, snap_cont[k])
+    return snap_nc[k] == m
 
 
 @jit
@@ -184,7 +205,7 @@ def run_steps(S, W, order, nalive, has_base, p, rng, steps, counts):
     """``steps`` time steps of a scene as it stands, with no protocol around them (to time the
     step itself). Adds sweeps, contact visits and single-contact solves to counts[0:3]."""
     for _ in range(steps):
-        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, has_base, p, rng)
+        W, m, it, solves, err, pen, rng = advance(S, W, order, nalive, has_base, p, rng)
         counts[0] += it
         counts[1] += it * m
         counts[2] += solves
@@ -197,7 +218,9 @@ def run_trial(x0, y0, rad, rho, has_base, pd, p, rng, stats, disk, cont, snap_st
     """One trial of the protocol. ``has_base``: settle on the plate first (pipe protocol);
     without it the discharge starts at once (a scene with no plate). ``pd``: the kernel
     parameters of the deposition, ``p`` the discharge's (the same tuple when the phases share
-    their settings)."""
+    their settings). ``cont`` (and ``snap_cont``) take as many contacts as they have rows; a
+    list cut short sets the overflow stat, except in a one-row ``cont``: the placeholder of a
+    caller that keeps no contacts."""
     n = x0.shape[0]
     x = x0.copy()
     y = y0.copy()
@@ -227,9 +250,10 @@ def run_trial(x0, y0, rad, rho, has_base, pd, p, rng, stats, disk, cont, snap_st
     settle = 0
     settled = not has_base
     while has_base and settle < pd.max_settle_steps:
-        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, True, pd, rng)
+        W, m, it, solves, err, pen, rng = advance(S, W, order, nalive, True, pd, rng)
+        ci, cj, C, R = W[0], W[1], W[2], W[3]
         settle += 1
-        _account(stats, CAP_HITS_SETTLE, m, it, solves, err, pen, of, pd.max_iter)
+        _account(stats, CAP_HITS_SETTLE, m, it, solves, err, pen, pd.max_iter)
         stats[MAX_COMPL] = max(stats[MAX_COMPL],
                                complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, pd.dt,
                                                         pd.g))
@@ -257,16 +281,19 @@ def run_trial(x0, y0, rad, rho, has_base, pd, p, rng, stats, disk, cont, snap_st
     t_clog = np.nan
     while True:
         while isnap < snap_steps.shape[0] and snap_steps[isnap] == ds:
-            _snapshot(isnap, x, y, alive, m, ci, cj, C, R, p.dt, snap_disk, snap_cont, snap_nc)
+            if not _snapshot(isnap, x, y, alive, m, ci, cj, C, R, p.dt, snap_disk, snap_cont,
+                             snap_nc):
+                stats[OVERFLOW] = 1.0
             isnap += 1
         if nalive == 0:
             outcome = FLOWED
             break
         if ds >= p.max_discharge_steps:
             break
-        m, it, solves, err, pen, of, rng = step(S, W, order, nalive, False, p, rng)
+        W, m, it, solves, err, pen, rng = advance(S, W, order, nalive, False, p, rng)
+        ci, cj, C, R = W[0], W[1], W[2], W[3]
         ds += 1
-        _account(stats, CAP_HITS, m, it, solves, err, pen, of, p.max_iter)
+        _account(stats, CAP_HITS, m, it, solves, err, pen, p.max_iter)
         stats[MAX_RES_DISCHARGE] = max(stats[MAX_RES_DISCHARGE], err)
         compl = complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt,
                                                         p.g)
@@ -289,7 +316,9 @@ def run_trial(x0, y0, rad, rho, has_base, pd, p, rng, stats, disk, cont, snap_st
             break
     # snapshots asked for after the end show the final state
     while isnap < snap_steps.shape[0]:
-        _snapshot(isnap, x, y, alive, m, ci, cj, C, R, p.dt, snap_disk, snap_cont, snap_nc)
+        if not _snapshot(isnap, x, y, alive, m, ci, cj, C, R, p.dt, snap_disk, snap_cont,
+                         snap_nc):
+            stats[OVERFLOW] = 1.0
         isnap += 1
 
     # the decision rests on the last step: did its Gauss-Seidel reach the tolerance?
@@ -303,6 +332,8 @@ def run_trial(x0, y0, rad, rho, has_base, pd, p, rng, stats, disk, cont, snap_st
     stats[MAX_SPEED_END] = _max_speed(order, nalive, vx, vy, w, rad)
     stats[ITER_MEAN] = stats[TOTAL_ITER] / max(stats[TOTAL_STEPS], 1.0)
     stats[N_CONTACTS] = _export_contacts(m, ci, cj, C, R, p.dt, cont)
+    if cont.shape[0] > 1 and stats[N_CONTACTS] < m:
+        stats[OVERFLOW] = 1.0
     for i in range(n):
         disk[i, DX] = x[i]
         disk[i, DY] = y[i]
@@ -326,7 +357,7 @@ def run_batch(X0, Y0, RAD, RHO, pd, p, seeds, stats, disks, conts, keep):
             c_out = conts[t]
         else:
             d_out = np.empty((n, NDISK))
-            c_out = np.empty((cap, 6))
+            c_out = np.empty((1, 6))  # a placeholder: the contacts are not kept
         run_trial(X0[t], Y0[t], RAD[t], RHO[t], True, pd, p, np.uint64(seeds[t]), stats[t], d_out,
                   c_out, no_snap, np.empty((0, n, 3)), np.empty((0, cap, 6)),
                   np.empty(0, np.int64))
