@@ -164,9 +164,13 @@ campaign:
       - {sweep: onset_mu05}
     mu_d:
       - {sweep: mu_scan, select: {mu: [0.75, 0.9]}, bulk_at: {D_over_d: [2.7]}}
+    # n_scan and onset_N at N = 25, 40, 50 in two parts, each archive under 2 MiB
     n_a:
-      - {sweep: n_scan, select: {N: [25, 40, 50]}}
-      - {sweep: onset_N, select: {N: [25, 40, 50]}}
+      - {sweep: n_scan, select: {N: [25, 40]}}
+      - {sweep: onset_N, select: {N: [25, 40]}}
+    n_a50:
+      - {sweep: n_scan, select: {N: [50]}}
+      - {sweep: onset_N, select: {N: [50]}}
     n_b:
       - {sweep: n_scan, select: {N: [75]}}
       - {sweep: onset_N, select: {N: [75]}}
