@@ -17,7 +17,9 @@ _CAMPAIGN_DIRTY = "--allow-dirty" if str(config.get("allow_dirty", False)).lower
 
 rule campaign_pack:
     input:
-        lambda w: grid.part_chunks(config, w.part),
+        # ancient(): the archive is the chunks' source once written; the chunks a later run
+        # restores from it are newer than it, and must not make it be packed again
+        lambda w: [ancient(p) for p in grid.part_chunks(config, w.part)],
     output:
         npz=f"{_ARCHIVE_DIR}/{{part}}.npz",
         index=f"{_ARCHIVE_DIR}/{{part}}.json",

@@ -377,6 +377,11 @@ def test_campaign_part_archived_then_restored(tmp_path):
             .rglob("*.log")}
     assert len(logs) == 2
     assert sum("restored from" in text for text in logs.values()) == 1
+    # the restored chunk is newer than its archive: a second run must not pack it again
+    kept = {p.name: p.read_bytes() for p in (second / "arch").iterdir()}
+    assert "Nothing to be done" in snakemake(second, "simulations", "-n", configfile=path).stdout
+    snakemake(second, "simulations", "-c2", configfile=path)
+    assert {p.name: p.read_bytes() for p in (second / "arch").iterdir()} == kept
     snakemake(whole, "simulations", "-c2", configfile=path)
     a = xr.open_dataset(second / "results" / "camp" / "sweeps" / "s.nc")
     b = xr.open_dataset(whole / "results" / "camp" / "sweeps" / "s.nc")
