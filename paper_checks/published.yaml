@@ -325,18 +325,19 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.6, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
-    disagreement: With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
-      tolerance 1e-3) we find at most a small excess of J(2.0) over J(2.1) at mu = 0.6 ... 0.9
-      (the curve below), where the paper's Fig. 2(b) shows J(2.0) well above its neighbours.
-      At the paper's settings (`paper` preset, dt = 5e-4 s, tolerance 1e-4) the peak is there;
-      the campaign's part mu_d (paper_checks/paper/campaign/mu_d.tsv, 500 trials a point)
-      gives J(2.0) - J(2.1) = 0.68 - 0.47 = 0.21 [0.15, 0.27] at mu = 0.75 and 0.85 - 0.75 =
-      0.10 [0.05, 0.15] at mu = 0.9 (Newcombe 95%). The numerical settings, not the model,
-      account for the difference; which of the fast preset's (its time step, or its loose
-      tolerance tested every 10 sweeps, which cannot hold even a bare three-disk arch at 1.3
-      times its friction threshold, paper_checks/speed_accuracy.md) is not measured. At
-      D/d = 2 two disks wedge side by side between the walls, and the horizontal forces the
-      paper invokes hold such a pair only as well as each step's contact problem is solved.
+    disagreement: &second_peak_disagreement At the paper's settings and Table II's 500
+      trials a point (`paper` preset; the campaign's parts mu_c and mu_d,
+      paper_checks/paper/campaign/mu_c.tsv and mu_d.tsv) J(2.0) - J(2.1) is 0.048 - 0.138 =
+      -0.09 at mu = 0.6, 0.68 - 0.47 = +0.21 at mu = 0.75 and 0.85 - 0.75 = +0.10 at mu = 0.9,
+      that is a peak at D/d = 2 from mu = 0.75 on and none at 0.6, where the paper's Fig. 2(b) has
+      one from mu = 0.6. With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
+      tolerance 1e-3) the excess is at most small at every mu >= 0.6 (the curve below), so
+      the numerical settings move the peak; which of the fast preset's (its time step, or its
+      loose tolerance tested every 10 sweeps, which cannot hold even a bare three-disk arch at
+      1.3 times its friction threshold, paper_checks/speed_accuracy.md) is not measured. At
+      D/d = 2 two disks wedge side by side between the walls, held by the horizontal forces
+      the paper invokes; at mu = 0.6 our wedged pairs seldom hold (J(2.0) = 0.05), so in our
+      model the friction they need lies above 0.6.
   - id: second_peak_mu0.75
     claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.75).
     source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
@@ -345,18 +346,7 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.75, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
-    disagreement: With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
-      tolerance 1e-3) we find at most a small excess of J(2.0) over J(2.1) at mu = 0.6 ... 0.9
-      (the curve below), where the paper's Fig. 2(b) shows J(2.0) well above its neighbours.
-      At the paper's settings (`paper` preset, dt = 5e-4 s, tolerance 1e-4) the peak is there;
-      the campaign's part mu_d (paper_checks/paper/campaign/mu_d.tsv, 500 trials a point)
-      gives J(2.0) - J(2.1) = 0.68 - 0.47 = 0.21 [0.15, 0.27] at mu = 0.75 and 0.85 - 0.75 =
-      0.10 [0.05, 0.15] at mu = 0.9 (Newcombe 95%). The numerical settings, not the model,
-      account for the difference; which of the fast preset's (its time step, or its loose
-      tolerance tested every 10 sweeps, which cannot hold even a bare three-disk arch at 1.3
-      times its friction threshold, paper_checks/speed_accuracy.md) is not measured. At
-      D/d = 2 two disks wedge side by side between the walls, and the horizontal forces the
-      paper invokes hold such a pair only as well as each step's contact problem is solved.
+    disagreement: *second_peak_disagreement
   - id: second_peak_mu0.9
     claim: J has a second peak at D/d = 2 for mu >= 0.6 (here mu = 0.9).
     source: Results (limits of the theory); Supplement Sec. II; Fig. 2(b)
@@ -365,18 +355,7 @@ claims:
     statistic: {kind: J_difference, a: [2.0], b: [2.1]}
     data: [{sweep: mu_scan, select: {mu: 0.9, N: 50}}]
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
-    disagreement: With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
-      tolerance 1e-3) we find at most a small excess of J(2.0) over J(2.1) at mu = 0.6 ... 0.9
-      (the curve below), where the paper's Fig. 2(b) shows J(2.0) well above its neighbours.
-      At the paper's settings (`paper` preset, dt = 5e-4 s, tolerance 1e-4) the peak is there;
-      the campaign's part mu_d (paper_checks/paper/campaign/mu_d.tsv, 500 trials a point)
-      gives J(2.0) - J(2.1) = 0.68 - 0.47 = 0.21 [0.15, 0.27] at mu = 0.75 and 0.85 - 0.75 =
-      0.10 [0.05, 0.15] at mu = 0.9 (Newcombe 95%). The numerical settings, not the model,
-      account for the difference; which of the fast preset's (its time step, or its loose
-      tolerance tested every 10 sweeps, which cannot hold even a bare three-disk arch at 1.3
-      times its friction threshold, paper_checks/speed_accuracy.md) is not measured. At
-      D/d = 2 two disks wedge side by side between the walls, and the horizontal forces the
-      paper invokes hold such a pair only as well as each step's contact problem is solved.
+    disagreement: *second_peak_disagreement
 
   # -------------------------------------------------------------------------- arch geometry
   # decision: Fig. 4(c) draws the mean angle against Eq. 1 over the whole range: the largest
@@ -404,8 +383,8 @@ claims:
     statistic: {kind: theta_range, at: 2.7, over: mu, measure: change}   # rad, see decision
     data: [{sweep: mu_scan, select: {N: 50}}]
     verdict: {rule: within, tolerance: 0.05}
-    disagreement: The mean angle at D/d = 2.7 stays within 0.02 rad of Eq. 1 (0.555 rad) for
-      mu <= 0.6 but falls by about 0.07 rad at mu = 0.75 and 0.9 (the values below); mu = 0.1
+    disagreement: The mean angle at D/d = 2.7 stays within 0.025 rad of Eq. 1 (0.555 rad) for
+      mu <= 0.6 but falls by 0.07-0.08 rad at mu = 0.75 and 0.9 (the values below); mu = 0.1
       and 0.25 have no three-disk clog at 2.7 to measure. High friction lets asymmetric arches
       hold, whose two angles are not both the symmetric arch's; their mean moves down. The
       paper's Fig. S4(a) may pool fewer high-mu arches, or read "hardly" at a coarser scale than
