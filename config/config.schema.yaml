@@ -119,6 +119,14 @@ properties:
                 description: "the sweep's points in this piece: coordinate (D_over_d, mu, N) -> list of its values (absent: every point)"
                 propertyNames: {enum: [D_over_d, mu, N]}
                 additionalProperties: {type: array, items: {type: number}, minItems: 1}
+              trial_range:
+                type: array
+                description: "[first, last): the piece holds the chunks whose first trial index lies in it (1; last null: no end). Absent: [0, the sweep's trials at N), the base trials, so that the trials the decide loop adds (decide.trials_file) belong to no part until one names them, e.g. {sweep: mu_scan, trial_range: [500, 1000]}"
+                minItems: 2
+                maxItems: 2
+                prefixItems:
+                  - {type: integer, minimum: 0}
+                  - {type: [integer, "null"], minimum: 1}
               bulk_at:
                 type: object
                 description: "points whose bulk contacts the archive keeps (coordinate -> values; absent: none): the force distributions of Fig. S6 read a few points, and bulk contacts elsewhere would be most of the archive"

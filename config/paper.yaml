@@ -140,6 +140,19 @@ sweeps:
     observables: [core]
     accuracy: paper
     sweep_figure: false
+# The decide loop (`pipeclog decide --configfile config/paper.yaml`, paper_checks/README.md):
+# more trials where a claim is undecided at Table II's counts, at most 3 looks (every interval
+# of the checks at 1 - 0.05/3 = 98.3%, the first look included: the report of the parts
+# below is look 1), at most 6 core-hours added (a third of the parts' ~17) and 2048 trials a
+# point. Fixed before any look. The trials a look adds belong to no part below (a part holds
+# its points' base trials, `trial_range`): each look's additions get parts of their own, e.g.
+# {sweep: mu_scan, select: {mu: [0.25]}, trial_range: [500, 1000]}, archived like the others.
+decide:
+  trials_file: paper_checks/paper/decided.yaml
+  looks: 3
+  alpha: 0.05
+  budget_core_seconds: 21600
+  max_trials_per_point: 2048
 # The campaign's parts: each a set of grid points, ~0.4-1.9 core-hours as the cost model
 # projects them (the paper preset's measured cost per N at D/d = 2.6); measured, the first
 # part cost ~2x its projection (flowing trials at small D/d run longer), so each stays within

@@ -327,13 +327,19 @@ def _check_campaign(config: dict) -> None:
                     if bad:
                         raise ConfigError(f"config key {where}.{key}.{coord}: {bad} not in "
                                           f"sweeps.{name}.{coord} {sweep[coord]}")
+            span = piece.get("trial_range")
+            if span is not None and span[1] is not None and span[1] <= span[0]:
+                raise ConfigError(f"config key {where}.trial_range: {span} is empty (need "
+                                  "[first, last) with last > first, or last null: no end)")
             for point in part_points(sweep, piece.get("select")):
-                key = (name, *(_seed_key(v) for v in point[:2]), int(point[2]))
-                if key in owner:
-                    raise ConfigError(f"config key {where}: the point D_over_d={point[0]}, "
-                                      f"mu={point[1]}, N={point[2]} of sweep {name} is also "
-                                      f"in part {owner[key]}")
-                owner[key] = part
+                for a, _ in piece_chunk_ranges(sweep, piece, *point):
+                    key = (name, *(_seed_key(v) for v in point[:2]), int(point[2]), a)
+                    if key in owner:
+                        raise ConfigError(f"config key {where}: the chunk of trials from {a} "
+                                          f"at the point D_over_d={point[0]}, mu={point[1]}, "
+                                          f"N={point[2]} of sweep {name} is also in part "
+                                          f"{owner[key]}")
+                    owner[key] = part
 
 
 def part_points(sweep: dict, select: dict | None):
@@ -355,7 +361,7 @@ def part_cost_seconds(config: dict, part: str, model: dict | None = None) -> flo
         per_trial = {N: trial_cost_seconds(N, accuracy_at(sweep, N), model)
                      * cost_ratio(sweep) for N in sweep["N"]}
         for D_over_d, mu, N in part_points(sweep, piece.get("select")):
-            for a, b in chunk_ranges(sweep, N, D_over_d, mu):
+            for a, b in piece_chunk_ranges(sweep, piece, D_over_d, mu, N):
                 total += model["job_overhead_seconds"] + (b - a) * per_trial[N]
     return total
 
@@ -367,13 +373,26 @@ def part_bulk_json(config: dict, part: str) -> str:
                       sort_keys=True)
 
 
+def piece_chunk_ranges(sweep: dict, piece: dict, D_over_d, mu, N) -> list[tuple[int, int]]:
+    """The trial ranges of a point's chunks that a campaign part's piece holds: the chunks that
+    start in its ``trial_range`` [first, last), by default [0, the sweep's count at N), so
+    that trials the decide loop adds later (``extra_trials``) are no part's until a part of
+    their own names them."""
+    first, last = piece.get("trial_range") or (0, trials_for(sweep, N))
+    last = math.inf if last is None else last
+    return [(a, b) for a, b in chunk_ranges(sweep, N, D_over_d, mu) if first <= a < last]
+
+
 def part_chunks(config: dict, part: str) -> list[str]:
     """The chunk paths of a campaign part, in config order."""
     out = []
     for piece in config["campaign"]["parts"][part]:
         name = piece["sweep"]
-        wanted = set(part_points(config["sweeps"][name], piece.get("select")))
-        out += chunk_paths(config, name, points_wanted=wanted)
+        sweep = config["sweeps"][name]
+        wanted = set(part_points(sweep, piece.get("select")))
+        out += chunk_paths(config, name, points_wanted=wanted,
+                           ranges=lambda x, m, n, s=sweep, p=piece: piece_chunk_ranges(
+                               s, p, x, m, n))
     return out
 
 
@@ -508,8 +527,9 @@ def points(sweep: dict):
                 yield float(D_over_d), float(mu), int(N)
 
 
-def chunk_paths(config: dict, name: str, points_wanted=None) -> list[str]:
-    """The chunk files of a sweep (of its points in ``points_wanted``, if given)."""
+def chunk_paths(config: dict, name: str, points_wanted=None, ranges=None) -> list[str]:
+    """The chunk files of a sweep (of its points in ``points_wanted``, if given; of the trial
+    ranges ``ranges(D_over_d, mu, N)`` returns, if given, else every chunk)."""
     sweep = config["sweeps"][name]
     hashes = {N: settings_hash(sweep, config.get("seed", DEFAULT_SEED), N) for N in sweep["N"]}
     out = []
@@ -517,7 +537,8 @@ def chunk_paths(config: dict, name: str, points_wanted=None) -> list[str]:
         if points_wanted is not None and (D_over_d, mu, N) not in points_wanted:
             continue
         h = hashes[N]
-        for a, b in chunk_ranges(sweep, N, D_over_d, mu):
+        got = chunk_ranges(sweep, N, D_over_d, mu) if ranges is None else ranges(D_over_d, mu, N)
+        for a, b in got:
             out.append(
                 CHUNK.format(
                     cfg=run_name(config),

@@ -73,7 +73,8 @@ def healthy_trials(res: TrialResults) -> np.ndarray:
     """The one definition of a healthy trial (bool per trial): the bed was quiet at release
     (largest speed below QUIET_SPEED = 1e-3 m/s), the deciding last step converged, and no
     contact list kept for the observables was cut short (``overflow``: the engine's own list
-    grows as it needs, ``engine.advance``). J leaves unhealthy trials out (``stats.outcome_counts``).
+    grows as it needs, ``engine.advance``). J leaves unhealthy trials out
+    (``stats.outcome_counts``).
 
     Why these: transient steps (impacts, the arrest of a clog) may stop at the sweep cap
     without harm, but the outcome is decided on the last step, so that one must have

@@ -4,6 +4,7 @@ where asked, and a sweep aggregated from restored chunks gives the same J as fro
 simulated ones; the CLI refuses an archive whose chunk does not match its options."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -139,6 +140,41 @@ def test_campaign_parts_checked():
         grid.check_config(cfg)
     cfg["campaign"]["parts"]["two"][0] = {"sweep": "nope"}
     with pytest.raises(grid.ConfigError, match="'nope' is not a sweep"):
+        grid.check_config(cfg)
+
+
+def test_trials_the_decide_loop_adds_belong_to_no_part_until_one_names_them():
+    # a part holds a point's base trials by default: the decide loop's added chunks do not
+    # make an archived part incomplete; a part with a trial_range takes them
+    cfg = {"sweeps": {"s": {"d": 0.01, "D_over_d": [2.5, 2.6], "mu": [0.4], "N": [10],
+                            "trials": 4, "chunk": 2, "accuracy": "fast",
+                            "extra_trials": [{"D_over_d": 2.6, "mu": 0.4, "N": 10,
+                                              "trials": 8}]}},
+           "campaign": {"archive": "a", "parts": {"base": [{"sweep": "s"}]}}, "name": "t"}
+    grid.check_config(cfg)
+    every = grid.chunk_paths(cfg, "s")
+    assert len(every) == 2 + 4
+    base = grid.part_chunks(cfg, "base")
+    assert base == [p for p in every if p.endswith(("t0-2.nc", "t2-4.nc"))] and len(base) == 4
+    cfg["campaign"]["parts"]["look2"] = [{"sweep": "s", "trial_range": [4, 6]}]
+    cfg["campaign"]["parts"]["look3"] = [{"sweep": "s", "trial_range": [6, None]}]
+    grid.check_config(cfg)
+    for part, trials in (("look2", "t4-6"), ("look3", "t6-8")):
+        names = [Path(p).name for p in grid.part_chunks(cfg, part)]
+        assert names == [f"d0.01_Dd2.6_mu0.4_N10_{trials}.nc"], part
+    in_parts = [p for part in cfg["campaign"]["parts"] for p in grid.part_chunks(cfg, part)]
+    assert sorted(in_parts) == sorted(every)
+    # the projected cost counts the piece's chunks only
+    model = {"job_overhead_seconds": 1.0, "ratio_to_paper": {},
+             "seconds_per_trial": {"fast": {10: 0.5, 20: 1.0}}}
+    costs = {k: grid.part_cost_seconds(cfg, k, model) for k in ("base", "look2", "look3")}
+    assert costs["base"] > 2 * costs["look2"] > 0 and costs["look2"] == costs["look3"]
+    # a chunk in two parts, and an empty range, are config errors
+    cfg["campaign"]["parts"]["look3"][0]["trial_range"] = [4, None]
+    with pytest.raises(grid.ConfigError, match="trials from 4 .* also in part look2"):
+        grid.check_config(cfg)
+    cfg["campaign"]["parts"]["look3"][0]["trial_range"] = [6, 6]
+    with pytest.raises(grid.ConfigError, match=r"trial_range: \[6, 6\] is empty"):
         grid.check_config(cfg)
 
 
