@@ -144,9 +144,11 @@ sweeps:
 # more trials where a claim is undecided at Table II's counts, at most 3 looks (every interval
 # of the checks at 1 - 0.05/3 = 98.3%, the first look included: the report of the parts
 # below is look 1), at most 6 core-hours added (a third of the parts' ~17) and 2048 trials a
-# point. Fixed before any look. The trials a look adds belong to no part below (a part holds
-# its points' base trials, `trial_range`): each look's additions get parts of their own, e.g.
-# {sweep: mu_scan, select: {mu: [0.25]}, trial_range: [500, 1000]}, archived like the others.
+# point. Fixed before any look. One look a run, `pipeclog decide --configfile
+# config/paper.yaml --looks-now 1`; the trials a look adds belong to no part below (a part
+# holds its points' base trials): each look's additions get parts of their own, e.g.
+# {sweep: mu_scan, select: {mu: [0.25]}, trial_range: [500, 1000]}, archived like the others
+# (config/README.md, "A campaign in parts").
 decide:
   trials_file: paper_checks/paper/decided.yaml
   looks: 3

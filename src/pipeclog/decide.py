@@ -17,6 +17,11 @@ fresh clone reproduces the report.
 Added trials have the indices after the existing ones and seeds from their index, so a point
 refined later equals one run with all its trials at once.
 
+A long campaign takes its looks one run at a time (``--looks-now 1``): the run stops after
+its look with the next look's trials written to the file and not simulated, so that they can
+be simulated and archived as parts of their own (``pipeclog.archive``) before the next run,
+which goes on from the file as if never stopped.
+
 Sequential rule: at most ``decide.looks`` looks, every interval of every look at level
 1 - alpha / looks (Bonferroni over the looks), so the chance that any look's interval misses
 its true value is at most alpha however the loop stops. The level is fixed by the config, not
@@ -156,9 +161,16 @@ def main(argv=None):
                     "results/<name>/paper_checks/report.json of the config's run name)")
     ap.add_argument("--restart", action="store_true",
                     help="forget the trials file and start again from the first look")
+    ap.add_argument("--looks-now", type=int, default=None, metavar="K",
+                    help="take at most K looks in this run, then pause: the trials planned "
+                    "after the last are written to the trials file, not simulated, and the "
+                    "next run (without --restart) goes on with them; for a campaign whose "
+                    "added trials are archived between looks (config/README.md)")
     ap.add_argument("snakemake_args", nargs=argparse.REMAINDER,
                     help="after --: more snakemake arguments")
     a = ap.parse_args(argv)
+    if a.looks_now is not None and a.looks_now < 1:
+        ap.error(f"--looks-now {a.looks_now}: need at least 1 look")
     files = a.configfile or ["config/config.yaml"]
     config = _config(files)
     dec = config["decide"]
@@ -171,7 +183,7 @@ def main(argv=None):
     state = {} if a.restart else _read(path)
     looks, budget = int(dec["looks"]), float(dec["budget_core_seconds"])
     extra = [x for x in a.snakemake_args if x != "--"]
-    look = int(state.get("looks_taken", 0))
+    look = first = int(state.get("looks_taken", 0))
     spent = float(state.get("core_seconds_estimated", 0.0))
     doc = {"looks": looks, "alpha": dec["alpha"], "budget_core_seconds": budget,
            "looks_taken": look, "trials_added": state.get("trials_added", 0),
@@ -214,6 +226,12 @@ def main(argv=None):
         _write(path, doc)
         print(f"  adding trials at {sum(map(len, rows.values()))} points, ~{cost:.0f} core-s "
               f"(total {spent:.0f} of {budget:.0f})", flush=True)
+        if a.looks_now is not None and look - first >= a.looks_now:
+            doc["stopped"] = (f"paused after look {look} (--looks-now): the trials it added "
+                              "are not simulated yet")
+            _write(path, doc)
+            print(f"decide: {doc['stopped']}; run again to go on", flush=True)
+            return 0
     _write(path, doc)
     run_snakemake(a.configfile, a.cores, extra)  # the report again, with the final state
     print(f"decide: stopped ({doc['stopped']}) after {look} looks; {doc['trials_added']} "

@@ -26,9 +26,10 @@ pytestmark = pytest.mark.skipif(
 )
 
 
-def decide(workdir, *configs, restart=False):
+def decide(workdir, *configs, restart=False, looks_now=None):
     cmd = [sys.executable, "-m", "pipeclog.decide", "--cores", "2", "--configfile", str(CI),
-           *map(str, configs)] + (["--restart"] if restart else []) + [
+           *map(str, configs)] + (["--restart"] if restart else []) + (
+           [f"--looks-now={looks_now}"] if looks_now else []) + [
            "--", "-s", str(ROOT / "Snakefile")]
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "NUMBA_NUM_THREADS": "1"}
     proc = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=900)
@@ -90,3 +91,21 @@ def test_trials_go_only_where_a_claim_is_undecided_within_budget(workdir, claims
     final = json.loads((workdir / "results" / "ci" / "paper_checks" / "report.json").read_text())
     assert final["meta"]["decided"]["looks_taken"] == 2
     assert any(c.get("trials_added", 0) > 0 for c in final["claims"].values())
+
+
+def test_a_loop_paused_after_each_look_ends_where_one_run_does(workdir, claims):
+    # --looks-now 1: the run stops after its look, the next look's trials written and not
+    # simulated; run again, it goes on and ends with the trials of one uninterrupted run
+    whole = decide(workdir, claims, restart=True)
+    first = decide(workdir, claims, restart=True, looks_now=1)
+    assert first["looks_taken"] == 1 and first["stopped"].startswith("paused after look 1")
+    assert first["trials"] and first["trials"] == whole["trials"]
+    for name, rows in first["trials"].items():  # planned, not simulated
+        ds = xr.open_dataset(workdir / "results" / "ci" / "sweeps" / f"{name}.nc")
+        for r in rows:
+            sel = ds["n_trials"].sel(D_over_d=r["D_over_d"], mu=r["mu"], N=r["N"],
+                                     method="nearest")
+            assert int(sel) == r["base"] < r["trials"]
+    again = decide(workdir, claims)
+    assert {k: again[k] for k in ("looks_taken", "trials", "trials_added", "stopped")} == {
+        k: whole[k] for k in ("looks_taken", "trials", "trials_added", "stopped")}
