@@ -28,8 +28,11 @@
 #   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml   # one part; commit
 #       paper_checks/paper/campaign/<part>.{npz,json,tsv}
 #   snakemake --cores 2 campaign_status --configfile config/paper.yaml   # which are archived
-#   snakemake --cores 2 figures paper_checks --configfile config/paper.yaml   # when all are: every
-#       figure and the checks, from the archives (on a cluster: the same, --profile slurm)
+#   python -m pipeclog.archive restore --archive paper_checks/paper/campaign \
+#       --chunks results/paper/chunks   # when all are: every archived chunk at once (optional:
+#       the run below restores any missing one, a job each)
+#   snakemake --cores 2 figures paper_checks --configfile config/paper.yaml   # every figure
+#       and the checks, from the archives (on a cluster: the same, --profile slurm)
 name: paper  # outputs under results/paper/
 publish:
   figures: figures/paper

@@ -26,6 +26,7 @@ its sweep dataset has them only for the chunks simulated in place.
 
     python -m pipeclog.archive pack --part NAME --output DIR/NAME.npz [--bulk-at JSON] CHUNK.nc ...
     python -m pipeclog.archive status --archive DIR --parts NAME ...
+    python -m pipeclog.archive restore --archive DIR --chunks results/<name>/chunks
 """
 
 from __future__ import annotations
@@ -229,6 +230,25 @@ def restore(archive, chunk_path) -> xr.Dataset:
     return io.annotate(ds)
 
 
+def restore_all(archive_dir, chunks_dir, wanted=None) -> tuple[int, int]:
+    """Write every chunk the archives (and checkpoints) of ``archive_dir`` hold that
+    ``chunks_dir`` lacks, each as :func:`restore` gives it (what the rule ``simulate``
+    writes for it, byte for byte), in one process: ~0.1 s a chunk against ~2 s for a
+    ``simulate-chunk --from-archive`` job. ``wanted``: chunk keys to restore (default: all).
+    Returns (restored, already there)."""
+    done = there = 0
+    for key, npz in chunk_sources(archive_dir).items():
+        if wanted is not None and key not in wanted:
+            continue
+        target = Path(chunks_dir) / key
+        if target.exists():
+            there += 1
+            continue
+        io.write_dataset(restore(npz, target), target)
+        done += 1
+    return done, there
+
+
 def _hash_of(key: str) -> str:
     """The settings hash in a chunk key (<sweep>/<hash>/<file>)."""
     return key.split("/")[1]
@@ -311,9 +331,20 @@ def main(argv=None) -> int:
                    help="the config's parts, each NAME, NAME=HOURS (projected core-hours) or "
                    "NAME=HOURS@HASH+HASH... (with the settings hashes the config asks for: an "
                    "archive of other hashes is reported stale)")
+    r = sub.add_parser("restore", help="restore every archived chunk at once (before a run "
+                       "that assembles a campaign: far faster than one job a chunk)")
+    r.add_argument("--archive", required=True, help="the archive folder")
+    r.add_argument("--chunks", required=True,
+                   help="the run's chunk folder, results/<name>/chunks; chunks already "
+                   "there are left as they are")
     a = ap.parse_args(argv)
     try:
-        if a.cmd == "pack":
+        if a.cmd == "restore":
+            if not Path(a.archive).is_dir():
+                raise ArchiveError(f"--archive {a.archive}: no such folder")
+            done, there = restore_all(a.archive, a.chunks)
+            print(f"{a.chunks}: {done} chunks restored from {a.archive}, {there} already there")
+        elif a.cmd == "pack":
             index = pack(a.chunks, a.output, part=a.part, bulk_at=json.loads(a.bulk_at),
                          allow_dirty=a.allow_dirty)
             print(f"wrote {a.output}: {len(index['chunks'])} chunks")

@@ -83,6 +83,30 @@ def test_sweep_from_restored_and_simulated_chunks(chunks, tmp_path):
     assert np.isnan(mixed.max_residual.sel(D_over_d=2.6).values).all()
 
 
+def test_restore_all_writes_what_the_simulate_rule_writes(chunks, tmp_path, capsys):
+    adir = tmp_path / "campaign"
+    archive.pack(chunks[:2], adir / "a.npz", part="a")
+    archive.pack(chunks[2:3], adir / "b.checkpoint.npz", part="b")
+    into = tmp_path / "results" / "x" / "chunks"
+    here = into / "s" / "h0"
+    first = here / Path(chunks[0]).name
+    io.write_dataset(archive.restore(adir / "a.npz", chunks[0]), first)  # as rule simulate
+    before = first.read_bytes()
+    assert archive.main(["restore", "--archive", str(adir), "--chunks", str(into)]) == 0
+    assert "2 chunks restored" in capsys.readouterr().out
+    assert sorted(p.name for p in here.iterdir()) == sorted(Path(c).name for c in chunks[:3])
+    assert first.read_bytes() == before  # a chunk already there is left as it is
+    for c, src in ((chunks[1], "a.npz"), (chunks[2], "b.checkpoint.npz")):
+        ref = tmp_path / "ref.nc"
+        io.write_dataset(archive.restore(adir / src, c), ref)  # what the rule would write
+        assert (here / Path(c).name).read_bytes() == ref.read_bytes()
+    assert archive.restore_all(adir, into) == (0, 3)
+    # no such archive folder: a clear error, nothing written
+    assert archive.main(["restore", "--archive", str(tmp_path / "nope"), "--chunks",
+                         str(tmp_path / "other")]) == 1
+    assert "no such folder" in capsys.readouterr().err and not (tmp_path / "other").exists()
+
+
 def test_dirty_chunks_refused(chunks, tmp_path):
     ds = io.open_dataset(chunks[0])
     ds.attrs["git_commit"] = "abc-dirty"
