@@ -230,16 +230,13 @@ def restore(archive, chunk_path) -> xr.Dataset:
     return io.annotate(ds)
 
 
-def restore_all(archive_dir, chunks_dir, wanted=None) -> tuple[int, int]:
+def restore_all(archive_dir, chunks_dir) -> tuple[int, int]:
     """Write every chunk the archives (and checkpoints) of ``archive_dir`` hold that
     ``chunks_dir`` lacks, each as :func:`restore` gives it (what the rule ``simulate``
     writes for it, byte for byte), in one process: ~0.1 s a chunk against ~2 s for a
-    ``simulate-chunk --from-archive`` job. ``wanted``: chunk keys to restore (default: all).
-    Returns (restored, already there)."""
+    ``simulate-chunk --from-archive`` job. Returns (restored, already there)."""
     done = there = 0
     for key, npz in chunk_sources(archive_dir).items():
-        if wanted is not None and key not in wanted:
-            continue
         target = Path(chunks_dir) / key
         if target.exists():
             there += 1
