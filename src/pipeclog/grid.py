@@ -23,6 +23,7 @@ ones (a last, partial chunk is redone whole).
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import math
 import re
@@ -391,8 +392,7 @@ def part_chunks(config: dict, part: str) -> list[str]:
         sweep = config["sweeps"][name]
         wanted = set(part_points(sweep, piece.get("select")))
         out += chunk_paths(config, name, points_wanted=wanted,
-                           ranges=lambda x, m, n, s=sweep, p=piece: piece_chunk_ranges(
-                               s, p, x, m, n))
+                           ranges=functools.partial(piece_chunk_ranges, sweep, piece))
     return out
 
 
