@@ -210,3 +210,8 @@ campaign:
       - {sweep: n_scan, select: {N: [500], D_over_d: [2.65, 2.7, 2.73, 2.75, 2.8]}}
     n500_d:
       - {sweep: n_scan, select: {N: [500], D_over_d: [2.85, 2.9, 2.95, 3.0]}}
+    # the trials the decide loop added (paper_checks/paper/decided.yaml), one part a look
+    decide2:
+      - {sweep: mu_scan, select: {mu: [0.25, 0.5, 0.9]}, trial_range: [500, 1000]}
+      - {sweep: onset_mu025, trial_range: [256, 512]}
+      - {sweep: onset_mu05, trial_range: [256, 512]}
