@@ -215,3 +215,6 @@ campaign:
       - {sweep: mu_scan, select: {mu: [0.25, 0.5, 0.9]}, trial_range: [500, 1000]}
       - {sweep: onset_mu025, trial_range: [256, 512]}
       - {sweep: onset_mu05, trial_range: [256, 512]}
+    decide3:
+      - {sweep: mu_scan, select: {mu: [0.25, 0.9]}, trial_range: [1000, 2000]}
+      - {sweep: onset_mu025, trial_range: [512, 1024]}

@@ -3,10 +3,10 @@
 looks: 3
 alpha: 0.05
 budget_core_seconds: 21600.0
-looks_taken: 1
-trials_added: 7072
-core_seconds_estimated: 3322.1
-stopped: 'paused after look 1 (--looks-now): the trials it added are not simulated
+looks_taken: 2
+trials_added: 16144
+core_seconds_estimated: 7152.6
+stopped: 'paused after look 2 (--looks-now): the trials it added are not simulated
   yet'
 notes: {}
 history:
@@ -17,27 +17,33 @@ history:
   - second_peak_mu0.9
   core_seconds: 3322.1
   points: 20
+- look: 2
+  undecided:
+  - eq8_mu0.25
+  - second_peak_mu0.9
+  core_seconds: 3830.5
+  points: 12
 trials:
   mu_scan:
   - D_over_d: 2.7
     mu: 0.25
     N: 50
-    trials: 1000
+    trials: 2000
     base: 500
   - D_over_d: 2.73
     mu: 0.25
     N: 50
-    trials: 1000
+    trials: 2000
     base: 500
   - D_over_d: 2.75
     mu: 0.25
     N: 50
-    trials: 1000
+    trials: 2000
     base: 500
   - D_over_d: 2.8
     mu: 0.25
     N: 50
-    trials: 1000
+    trials: 2000
     base: 500
   - D_over_d: 2.1
     mu: 0.5
@@ -52,12 +58,12 @@ trials:
   - D_over_d: 2.0
     mu: 0.9
     N: 50
-    trials: 1000
+    trials: 2000
     base: 500
   - D_over_d: 2.1
     mu: 0.9
     N: 50
-    trials: 1000
+    trials: 2000
     base: 500
   onset_mu05:
   - D_over_d: 2.12
@@ -94,30 +100,30 @@ trials:
   - D_over_d: 2.67
     mu: 0.25
     N: 50
-    trials: 512
+    trials: 1024
     base: 256
   - D_over_d: 2.69
     mu: 0.25
     N: 50
-    trials: 512
+    trials: 1024
     base: 256
   - D_over_d: 2.71
     mu: 0.25
     N: 50
-    trials: 512
+    trials: 1024
     base: 256
   - D_over_d: 2.77
     mu: 0.25
     N: 50
-    trials: 512
+    trials: 1024
     base: 256
   - D_over_d: 2.79
     mu: 0.25
     N: 50
-    trials: 512
+    trials: 1024
     base: 256
   - D_over_d: 2.81
     mu: 0.25
     N: 50
-    trials: 512
+    trials: 1024
     base: 256
