@@ -3,11 +3,10 @@
 looks: 3
 alpha: 0.05
 budget_core_seconds: 21600.0
-looks_taken: 2
+looks_taken: 3
 trials_added: 16144
 core_seconds_estimated: 7152.6
-stopped: 'paused after look 2 (--looks-now): the trials it added are not simulated
-  yet'
+stopped: every claim decided
 notes: {}
 history:
 - look: 1
