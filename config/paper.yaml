@@ -148,10 +148,11 @@ sweeps:
 # of the checks at 1 - 0.05/3 = 98.3%, the first look included: the report of the parts
 # below is look 1), at most 6 core-hours added (a third of the parts' ~17) and 2048 trials a
 # point. Fixed before any look. One look a run, `pipeclog decide --configfile
-# config/paper.yaml --looks-now 1`; the trials a look adds belong to no part below (a part
-# holds its points' base trials): each look's additions get parts of their own, e.g.
-# {sweep: mu_scan, select: {mu: [0.25]}, trial_range: [500, 1000]}, archived like the others
-# (config/README.md, "A campaign in parts").
+# config/paper.yaml --looks-now 1`; the trials a look adds belong to no part of the base
+# campaign (a part holds its points' base trials): each look's additions get a part of their
+# own (decide2, decide3 below), archived like the others (config/README.md, "A campaign in
+# parts"). Run: look 1 left 3 claims undecided, look 2 one fewer, look 3 none; 16,144 trials
+# added (paper_checks/paper/decided.yaml).
 decide:
   trials_file: paper_checks/paper/decided.yaml
   looks: 3
