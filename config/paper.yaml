@@ -145,8 +145,8 @@ sweeps:
     sweep_figure: false
 # The decide loop (`pipeclog decide --configfile config/paper.yaml`, paper_checks/README.md):
 # more trials where a claim is undecided at Table II's counts, at most 3 looks (every interval
-# of the checks at 1 - 0.05/3 = 98.3%, the first look included: the report of the parts
-# below is look 1), at most 6 core-hours added (a third of the parts' ~17) and 2048 trials a
+# of the checks at 1 - 0.05/3 = 98.3%, the first look included: the report of the base
+# parts was look 1), at most 6 core-hours added (a third of the parts' ~17) and 2048 trials a
 # point. Fixed before any look. One look a run, `pipeclog decide --configfile
 # config/paper.yaml --looks-now 1`; the trials a look adds belong to no part of the base
 # campaign (a part holds its points' base trials): each look's additions get a part of their
