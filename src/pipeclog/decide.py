@@ -223,13 +223,14 @@ def main(argv=None):
         doc["trials_added"] = sum(r["trials"] - r["base"] for rs in doc["trials"].values()
                                   for r in rs)
         doc["core_seconds_estimated"] = round(spent, 1)
+        paused = a.looks_now is not None and look - first >= a.looks_now
+        if paused:
+            doc["stopped"] = (f"paused after look {look} (--looks-now): the trials it added "
+                              "are not simulated yet")
         _write(path, doc)
         print(f"  adding trials at {sum(map(len, rows.values()))} points, ~{cost:.0f} core-s "
               f"(total {spent:.0f} of {budget:.0f})", flush=True)
-        if a.looks_now is not None and look - first >= a.looks_now:
-            doc["stopped"] = (f"paused after look {look} (--looks-now): the trials it added "
-                              "are not simulated yet")
-            _write(path, doc)
+        if paused:
             print(f"decide: {doc['stopped']}; run again to go on", flush=True)
             return 0
     _write(path, doc)
