@@ -32,7 +32,7 @@ import sys
 
 from snakemake.utils import min_version, validate
 
-from pipeclog import grid
+from pipeclog.pipeline import grid
 
 min_version("8.0")
 

@@ -1,9 +1,9 @@
 # The config format of the pipeclog workflow: this schema is its documentation.
 # Every key has a type, a description (with its SI unit), bounds and, where optional, a
 # default. Validated by snakemake.utils.validate at the top of the Snakefile and by
-# pipeclog.grid.load_config; pipeclog.grid.check_config adds the checks a schema cannot
+# pipeclog.pipeline.grid.load_config; pipeclog.pipeline.grid.check_config adds the checks a schema cannot
 # express (duplicated grid points, trials mappings that miss an N, engine bounds).
-# The engine bounds below mirror pipeclog.settings.EngineSettings.BOUNDS (a test keeps
+# The engine bounds below mirror pipeclog.model.settings.EngineSettings.BOUNDS (a test keeps
 # them equal).
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: pipeclog workflow configuration
@@ -72,7 +72,7 @@ properties:
         minimum: 1
         maximum: 100
         default: 3.0
-        description: "a simulate job's runtime resource = this x the measured cost of its trials: job start-up + trials x seconds per trial at its N for its preset (pipeclog.grid.runtime_minutes, profiles/slurm/README.md) (1)"
+        description: "a simulate job's runtime resource = this x the measured cost of its trials: job start-up + trials x seconds per trial at its N for its preset (pipeclog.pipeline.grid.runtime_minutes, profiles/slurm/README.md) (1)"
       runtime_floor_minutes:
         type: number
         minimum: 1
@@ -87,12 +87,12 @@ properties:
         description: "how many times slower the compute nodes are than the machine the costs were measured on (1)"
       cost_file:
         type: string
-        description: "measured cost model (written by pipeclog bench --save-costs FILE), relative to the repository root; default src/pipeclog/costs.yaml"
+        description: "measured cost model (written by pipeclog bench --save-costs FILE), relative to the repository root; default src/pipeclog/pipeline/costs.yaml"
   campaign:
     type: object
     additionalProperties: false
     required: [archive, parts]
-    description: "a long campaign in parts (pipeclog.archive): `snakemake --cores 2 campaign_<part> --configfile ...` simulates one part's chunks and archives them in <archive>/<part>.npz (.json index, .tsv J per point), to commit; a chunk an archive holds is restored from it instead of simulated, on any machine"
+    description: "a long campaign in parts (pipeclog.data.archive): `snakemake --cores 2 campaign_<part> --configfile ...` simulates one part's chunks and archives them in <archive>/<part>.npz (.json index, .tsv J per point), to commit; a chunk an archive holds is restored from it instead of simulated, on any machine"
     properties:
       archive:
         type: string
@@ -148,7 +148,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: "the decide loop (pipeclog.decide, `pipeclog decide`): adds trials where a paper claim is undecided, at a fixed number of looks with the error level split between them"
+    description: "the decide loop (pipeclog.pipeline.decide, `pipeclog decide`): adds trials where a paper claim is undecided, at a fixed number of looks with the error level split between them"
     properties:
       trials_file:
         type: string
@@ -187,7 +187,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: "speed/accuracy study (pipeclog.convergence, rule convergence): each knob changed alone from the base preset, on reference scenes, against the reference setting; absent keys take pipeclog.convergence.DEFAULTS"
+    description: "speed/accuracy study (pipeclog.studies.convergence, rule convergence): each knob changed alone from the base preset, on reference scenes, against the reference setting; absent keys take pipeclog.studies.convergence.DEFAULTS"
     properties:
       d:
         type: number
@@ -268,7 +268,7 @@ properties:
         type: array
         default: []
         uniqueItems: true
-        description: "shipped presets measured as they are (pipeclog.settings.PRESETS, their own step caps); the base preset is the baseline"
+        description: "shipped presets measured as they are (pipeclog.model.settings.PRESETS, their own step caps); the base preset is the baseline"
         items: {type: string, enum: [fast, paper, fine]}
       n_boot:
         type: integer
@@ -279,7 +279,7 @@ properties:
   power:
     type: object
     additionalProperties: false
-    description: "J with power (pipeclog.power, rule power): candidate settings against a reference setting, paired trials, one job per (setting, scene, chunk); absent keys take pipeclog.power.DEFAULTS. Only a config that sets it runs it (config/speed_accuracy.yaml)"
+    description: "J with power (pipeclog.studies.power, rule power): candidate settings against a reference setting, paired trials, one job per (setting, scene, chunk); absent keys take pipeclog.studies.power.DEFAULTS. Only a config that sets it runs it (config/speed_accuracy.yaml)"
     properties:
       d: {type: number, exclusiveMinimum: 0, maximum: 1, description: "disk diameter (m)"}
       N: {type: integer, minimum: 2, maximum: 100000, description: "disks per trial"}
@@ -302,13 +302,13 @@ properties:
       trials: {type: integer, minimum: 1, maximum: 1000000, description: "trials per scene and setting (the same indices in every setting)"}
       equivalence_margin: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a setting is equivalent to the reference when every scene's 95% interval of J - J_ref lies inside +-this (1)"}
       chunk: {type: integer, minimum: 1, maximum: 1000000, description: "trials per job"}
-      archive: {type: string, description: "directory of the study's archive (pipeclog.power_archive: one .npz + .json per setting, committed); jobs it holds with today's spec are restored, not simulated; empty: none"}
+      archive: {type: string, description: "directory of the study's archive (pipeclog.studies.power_archive: one .npz + .json per setting, committed); jobs it holds with today's spec are restored, not simulated; empty: none"}
       reference: {type: string, description: "id of the reference setting (one of settings)"}
       target_half_width: {type: number, exclusiveMinimum: 0, maximum: 1, description: "wanted half-width of the 95% interval of J - J_ref per scene (1)"}
       settings:
         type: object
         minProperties: 1
-        description: "id -> {preset (default paper), trials (default power.trials), engine overrides (pipeclog.settings.EngineSettings fields, deposition_dt/tol/check_every/solver included; checked by pipeclog.power.engine_of)}"
+        description: "id -> {preset (default paper), trials (default power.trials), engine overrides (pipeclog.model.settings.EngineSettings fields, deposition_dt/tol/check_every/solver included; checked by pipeclog.studies.power.engine_of)}"
         additionalProperties:
           type: [object, "null"]
 
@@ -399,11 +399,11 @@ $defs:
       model:
         type: string
         enum: [rigid, soft]
-        description: "(default rigid) contact model: rigid (non-smooth contact dynamics, the paper's) or soft (spring-dashpot DEM, pipeclog.soft_model; its settings in `soft`)"
+        description: "(default rigid) contact model: rigid (non-smooth contact dynamics, the paper's) or soft (spring-dashpot DEM, pipeclog.model.soft; its settings in `soft`)"
       soft:
         type: object
         additionalProperties: false
-        description: "settings of the soft model (model: soft); absent keys take pipeclog.soft_model.SoftSettings' defaults"
+        description: "settings of the soft model (model: soft); absent keys take pipeclog.model.soft.SoftSettings' defaults"
         properties:
           stiffness: {type: number, minimum: 1.0e+3, maximum: 1.0e+12, description: "normal stiffness k_n: force per unit thickness per unit overlap (N/m^2)"}
           restitution: {type: number, minimum: 1.0e-3, maximum: 1.0, description: "coefficient of normal restitution e (1)"}
@@ -414,7 +414,7 @@ $defs:
           settle_seconds: {type: number, minimum: 0.0, maximum: 100.0, description: "deposition time at most (s)"}
           discharge_seconds: {type: number, minimum: 0.0, maximum: 100.0, description: "discharge time at most (s)"}
       accuracy:
-        description: "engine preset of the rigid model (pipeclog.settings.PRESETS): one for every N, or a mapping N -> preset (a 'default' key, else paper, covers the other N; each N's chunks then carry their own settings hash); the keys below override it"
+        description: "engine preset of the rigid model (pipeclog.model.settings.PRESETS): one for every N, or a mapping N -> preset (a 'default' key, else paper, covers the other N; each N's chunks then carry their own settings hash); the keys below override it"
         default: paper
         oneOf:
           - {type: string, enum: [fast, paper, fine]}
@@ -427,7 +427,7 @@ $defs:
         exclusiveMinimum: 0.0
         maximum: 100.0
         description: "cost of a trial with this sweep's engine settings over the accuracy preset's, as measured (e.g. by the speed/accuracy study), for the projections (campaign parts, pipeclog bench) and the SLURM runtimes only; it changes no result. Absent: 1 (1)"
-      # ---- engine overrides (pipeclog.settings.EngineSettings; absent = the preset's value)
+      # ---- engine overrides (pipeclog.model.settings.EngineSettings; absent = the preset's value)
       dt: {type: number, exclusiveMinimum: 0, minimum: 1.0e-6, maximum: 1.0e-2, description: "time step (s)"}
       theta: {type: number, minimum: 0.5, maximum: 1.0, description: "Moreau-Jean theta (1)"}
       tol: {type: number, exclusiveMinimum: 0, minimum: 1.0e-12, maximum: 1.0, description: "Gauss-Seidel 'Quad' tolerance (1)"}

@@ -1,6 +1,6 @@
 # The contact-model study (issue "A second contact model"): J(D/d) at mu = 0.4 and 0.6, N = 25
 # for the rigid model (the paper's; warm start, and cold start) and the soft model (spring-
-# dashpot DEM, pipeclog.soft_model) at four stiffnesses over two orders of magnitude, every
+# dashpot DEM, pipeclog.model.soft) at four stiffnesses over two orders of magnitude, every
 # variant from the same initial columns (same seeds), and the soft model's clog criterion
 # ("at rest") tightened a hundredfold at one stiffness. Run:
 #   snakemake --cores 2 contact_model --configfile config/contact_model.yaml

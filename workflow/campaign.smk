@@ -1,4 +1,4 @@
-# A long campaign in parts (config key `campaign`; pipeclog.archive). Each part has a target,
+# A long campaign in parts (config key `campaign`; pipeclog.data.archive). Each part has a target,
 #
 #   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml
 #
@@ -38,7 +38,7 @@ rule campaign_pack:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.archive pack --part {wildcards.part} --output {output.npz}"
+        "python -m pipeclog.data.archive pack --part {wildcards.part} --output {output.npz}"
         " --bulk-at {params.bulk:q} {params.dirty} {input} > {log} 2>&1"
 
 
@@ -65,5 +65,5 @@ rule campaign_status:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.archive status --archive {params.archive:q} --parts {params.parts}"
+        "python -m pipeclog.data.archive status --archive {params.archive:q} --parts {params.parts}"
         " | tee {log}"

@@ -1,4 +1,4 @@
-# Speed against accuracy (pipeclog.convergence): the engine's accuracy knobs (dt, tol,
+# Speed against accuracy (pipeclog.studies.convergence): the engine's accuracy knobs (dt, tol,
 # max_iter, check_every, order, theta, cold/warm start) measured on reference scenes, each
 # knob changed alone from the base preset, against the finest setting (the reference).
 # The config's `convergence:` block (schema: config/config.schema.yaml) sets scenes, trials
@@ -16,8 +16,8 @@
 import json
 import re
 
-from pipeclog import convergence as _conv
-from pipeclog import power as _power
+from pipeclog.studies import convergence as _conv
+from pipeclog.studies import power as _power
 
 _CONV_BLOCK = _conv.block_with_defaults(config.get("convergence", {}))
 _CONV_IDS = [s.id for s in _conv.settings_of(_CONV_BLOCK)]
@@ -51,7 +51,7 @@ rule convergence_setting:
     conda:
         "../envs/environment.yaml"
     shell:
-        "NUMBA_NUM_THREADS={threads} python -m pipeclog.convergence run --spec {params.spec:q}"
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.studies.convergence run --spec {params.spec:q}"
         " --threads {threads} --out {output} > {log} 2>&1"
 
 
@@ -85,29 +85,29 @@ rule convergence:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.convergence report --block {params.block:q}"
+        "python -m pipeclog.studies.convergence report --block {params.block:q}"
         " --inputs {input.settings} --nc {output.nc} --figure {output.figure}"
         " --table {output.table} {params.power} > {log} 2>&1"
 
 
-# J with power (pipeclog.power): the presets and candidate settings against a reference, paired,
+# J with power (pipeclog.studies.power): the presets and candidate settings against a reference, paired,
 # hundreds of trials a scene, one job per (setting, scene, chunk of trials). Only a config with
 # a `power:` block runs it (config/speed_accuracy.yaml):
 #
 #   snakemake -c2 power --configfile config/config.yaml config/speed_accuracy.yaml
-#       results/<name>/power/power.nc, accuracy.json (pipeclog.accuracy: errors that need no
+#       results/<name>/power/power.nc, accuracy.json (pipeclog.studies.accuracy: errors that need no
 #       sampling), results/<name>/paper_checks/speed_accuracy_power.md; with it the
 #       `convergence` rule's table and figure open with this study
 #
 # The study takes hours: its finished jobs are kept in the archive `power.archive`
-# (pipeclog.power_archive, one .npz + .json per setting, committed), and a job the archive
+# (pipeclog.studies.power_archive, one .npz + .json per setting, committed), and a job the archive
 # holds with today's spec is restored from it, not simulated. After a run (or part of one):
 #
 #   snakemake -c2 power_pack --configfile ...      adds every finished job to the archive
 #   snakemake -c1 power_status --configfile ...    which jobs are archived, stale, missing
 #   snakemake -c1 power_interim --configfile ...   per-scene table over the archived jobs
 
-from pipeclog import power_archive as _power_archive
+from pipeclog.studies import power_archive as _power_archive
 
 _POWER_BLOCK = _power.block_with_defaults(config["power"]) if "power" in config else None
 _POWER_JOBS = {_power.job_id(*j): j for j in _power.jobs(_POWER_BLOCK)} if _POWER_BLOCK else {}
@@ -151,7 +151,7 @@ rule power_chunk:
     conda:
         "../envs/environment.yaml"
     shell:
-        "NUMBA_NUM_THREADS={threads} python -m pipeclog.power run --spec {params.spec:q}"
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.studies.power run --spec {params.spec:q}"
         " --threads {threads} {params.restore} --out {output} > {log} 2>&1"
 
 
@@ -174,7 +174,7 @@ rule power_report:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.power report --block {params.block:q} --inputs {input}"
+        "python -m pipeclog.studies.power report --block {params.block:q} --inputs {input}"
         " --nc {output.nc} --table {output.table} {params.vs} > {log} 2>&1"
 
 
@@ -192,7 +192,7 @@ rule power_accuracy:
     conda:
         "../envs/environment.yaml"
     shell:
-        "NUMBA_NUM_THREADS=1 python -m pipeclog.accuracy --block {params.block:q}"
+        "NUMBA_NUM_THREADS=1 python -m pipeclog.studies.accuracy --block {params.block:q}"
         " --out {output} > {log} 2>&1"
 
 
@@ -210,7 +210,7 @@ rule power_pack:
         "../envs/environment.yaml"
     shell:
         "test -n {params.archive:q} || {{ echo 'power_pack: set power.archive' >&2; exit 2; }};"
-        " python -m pipeclog.power_archive pack --archive {params.archive:q} {params.dirty}"
+        " python -m pipeclog.studies.power_archive pack --archive {params.archive:q} {params.dirty}"
         " {input} > {log} 2>&1"
 
 
@@ -225,7 +225,7 @@ rule power_status:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.power_archive status --archive {params.archive:q}"
+        "python -m pipeclog.studies.power_archive status --archive {params.archive:q}"
         " --block {params.block:q} --seed {params.seed} | tee {log}"
 
 
@@ -243,7 +243,7 @@ rule power_interim:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.power_archive interim --archive {params.archive:q}"
+        "python -m pipeclog.studies.power_archive interim --archive {params.archive:q}"
         " --block {params.block:q} --seed {params.seed} --table {output} > {log} 2>&1"
 
 

@@ -1,19 +1,19 @@
 # Figures: one `probe` job per snapshot run (results/<name>/probes/<probe>.nc,
-# pipeclog.probes), one rule per paper figure (pipeclog.figures.FIGURES: its datasets, its
+# pipeclog.model.probes), one rule per paper figure (pipeclog.figures.FIGURES: its datasets, its
 # plotting function, its caption file), and `sweep_figure`: J(D/d) of every sweep, whatever
 # its name (results/<name>/figures/sweep_<sweep>.png). A paper figure whose sweeps the
 # config lacks is named on every run (never dropped silently). Figures read datasets only;
 # nothing here simulates but the probes.
 # Sweeps the figures read must record the observable groups in pipeclog.figures.NEEDS
-# (n40_d10 and mu_scan: core, arch, bulk). The config's `probes:` block: pipeclog.probes.
+# (n40_d10 and mu_scan: core, arch, bulk). The config's `probes:` block: pipeclog.model.probes.
 
 import json
 
 from snakemake.logging import logger
 
 from pipeclog import figures as _figs
-from pipeclog.probes import PROBES as _PROBES
-from pipeclog.probes import probe_config as _probe_config
+from pipeclog.model.probes import PROBES as _PROBES
+from pipeclog.model.probes import probe_config as _probe_config
 
 # the figures whose sweeps this config defines (every figure for the shipped configs);
 # a sweep lacking an observable group a figure needs stops here, naming the key
@@ -49,7 +49,7 @@ rule probe:
     conda:
         "../envs/environment.yaml"
     shell:
-        "NUMBA_NUM_THREADS={threads} python -m pipeclog.probes {wildcards.probe}"
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.model.probes {wildcards.probe}"
         " --block {params.block:q} --seed {params.seed} --out {output} > {log} 2>&1"
 
 

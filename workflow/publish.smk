@@ -1,4 +1,4 @@
-# Publish: the committed showcase, copied from this run (pipeclog.publish), with a manifest
+# Publish: the committed showcase, copied from this run (pipeclog.pipeline.publish), with a manifest
 # (PUBLISHED.md: files, SHA-256, config, the datasets' commits). Only a config whose last
 # file sets `publish` (config/config.yaml: figures/, paper_checks/; paper.yaml:
 # figures/paper/, paper_checks/paper/) publishes; the rules above never write there.
@@ -6,7 +6,7 @@
 #   snakemake -c2 publish               paper figures and the checks' report
 #   snakemake -c2 publish_convergence   the speed/accuracy study's figure and table
 
-from pipeclog.publish import showcase_paths as _showcase
+from pipeclog.pipeline.publish import showcase_paths as _showcase
 
 _PUB = config.get("publish", {})
 _PUB_CONFIGS = " ".join(grid.config_names(workflow.overwrite_configfiles))
@@ -16,7 +16,7 @@ _PUB_DIRTY = str(config.get("allow_dirty", False)).lower() in ("true", "1", "yes
 _PUB_SHELL = (
     "if [ -z '{params.pairs}' ]; then echo 'the config {params.name} publishes nothing"
     " (its last config file has no publish key)' >&2; exit 1; fi;"
-    " python -m pipeclog.publish --name {params.name} --configs {params.configs}"
+    " python -m pipeclog.pipeline.publish --name {params.name} --configs {params.configs}"
     " --datasets {input.datasets} --pairs {params.pairs} {params.dirty} > {log} 2>&1"
 )
 

@@ -1,13 +1,13 @@
 # Simulations: one `simulate` job per (sweep, grid point, chunk of trials) -> a chunk file;
 # one `aggregate` job per sweep -> the sweep dataset and its J table. The path patterns are
-# pipeclog.grid.CHUNK / SWEEP written out (a unit test keeps them equal); the wildcard
-# patterns, the per-sweep settings hash and the chunk lists come from pipeclog.grid (docs
+# pipeclog.pipeline.grid.CHUNK / SWEEP written out (a unit test keeps them equal); the wildcard
+# patterns, the per-sweep settings hash and the chunk lists come from pipeclog.pipeline.grid (docs
 # there). The rules only call the package.
 
 
-from pipeclog import archive as _archive
+from pipeclog.data import archive as _archive
 
-# chunks the campaign archive holds (config campaign.archive; pipeclog.archive): restored from
+# chunks the campaign archive holds (config campaign.archive; pipeclog.data.archive): restored from
 # it, not simulated. ancient(): an archive written after its chunks does not make them stale.
 _ARCHIVED = _archive.chunk_sources(config["campaign"]["archive"]) if "campaign" in config else {}
 
@@ -38,7 +38,7 @@ rule simulate:
     conda:
         "../envs/environment.yaml"
     shell:
-        "NUMBA_NUM_THREADS={threads} python -m pipeclog.workflow_cli simulate-chunk"
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.cli.workflow simulate-chunk"
         " --sweep {wildcards.sweep} --settings-hash {wildcards.hash}"
         " --d {wildcards.d} --D-over-d {wildcards.D_over_d} --mu {wildcards.mu}"
         " --N {wildcards.N} {params.mu_w} {params.sizes}"
@@ -75,7 +75,7 @@ rule aggregate:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.workflow_cli aggregate --sweep {wildcards.sweep}"
+        "python -m pipeclog.cli.workflow aggregate --sweep {wildcards.sweep}"
         " --sweep-config {params.sweep_config:q} --output {output.sweep}"
         " --table {output.table} --regenerate {params.regenerate:q} {input.chunks}"
         " > {log} 2>&1"

@@ -28,7 +28,7 @@ rule contact_model_table:
     conda:
         "../envs/environment.yaml"
     shell:
-        "python -m pipeclog.contact_study --sweeps {input} --out {output} > {log} 2>&1"
+        "python -m pipeclog.studies.contact --sweeps {input} --out {output} > {log} 2>&1"
 
 
 rule contact_model:

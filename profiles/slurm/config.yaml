@@ -17,7 +17,7 @@
 #   resources.runtime (minutes) -> -t    (simulate: pipeclog.grid.runtime_minutes, i.e.
 #                                         3 x (start-up + chunk x the bench's measured
 #                                         seconds per trial at N for the sweep's preset),
-#                                         at least 5 min (src/pipeclog/costs.yaml;
+#                                         at least 5 min (src/pipeclog/pipeline/costs.yaml;
 #                                         profiles/slurm/README.md, "Job runtimes");
 #                                         aggregate, figures 10; probe 30;
 #                                         paper_checks_report 15)

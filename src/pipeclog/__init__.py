@@ -11,7 +11,7 @@ __all__ = ["__version__", "load_sweep"]
 
 def __getattr__(name):  # lazy: `import pipeclog` stays light (no xarray) until it is used
     if name == "load_sweep":
-        from .results import load_sweep
+        from pipeclog.data.results import load_sweep
 
         return load_sweep
     raise AttributeError(f"module 'pipeclog' has no attribute {name!r}")

@@ -31,10 +31,10 @@ TABLES = {
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
-    from pipeclog import io
-    from pipeclog.pipeline import aggregate, simulate_chunk
-    from pipeclog.protocol import PipePoint
-    from pipeclog.settings import preset
+    from pipeclog.data import io
+    from pipeclog.model.protocol import PipePoint
+    from pipeclog.model.settings import preset
+    from pipeclog.pipeline.chunks import aggregate, simulate_chunk
 
     tmp = tmp_path_factory.mktemp("cf")
     chunks = []

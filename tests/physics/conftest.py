@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pipeclog import engine
-from pipeclog.settings import EngineSettings
+from pipeclog.model.settings import EngineSettings
 
 D_DISK = 0.01  # m
 R_DISK = 0.5 * D_DISK

@@ -20,8 +20,8 @@ from pipeclog.engine.core import (
     remember,
     warm_start,
 )
-from pipeclog.protocol import PipePoint, initial_column, pipe_height
-from pipeclog.settings import EngineSettings
+from pipeclog.model.protocol import PipePoint, initial_column, pipe_height
+from pipeclog.model.settings import EngineSettings
 
 
 def run_detect(x, y, rad, D, H, alert, has_base=True, cap=None, mu=(0.5, 0.3, 0.2)):

@@ -22,7 +22,7 @@ from conftest import (
 )
 
 from pipeclog import engine
-from pipeclog.settings import EngineSettings
+from pipeclog.model.settings import EngineSettings
 
 WIDE = 0.1  # m, a pipe wide enough that a lone disk in its middle never meets a wall
 # Machine precision of a position near 1 m after a few hundred steps: each step rounds a

@@ -19,8 +19,8 @@ from conftest import (
 
 from pipeclog import engine
 from pipeclog.engine.core import BASE, WARM_SLOTS, step
-from pipeclog.protocol import PipePoint, pipe_height, prepare, run_trials
-from pipeclog.settings import EngineSettings
+from pipeclog.model.protocol import PipePoint, pipe_height, prepare, run_trials
+from pipeclog.model.settings import EngineSettings
 
 DT = 5e-4
 

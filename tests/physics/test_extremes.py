@@ -21,9 +21,9 @@ from conftest import (
 
 from pipeclog import engine
 from pipeclog.engine.trial import DYREL
-from pipeclog.observables import compute_observables
-from pipeclog.protocol import ConvergenceWarning, PipePoint, run_trials
-from pipeclog.settings import EngineSettings, preset
+from pipeclog.model.observables import compute_observables
+from pipeclog.model.protocol import ConvergenceWarning, PipePoint, run_trials
+from pipeclog.model.settings import EngineSettings, preset
 
 FLOWED, CLOGGED, UNDECIDED = engine.FLOWED, engine.CLOGGED, engine.UNDECIDED
 

@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 from pipeclog import engine
-from pipeclog.observables import compute_observables, disk_weight
-from pipeclog.protocol import PipePoint, TrialResults
-from pipeclog.settings import EngineSettings
+from pipeclog.model.observables import compute_observables, disk_weight
+from pipeclog.model.protocol import PipePoint, TrialResults
+from pipeclog.model.settings import EngineSettings
 
 D_DISK = 0.01  # m
 RHO = 7800.0  # kg/m^3
@@ -134,7 +134,7 @@ def test_t_f_on_a_real_run_is_the_last_time_a_disk_moved_faster_than_flow_speed(
     # have stopped long before). A disk faster than a larger flow_speed is faster
     # than a smaller one: each disk's t_f can only be earlier at the larger flow_speed.
     from pipeclog.engine.trial import DALIVE, DTF
-    from pipeclog.protocol import run_trials
+    from pipeclog.model.protocol import run_trials
 
     point = PipePoint(D_DISK, 2.6, 0.9, 20)  # deep in the clogging regime (Fig. 2(b))
     base = EngineSettings()

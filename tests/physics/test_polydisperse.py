@@ -10,8 +10,8 @@ import pytest
 from conftest import RHO, G, force_rtol, run_disks
 
 from pipeclog import engine
-from pipeclog.protocol import PipePoint, initial_column, pipe_height, prepare, run_trials
-from pipeclog.settings import preset
+from pipeclog.model.protocol import PipePoint, initial_column, pipe_height, prepare, run_trials
+from pipeclog.model.settings import preset
 
 
 def unequal_arch(D, r_wall, r_mid):
@@ -116,7 +116,7 @@ def test_monodisperse_columns_draw_no_diameter():
     # dispersity 0 is the paper's column, bit for bit: no random number goes to the sizes
     point = PipePoint(0.01, 2.6, 0.4, 30)
     X0, Y0, _, DIAM = prepare(point, [5], diameters=True)
-    rng = np.random.default_rng(__import__("pipeclog.protocol", fromlist=["x"]).seed_sequence(
+    rng = np.random.default_rng(__import__("pipeclog.model.protocol", fromlist=["x"]).seed_sequence(
         point, 5))
     x, y = initial_column(point, rng)
     np.testing.assert_array_equal(X0[0], x)

@@ -1,4 +1,4 @@
-"""The scenes shipped with the package (src/pipeclog/scenes), run by name, against statics.
+"""The scenes shipped with the package (src/pipeclog/model/scenes), run by name, against statics.
 
 Each scene's outcome and end state must be what force and torque balance predict, and its
 description must state the threshold that the balance gives:
@@ -25,7 +25,7 @@ from conftest import (
     symmetric_arch,
 )
 
-from pipeclog.scene import load_scene, run_scene, shipped_scene_path, shipped_scenes
+from pipeclog.model.scene import load_scene, run_scene, shipped_scene_path, shipped_scenes
 
 SHIPPED = ("arch_holds", "arch_collapses", "pair_d2", "pair_d2_capped")
 

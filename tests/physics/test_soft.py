@@ -2,7 +2,7 @@
 restitution and contact time (linear spring-dashpot), a disk resting on the plate (static
 overlap m g / k_n), a sliding disk that starts to roll (v = 2 v0 / 3 after t = v0 / (3 mu g)),
 and the three-disk arch either side of its friction threshold mu_c = 0.6106 (D/d = 2.5,
-src/pipeclog/scenes/arch_holds.json)."""
+src/pipeclog/model/scenes/arch_holds.json)."""
 
 import math
 
@@ -98,7 +98,7 @@ def test_sliding_disk_starts_rolling():
 
 
 class Arch:
-    """The shipped three-disk arch at D/d = 2.5 (src/pipeclog/scenes/arch_holds.json) on
+    """The shipped three-disk arch at D/d = 2.5 (src/pipeclog/model/scenes/arch_holds.json) on
     the plate, in the soft model; ``run(mu, base, seconds)`` advances it."""
 
     D = 0.025

@@ -33,7 +33,7 @@ from pipeclog.engine.core import (
     complementarity_residual,
     gauss_seidel,
 )
-from pipeclog.settings import EngineSettings
+from pipeclog.model.settings import EngineSettings
 
 ANGLE = np.radians(30.0)
 SPEED = 1.0  # m/s, the top disk's sideways velocity

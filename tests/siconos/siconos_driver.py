@@ -1,4 +1,4 @@
-"""Solve dumped step problems (pipeclog.solverdump .npz files) with Siconos' 2D frictional
+"""Solve dumped step problems (pipeclog.studies.solverdump .npz files) with Siconos' 2D frictional
 contact solvers; run by Debian's /usr/bin/python3 (python3-siconos), not the project's venv.
 
     /usr/bin/python3 siconos_driver.py OUT.npz PROBLEM.npz [PROBLEM.npz ...]

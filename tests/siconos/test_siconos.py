@@ -1,5 +1,5 @@
 """An independent check of our contact solves: Siconos (Debian's python3-siconos) solves the
-hardest steps of a trial, dumped by pipeclog.solverdump, and its solutions are compared with
+hardest steps of a trial, dumped by pipeclog.studies.solverdump, and its solutions are compared with
 ours (opt-in: PIPECLOG_SICONOS_TEST=1; .ci/run installs the packages and runs it).
 
 Siconos runs in Debian's /usr/bin/python3 (tests/siconos/siconos_driver.py), never in the
@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeclog import solverdump
-from pipeclog.protocol import PipePoint
+from pipeclog.model.protocol import PipePoint
+from pipeclog.studies import solverdump
 
 pytestmark = pytest.mark.skipif(
     os.environ.get("PIPECLOG_SICONOS_TEST") != "1",

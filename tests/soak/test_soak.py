@@ -9,7 +9,7 @@ import os
 import numpy as np
 import pytest
 
-from pipeclog.protocol import PipePoint, run_trials
+from pipeclog.model.protocol import PipePoint, run_trials
 
 BATCHES = 30
 PER_BATCH = 100  # 3000 trials in all

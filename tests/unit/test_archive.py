@@ -1,4 +1,4 @@
-"""The campaign archive (pipeclog.archive): chunks packed and restored keep what the figures,
+"""The campaign archive (pipeclog.data.archive): chunks packed and restored keep what the figures,
 the checks and the health rule read (integers exactly, floats to float32), bulk contacts only
 where asked, and a sweep aggregated from restored chunks gives the same J as from the
 simulated ones; the CLI refuses an archive whose chunk does not match its options."""
@@ -9,11 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeclog import archive, grid, io
-from pipeclog.pipeline import aggregate, simulate_chunk
-from pipeclog.protocol import PipePoint
-from pipeclog.settings import preset
-from pipeclog.workflow_cli import main_simulate_chunk
+from pipeclog.cli.workflow import main_simulate_chunk
+from pipeclog.data import archive, io
+from pipeclog.model.protocol import PipePoint
+from pipeclog.model.settings import preset
+from pipeclog.pipeline import grid
+from pipeclog.pipeline.chunks import aggregate, simulate_chunk
 
 FAST = preset("fast", max_settle_steps=600, max_discharge_steps=300)
 SWEEP = {"accuracy": "fast", "observables": ["core", "arch", "bulk"]}

@@ -5,9 +5,9 @@ import warnings
 import numpy as np
 import pytest
 
-from pipeclog import bench
-from pipeclog.protocol import ConvergenceWarning, PipePoint
-from pipeclog.settings import preset
+from pipeclog.model.protocol import ConvergenceWarning, PipePoint
+from pipeclog.model.settings import preset
+from pipeclog.studies import bench
 
 FIELDS = ("seconds_per_trial", "steps_per_second", "contacts_per_step", "iterations_per_step",
           "ns_per_contact_update", "ns_per_contact_visit", "solved_share")

@@ -1,4 +1,4 @@
-"""The speed/accuracy study's bookkeeping and statistics (pipeclog.convergence), on
+"""The speed/accuracy study's bookkeeping and statistics (pipeclog.studies.convergence), on
 synthetic outcomes; one tiny end-to-end run of two settings."""
 
 import json
@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pipeclog import convergence as conv
-from pipeclog.grid import load_schema, validate_schema
-from pipeclog.settings import preset
+from pipeclog.model.settings import preset
+from pipeclog.pipeline.grid import load_schema, validate_schema
+from pipeclog.studies import convergence as conv
 
 
 def test_settings_one_knob_at_a_time_baseline_once():

@@ -13,9 +13,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pipeclog import figures, io, probes
+from pipeclog import figures
+from pipeclog.data import io
 from pipeclog.figures import data, theory
-from pipeclog.stats import wilson
+from pipeclog.model import probes
+from pipeclog.stats.intervals import wilson
 
 X = [2.0, 2.5, 2.6, 2.7, 2.8, 2.9]
 MUS = {"n_scan": [0.4], "mu_scan": [0.25, 0.4, 0.75], "n40_d10": [0.4], "n40_d12": [0.4]}
@@ -179,7 +181,8 @@ def inputs(request, tmp_path_factory):
 @pytest.fixture
 def no_simulation(monkeypatch):
     """Plotting must never simulate: any engine or protocol run fails the test."""
-    from pipeclog import engine, protocol
+    from pipeclog import engine
+    from pipeclog.model import protocol
 
     def refuse(*a, **k):
         raise AssertionError("a plotting function tried to simulate")

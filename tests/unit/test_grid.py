@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from pipeclog import grid
-from pipeclog.settings import EngineSettings
+from pipeclog.model.settings import EngineSettings
+from pipeclog.pipeline import grid
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "config"
@@ -275,7 +275,7 @@ def test_accuracy_per_N_gives_each_N_its_presets_chunks_and_price():
     assert at(mixed, 20).isdisjoint(at(fast, 20))
     # without a default key the other N run the paper preset, the schema's default
     assert grid.accuracy_at(sweep_with({40: "fast"})["sweeps"]["s"], 20) == "paper"
-    # the price of a job follows its N's preset (cost model: src/pipeclog/costs.yaml)
+    # the price of a job follows its N's preset (cost model: src/pipeclog/pipeline/costs.yaml)
     from types import SimpleNamespace
 
     model = grid.load_cost_model()

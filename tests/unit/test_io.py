@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pipeclog import io
+from pipeclog.data import io
 
 
 def small_dataset():

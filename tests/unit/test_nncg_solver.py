@@ -6,11 +6,11 @@ Gauss-Seidel reaches from the same warm start when run tight."""
 import numpy as np
 import pytest
 
-from pipeclog import solverdump
 from pipeclog.engine.core import SOLVER_NLGS, SOLVER_NNCG
-from pipeclog.grid import settings_hash
-from pipeclog.protocol import PipePoint
-from pipeclog.settings import PRESETS, EngineSettings
+from pipeclog.model.protocol import PipePoint
+from pipeclog.model.settings import PRESETS, EngineSettings
+from pipeclog.pipeline.grid import settings_hash
+from pipeclog.studies import solverdump
 
 POINT = PipePoint(d=0.01, D_over_d=2.6, mu=0.4, N=50)
 TARGET = 1e-8  # residual of the contact law, relative to the impulse scale

@@ -4,15 +4,15 @@ import numpy as np
 import pytest
 
 from pipeclog import engine
-from pipeclog.observables import (
+from pipeclog.model.observables import (
     FORCE_EPS,
     compute_observables,
     disk_weight,
     find_arch,
     trial_arch_bulk,
 )
-from pipeclog.protocol import PipePoint, TrialResults
-from pipeclog.settings import EngineSettings
+from pipeclog.model.protocol import PipePoint, TrialResults
+from pipeclog.model.settings import EngineSettings
 
 d = 0.01
 R = d / 2

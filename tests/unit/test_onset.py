@@ -1,4 +1,4 @@
-"""The onset statistic (pipeclog.onset) on outcomes drawn from known onsets, at the trial counts
+"""The onset statistic (pipeclog.stats.onset) on outcomes drawn from known onsets, at the trial counts
 of config/config.yaml: the coarse figure grid with 64 trials a point and the refinement points,
 0.02 apart within 0.1 of the edge, with 128. An estimator biased beyond its interval, or an
 interval that misses the true onset more often than its level allows, fails here.
@@ -7,7 +7,7 @@ interval that misses the true onset more often than its level allows, fails here
 import numpy as np
 import pytest
 
-from pipeclog import onset
+from pipeclog.stats import onset
 
 COARSE = np.array([2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7])
 FINE = np.round(np.arange(2.35, 2.551, 0.02), 2)

@@ -14,7 +14,11 @@ import pytest
 import yaml
 
 import pipeclog
-from pipeclog import cli, grid, io, publish, stats, workflow_cli
+from pipeclog.cli import workflow as workflow_cli
+from pipeclog.cli import commands as cli
+from pipeclog.data import io
+from pipeclog.pipeline import grid, publish
+from pipeclog.stats import intervals as stats
 
 ROOT = Path(__file__).resolve().parents[2]
 CI = ROOT / "config" / "ci.yaml"
@@ -100,7 +104,7 @@ def test_provenance_prints_a_command_that_pastes(sweep_file, capsys):
                                  "my config.yaml"]
     chunk = io.open_dataset(sweep_file.with_name("c2.5.nc"))
     argv = shlex.split(chunk.attrs["command"])  # a chunk's own command, quoted
-    assert argv[:3] == ["python", "-m", "pipeclog.workflow_cli"] and "--mu-w" in argv
+    assert argv[:3] == ["python", "-m", "pipeclog.cli.workflow"] and "--mu-w" in argv
 
 
 def test_regenerate_command_names_the_config():
@@ -110,7 +114,7 @@ def test_regenerate_command_names_the_config():
 
 
 def test_data_dictionary_is_current():
-    committed = (ROOT / "src" / "pipeclog" / "variables.md").read_text()
+    committed = (ROOT / "src" / "pipeclog" / "data" / "variables.md").read_text()
     assert committed == io.data_dictionary(), "run: pipeclog variables --write"
     for name, spec in io.registry().items():
         assert f"| `{name}` |" in committed and spec.units
@@ -130,7 +134,7 @@ def test_errors_name_the_option_as_typed(capsys):
 
 
 def test_every_simulate_option_has_help_with_units():
-    proc = subprocess.run([sys.executable, "-m", "pipeclog.cli", "simulate", "--help"],
+    proc = subprocess.run([sys.executable, "-m", "pipeclog.cli.commands", "simulate", "--help"],
                           capture_output=True, text=True, check=True)
     for option in ("--d ", "--D-over-d", "--mu ", "--mu-w", "--N ", "--dt", "--tol"):
         assert option in proc.stdout

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from pipeclog import engine
-from pipeclog.protocol import PipePoint, run_trials
-from pipeclog.settings import PRESETS, EngineSettings, preset
+from pipeclog.model.protocol import PipePoint, run_trials
+from pipeclog.model.settings import PRESETS, EngineSettings, preset
 
 POINT = PipePoint(0.01, 2.6, 0.4, 20)
 FAST_DEPOSITION = dict(deposition_dt=1e-3, deposition_tol=1e-3, deposition_check_every=10)

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pipeclog import io
-from pipeclog.pipeline import COST, aggregate, simulate_chunk, summary_table
-from pipeclog.protocol import PipePoint
-from pipeclog.settings import preset
+from pipeclog.data import io
+from pipeclog.model.protocol import PipePoint
+from pipeclog.model.settings import preset
+from pipeclog.pipeline.chunks import COST, aggregate, simulate_chunk, summary_table
 
 POINT = PipePoint(0.01, 2.5, 0.4, 8)  # tiny: 8 disks, a few trials
 COST_VARS = (*COST, "core_seconds_per_trial")

@@ -7,8 +7,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeclog import cli, grid, io, workflow_cli
-from pipeclog.protocol import PipePoint, prepare
+from pipeclog.cli import workflow as workflow_cli
+from pipeclog.cli import commands as cli
+from pipeclog.data import io
+from pipeclog.model.protocol import PipePoint, prepare
+from pipeclog.pipeline import grid
 
 
 def chunk(tmp, D, extra, name):
@@ -60,7 +63,7 @@ def test_sizes_are_part_of_the_settings_and_never_mixed(sweep, tmp_path):
     mono = chunk(tmp_path, 2.5, [], "mono")
     assert "disk_diameter" not in io.open_dataset(mono)
     with pytest.raises(io.DatasetError, match="chunks disagree on"):
-        from pipeclog.pipeline import aggregate
+        from pipeclog.pipeline.chunks import aggregate
         aggregate([chunks[0], mono])
 
 
@@ -80,7 +83,7 @@ def test_sizes_that_do_not_fit_are_refused_naming_the_option(capsys):
 def test_a_campaign_archive_keeps_the_diameters(sweep, tmp_path):
     import shutil
 
-    from pipeclog import archive
+    from pipeclog.data import archive
 
     _, chunks, _ = sweep
     # where rule simulate writes a chunk: results/<name>/chunks/<sweep>/<hash>/<file>

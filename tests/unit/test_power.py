@@ -1,4 +1,4 @@
-"""The power study (pipeclog.power) and the errors without sampling (pipeclog.accuracy)."""
+"""The power study (pipeclog.studies.power) and the errors without sampling (pipeclog.studies.accuracy)."""
 
 import warnings
 
@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pipeclog import accuracy, power
-from pipeclog.settings import preset
-from pipeclog.stats import newcombe_paired_difference, paired_counts
+from pipeclog.model.settings import preset
+from pipeclog.stats.intervals import newcombe_paired_difference, paired_counts
+from pipeclog.studies import accuracy, power
 
 TINY = {
     "N": 10, "trials": 6, "chunk": 4,
@@ -160,8 +160,10 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
     # setting here (each has one in acc), so nothing is shipped
     assert "fails the deterministic checks: an arch threshold off its static balance" in text
     assert "no new preset" in text
-    from pipeclog.convergence import plot  # the knob panel needs a knob study: power alone here
     from pipeclog.figures import style
+    from pipeclog.studies.convergence import (
+        plot,  # the knob panel needs a knob study: power alone here
+    )
 
     fig = style.plt.figure()
     axes = [fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)]

@@ -1,4 +1,4 @@
-"""The power study's archive (pipeclog.power_archive): finished jobs packed per setting,
+"""The power study's archive (pipeclog.studies.power_archive): finished jobs packed per setting,
 restored exactly as kept, stale ones refused, and the study's statistics unchanged by the trip."""
 
 import json
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pipeclog import convergence, power, power_archive
-from pipeclog.power_archive import PowerArchiveError
+from pipeclog.studies import convergence, power, power_archive
+from pipeclog.studies.power_archive import PowerArchiveError
 
 BLOCK = {
     "N": 10, "trials": 5, "chunk": 3,

@@ -17,8 +17,8 @@ import pytest
 
 from pipeclog import engine
 from pipeclog.engine.core import ORDER_DETECTION, STOP_QUAD, STOP_QUAD_DV, gauss_seidel
-from pipeclog.grid import settings_hash
-from pipeclog.settings import LMGC90_QUAD_FLOOR, PRESETS, EngineSettings
+from pipeclog.model.settings import LMGC90_QUAD_FLOOR, PRESETS, EngineSettings
+from pipeclog.pipeline.grid import settings_hash
 
 R_DISK = 0.005  # m
 RHO = 7800.0  # kg/m^3

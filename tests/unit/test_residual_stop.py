@@ -6,10 +6,10 @@ the first test sweep below the tolerance, and it runs the same sweeps as without
 import numpy as np
 import pytest
 
-from pipeclog import solverdump
 from pipeclog.engine import core
-from pipeclog.protocol import PipePoint
-from pipeclog.settings import EngineSettings
+from pipeclog.model.protocol import PipePoint
+from pipeclog.model.settings import EngineSettings
+from pipeclog.studies import solverdump
 
 POINT = PipePoint(d=0.01, D_over_d=2.6, mu=0.4, N=50)
 TOL = 1e-6

@@ -1,5 +1,5 @@
 """SLURM runtimes of the simulate jobs from the measured cost model (grid.runtime_minutes,
-src/pipeclog/costs.yaml, `pipeclog bench --save-costs`)."""
+src/pipeclog/pipeline/costs.yaml, `pipeclog bench --save-costs`)."""
 
 import math
 import re
@@ -9,7 +9,8 @@ from types import SimpleNamespace
 import pytest
 import yaml
 
-from pipeclog import bench, grid
+from pipeclog.pipeline import grid
+from pipeclog.studies import bench
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -22,7 +22,7 @@ def arch_scene(mu):
 
 
 def pipeclog(*args, env=None):
-    return subprocess.run([sys.executable, "-m", "pipeclog.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "pipeclog.cli.commands", *args], capture_output=True,
                           text=True, env={**os.environ, **(env or {})}, timeout=600)
 
 
@@ -122,7 +122,7 @@ def test_scene_bad_input_names_the_key(tmp_path, change, message):
     ],
 )
 def test_scene_refuses_impossible_placements_naming_disk_and_range(tmp_path, change, message):
-    from pipeclog.scene import SceneError, load_scene
+    from pipeclog.model.scene import SceneError, load_scene
 
     with pytest.raises(SceneError) as e:
         load_scene({**arch_scene(0.7), **change})
@@ -131,7 +131,7 @@ def test_scene_refuses_impossible_placements_naming_disk_and_range(tmp_path, cha
 
 
 def test_scene_touching_within_the_tolerance_is_accepted():
-    from pipeclog.scene import OVERLAP_TOL, load_scene
+    from pipeclog.model.scene import OVERLAP_TOL, load_scene
 
     sc = arch_scene(0.7)
     eps = 0.5 * OVERLAP_TOL
@@ -180,7 +180,7 @@ def test_simulate_bad_option_names_it(args, message):
 def test_a_scene_pays_only_for_the_phases_it_has():
     # no plate, no deposition: its settings change no number of the run; with a plate, a
     # deposition at its own (coarser) time step settles in fewer steps and the arch holds
-    from pipeclog.scene import run_scene
+    from pipeclog.model.scene import run_scene
 
     free = {**arch_scene(0.7), "base": False, "max_steps": 200}
     a = run_scene(free)

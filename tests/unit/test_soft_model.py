@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from pipeclog import grid
-from pipeclog.pipeline import simulate_chunk
-from pipeclog.protocol import PipePoint
-from pipeclog.soft_model import SoftSettings, run_soft_trials
+from pipeclog.model.protocol import PipePoint
+from pipeclog.model.soft import SoftSettings, run_soft_trials
+from pipeclog.pipeline import grid
+from pipeclog.pipeline.chunks import simulate_chunk
 
 SOFT = {"model": "soft", "soft": {"stiffness": 1.0e7}, "observables": ["core"]}
 
@@ -65,7 +65,7 @@ MU06 = [[0, 0, 0, 0], [0, 0, 0, 0]]
 
 
 def test_contact_study_table_counts_discordant_pairs():
-    from pipeclog.contact_study import table
+    from pipeclog.studies.contact import table
 
     warm = _sweep([[[1, 1, 0, 0], [1, 0, 0, 0]], MU06], {})
     cold = _sweep([[[0, 0, 0, 0], [0, 0, 0, 0]], MU06], {"cold_start": True})

@@ -5,9 +5,10 @@ counts, and the problem's W and q give back the engine's own residual of our sol
 import numpy as np
 import pytest
 
-from pipeclog import engine, solverdump
-from pipeclog.protocol import PipePoint, run_single
-from pipeclog.settings import EngineSettings
+from pipeclog import engine
+from pipeclog.model.protocol import PipePoint, run_single
+from pipeclog.model.settings import EngineSettings
+from pipeclog.studies import solverdump
 
 POINT = PipePoint(d=0.01, D_over_d=2.6, mu=0.4, N=20)
 SETTINGS = EngineSettings(max_settle_steps=1500, max_discharge_steps=600)

@@ -1,9 +1,9 @@
-"""Estimators of pipeclog.stats against known answers: binomial coverage, known thresholds."""
+"""Estimators of pipeclog.stats.intervals against known answers: binomial coverage, known thresholds."""
 
 import numpy as np
 import pytest
 
-from pipeclog import stats
+from pipeclog.stats import intervals as stats
 
 GRID = np.array([2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7])
 REPLICATES = 2000  # seeded binomial replicates for the coverage tests

@@ -5,8 +5,8 @@ key existed stay."""
 import pytest
 
 from pipeclog.engine.core import STOP_QUAD, STOP_QUAD_DV
-from pipeclog.grid import settings_hash
-from pipeclog.settings import PRESETS, EngineSettings
+from pipeclog.model.settings import PRESETS, EngineSettings
+from pipeclog.pipeline.grid import settings_hash
 
 
 def test_default_is_quad_dv_and_kept_out_of_as_dict():

@@ -7,8 +7,9 @@ import re
 
 import pytest
 
-from pipeclog import io, workflow_cli
-from pipeclog.grid import settings_hash
+from pipeclog.cli import workflow as workflow_cli
+from pipeclog.data import io
+from pipeclog.pipeline.grid import settings_hash
 
 GOOD = ["--d", "0.01", "--D-over-d", "2.5", "--mu", "0.4", "--N", "6", "--trials", "0:2"]
 

@@ -22,7 +22,8 @@ import pytest
 import xarray as xr
 import yaml
 
-from pipeclog import grid, io
+from pipeclog.data import io
+from pipeclog.pipeline import grid
 
 ROOT = Path(__file__).resolve().parents[2]
 CI = ROOT / "config" / "ci.yaml"
@@ -389,12 +390,12 @@ def test_campaign_part_archived_then_restored(tmp_path):
     for name in ("J", "n_clogged", "n_flowed", "n_unhealthy", "outcome"):
         np.testing.assert_array_equal(a[name].values, b[name].values)
     np.testing.assert_allclose(a.theta_left.values, b.theta_left.values, rtol=1e-6)
-    # every archived chunk restored at once (pipeclog.archive restore): the run then plans
+    # every archived chunk restored at once (pipeclog.data.archive restore): the run then plans
     # only the other part's simulation, and its sweep is the one restored job by job
     batch = tmp_path / "batch"
     batch.mkdir()
     shutil.copytree(first / "arch", batch / "arch")
-    subprocess.run([sys.executable, "-m", "pipeclog.archive", "restore", "--archive", "arch",
+    subprocess.run([sys.executable, "-m", "pipeclog.data.archive", "restore", "--archive", "arch",
                     "--chunks", "results/camp/chunks"], cwd=batch, check=True)
     plan = snakemake(batch, "simulations", "-n", configfile=path).stdout
     assert re.search(r"^simulate\s+1$", plan, re.M), plan

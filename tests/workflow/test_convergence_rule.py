@@ -17,7 +17,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from pipeclog import convergence as conv
+from pipeclog.studies import convergence as conv
 
 ROOT = Path(__file__).resolve().parents[2]
 CI = ROOT / "config" / "ci.yaml"

@@ -1,4 +1,4 @@
-"""The decide loop (pipeclog.decide) on the ci grid: it adds trials only at the points of
+"""The decide loop (pipeclog.pipeline.decide) on the ci grid: it adds trials only at the points of
 claims that were undecided, never beyond its budget, and the added trials reach the sweeps."""
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ pytestmark = pytest.mark.skipif(
 
 
 def decide(workdir, *configs, restart=False, looks_now=None):
-    cmd = [sys.executable, "-m", "pipeclog.decide", "--cores", "2", "--configfile", str(CI),
+    cmd = [sys.executable, "-m", "pipeclog.pipeline.decide", "--cores", "2", "--configfile", str(CI),
            *map(str, configs)] + (["--restart"] if restart else []) + (
            [f"--looks-now={looks_now}"] if looks_now else []) + [
            "--", "-s", str(ROOT / "Snakefile")]

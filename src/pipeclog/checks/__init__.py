@@ -20,8 +20,15 @@ decided healthy trials or more than ``max_unhealthy_share`` unhealthy / ``max_un
 undecided trials, a threshold the grid does not bracket, and an interval too wide to decide.
 """
 
-from .claims import check_claim, load_claims, open_sweeps, run_checks, sweep_files, verdict
-from .data import (
+from pipeclog.checks.claims import (
+    check_claim,
+    load_claims,
+    open_sweeps,
+    run_checks,
+    sweep_files,
+    verdict,
+)
+from pipeclog.checks.data import (
     CANONICAL,
     NED,
     VERDICTS,
@@ -35,8 +42,8 @@ from .data import (
     j_points,
     resolve,
 )
-from .report import main, to_json, write_report
-from .statistics import STATISTICS
+from pipeclog.checks.report import main, to_json, write_report
+from pipeclog.checks.statistics import STATISTICS
 
 __all__ = ["CANONICAL", "NED", "STATISTICS", "VERDICTS", "NotEnoughData", "Source", "canonical",
            "check_claim", "diagnose", "eq1_theta", "eq8_boundary", "index_of", "j_points",

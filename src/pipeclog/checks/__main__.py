@@ -2,7 +2,7 @@
 
 import sys
 
-from .report import main
+from pipeclog.checks.report import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .. import stats
-from .data import NED, NotEnoughData
-from .statistics import STATISTICS
+from pipeclog.checks.data import NED, NotEnoughData
+from pipeclog.checks.statistics import STATISTICS
+from pipeclog.stats import intervals as stats
 
 
 # --------------------------------------------------------------------------------- verdicts

@@ -17,8 +17,7 @@ import json
 
 import numpy as np
 
-from .. import onset, stats
-from .data import (
+from pipeclog.checks.data import (
     NotEnoughData,
     curve_table,
     diagnose,
@@ -29,6 +28,8 @@ from .data import (
     point_rows,
     resolve,
 )
+from pipeclog.stats import intervals as stats
+from pipeclog.stats import onset
 
 
 def _sources(candidates, sweeps, needs, pool):

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import stats
-from ..stats import outcome_counts
+from pipeclog.stats import intervals as stats
+from pipeclog.stats.intervals import outcome_counts
 
 CANONICAL = ("D_over_d", "mu", "N", "trial")
 VERDICTS = ("pass", "fail", "not enough data")
@@ -158,7 +158,7 @@ def j_points(src, opts, **extra):
     """Per D/d point: clogged k, decided healthy n, totals, usability and its reason."""
     out = src.arr("outcome", **extra)
     healthy = src.arr("healthy", **extra)
-    c = outcome_counts(out, healthy, axis=1)  # the one definition of J (pipeclog.stats)
+    c = outcome_counts(out, healthy, axis=1)  # the one definition of J (pipeclog.stats.intervals)
     n_total, unhealthy, undecided = c["n_trials"], c["n_unhealthy"], c["n_undecided"]
     k, n = c["n_clogged"], c["n_clogged"] + c["n_flowed"]
     decided = np.isin(out, (0, 1)) & (healthy == 1)

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .claims import run_checks
-from .data import NED, VERDICTS
+from pipeclog.checks.claims import run_checks
+from pipeclog.checks.data import NED, VERDICTS
 
 # the first line of the package docstring (pipeclog.checks), as the --help text
 DESCRIPTION = ("Published claims -> measured statistics -> verdicts (paper_checks/published.yaml"

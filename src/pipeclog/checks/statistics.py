@@ -7,9 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import stats
-from .curves import stat_J_drop, stat_onset, stat_onset_slope  # noqa: E402
-from .data import (
+from pipeclog.checks.curves import stat_J_drop, stat_onset, stat_onset_slope  # noqa: E402
+from pipeclog.checks.data import (
     ARCH_VARS,
     CONTACT_VARS,
     J_VARS,
@@ -25,6 +24,7 @@ from .data import (
     point_rows,
     resolve,
 )
+from pipeclog.stats import intervals as stats
 
 MAX_BOOT_FAILED = 0.05  # share of bootstrap replicates without an estimate that we accept
 

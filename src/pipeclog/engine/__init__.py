@@ -1,7 +1,13 @@
 """Physics only: numba kernels over plain arrays (no files, no xarray, no seeds policy)."""
 
-from .core import BASE, WALL_LEFT, WALL_RIGHT, grow_contacts, inverse_mass_and_inertia
-from .trial import (
+from pipeclog.engine.core import (
+    BASE,
+    WALL_LEFT,
+    WALL_RIGHT,
+    grow_contacts,
+    inverse_mass_and_inertia,
+)
+from pipeclog.engine.trial import (
     CLOGGED,
     FLOWED,
     NSTATS,

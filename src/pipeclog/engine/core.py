@@ -30,7 +30,7 @@ u_t = (v_i - v_j).t + R_i w_i + R_j w_j and an impulse r_t t on i turns both dis
 
 import numpy as np
 
-from .._numba import jit, jit_inline
+from pipeclog._numba import jit, jit_inline
 
 WALL_LEFT = -1
 WALL_RIGHT = -2
@@ -717,5 +717,5 @@ def step(S, W, order, nalive, has_base, p, rng):
     return m, it, solves, err, pen, overflow, rng
 
 
-from . import newton as _newton  # noqa: E402  (they use this module's kernels)
-from . import nncg as _nncg  # noqa: E402
+from pipeclog.engine import newton as _newton  # noqa: E402  (they use this module's kernels)
+from pipeclog.engine import nncg as _nncg  # noqa: E402

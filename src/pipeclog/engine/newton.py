@@ -44,8 +44,8 @@ count.
 
 import numpy as np
 
-from .._numba import jit
-from .core import (
+from pipeclog._numba import jit
+from pipeclog.engine.core import (
     ORDER_DETECTION,
     STOP_RESIDUAL,
     gauss_seidel,
@@ -53,7 +53,7 @@ from .core import (
     natural_map_terms,
     relative_residual,
 )
-from .nncg import nncg
+from pipeclog.engine.nncg import nncg
 
 SWEEPS_NNCG = 0  # the sweeps around the Newton method: nncg's
 SWEEPS_NLGS = 1  # or the exact-skipping Gauss-Seidel's, tested on the residual

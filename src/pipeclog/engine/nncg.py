@@ -33,8 +33,8 @@ contact order on one thread: bitwise the same whatever the chunking and the thre
 
 import numpy as np
 
-from .._numba import jit
-from .core import (
+from pipeclog._numba import jit
+from pipeclog.engine.core import (
     ORDER_DETECTION,
     apply_impulse,
     pack,

@@ -36,9 +36,9 @@ import math
 
 import numpy as np
 
-from .._numba import jit, pjit, prange
-from .core import BASE, WALL_LEFT, WALL_RIGHT
-from .trial import (
+from pipeclog._numba import jit, pjit, prange
+from pipeclog.engine.core import BASE, WALL_LEFT, WALL_RIGHT
+from pipeclog.engine.trial import (
     CLOGGED,
     DALIVE,
     DISCHARGE_STEPS,

@@ -17,8 +17,8 @@ snapshots during the discharge.
 
 import numpy as np
 
-from .._numba import jit, pjit, prange
-from .core import (
+from pipeclog._numba import jit, pjit, prange
+from pipeclog.engine.core import (
     WARM_SLOTS,
     complementarity_residual,
     grow_contacts,

@@ -149,7 +149,7 @@ def caption(fid: str) -> str:
 
 def render(fid: str, inputs, out):
     """Open the input datasets and draw figure ``fid`` to ``out`` (paths)."""
-    from .. import io
+    from pipeclog.data import io
 
     known = {**FIGURES, SWEEP_FIGURE.id: SWEEP_FIGURE}
     if fid not in known:

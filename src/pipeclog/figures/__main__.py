@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import FIGURES, SWEEP_FIGURE, render
+from pipeclog.figures import FIGURES, SWEEP_FIGURE, render
 
 
 def main(argv=None) -> int:

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import data, style, theory
-from .probability import only
-from .style import LABEL, REF
+from pipeclog.figures import data, style, theory
+from pipeclog.figures.probability import only
+from pipeclog.figures.style import LABEL, REF
 
 WANTED_D_OVER_D = (2.5, 2.6, 2.7, 2.8, 2.9)  # the clogging range the paper's PDFs show
 D_OVER_D_MU_PANELS = 2.7  # Figs. S4-S6 (b): "when D/d = 2.7"

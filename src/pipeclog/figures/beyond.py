@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import data, style, theory
-from .probability import _errorbar
-from .style import LABEL, REF
+from pipeclog.figures import data, style, theory
+from pipeclog.figures.probability import _errorbar
+from pipeclog.figures.style import LABEL, REF
 
 SIZES = (2, 3, 4, 5)  # arches of 2, 3, 4 disks, and 5 or more
 

@@ -5,10 +5,10 @@ engine settings the dataset records."""
 
 from __future__ import annotations
 
-from .. import io
-from ..soft_model import SoftSettings
-from . import data, style
-from .probability import _errorbar, _J_axes
+from pipeclog.data import io
+from pipeclog.figures import data, style
+from pipeclog.figures.probability import _errorbar, _J_axes
+from pipeclog.model.soft import SoftSettings
 
 
 def variant(ds, tex: bool = True) -> str:

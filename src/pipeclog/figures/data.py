@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import io
-from ..stats import wilson
-from .theory import G_DEFAULT, free_flow_time
+from pipeclog.data import io
+from pipeclog.figures.theory import G_DEFAULT, free_flow_time
+from pipeclog.stats.intervals import wilson
 
 REL = 1e-6  # two coordinate values closer than this (relative) are the same point
 

@@ -12,11 +12,11 @@ import numpy as np
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.patches import Circle
 
-from ..observables import FORCE_EPS, disk_weight, find_arch
-from ..probes import frame_contacts
-from ..settings import G_STANDARD, STEEL_DENSITY
-from . import style
-from .style import LABEL
+from pipeclog.figures import style
+from pipeclog.figures.style import LABEL
+from pipeclog.model.observables import FORCE_EPS, disk_weight, find_arch
+from pipeclog.model.probes import frame_contacts
+from pipeclog.model.settings import G_STANDARD, STEEL_DENSITY
 
 LW_MAX = 2.5  # pt, line width of the largest normal force of a figure
 LW_MIN = 0.2  # pt, the thinnest line drawn (so weak contacts stay visible)

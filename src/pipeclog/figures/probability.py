@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import data, style, theory
-from .style import LABEL, REF
+from pipeclog.figures import data, style, theory
+from pipeclog.figures.style import LABEL, REF
 
 
 def only(ds, dim, preferred):

@@ -1,7 +1,7 @@
 """The figure any sweep gets without code: J against D/d, one curve per (mu, N) point of the
 sweep, with Wilson 95% intervals (``results/<name>/figures/sweep_<sweep>.png``).
 
-J is the clogged share of the decided healthy trials (``pipeclog.stats``); a curve with no
+J is the clogged share of the decided healthy trials (``pipeclog.stats.intervals``); a curve with no
 decided trial is left out and named in the panel. The sweep's own description (the
 ``description`` key of its config block) is the title.
 """
@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import json
 
-from . import data, style
-from .probability import _errorbar, _J_axes
+from pipeclog.figures import data, style
+from pipeclog.figures.probability import _errorbar, _J_axes
 
 
 def plot_sweep(ds, out):

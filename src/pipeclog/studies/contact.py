@@ -11,7 +11,7 @@ flowed) in both variants. dJ = J_a - J_b over the pairs with Newcombe's paired 9
 (stats.newcombe_paired_difference); the discordant share is the fraction of pairs whose
 outcomes differ (Wilson 95%).
 
-    python -m pipeclog.contact_study --sweeps A.nc B.nc ... --out contact_model.md
+    python -m pipeclog.studies.contact --sweeps A.nc B.nc ... --out contact_model.md
 """
 
 from __future__ import annotations
@@ -21,10 +21,15 @@ import sys
 
 import numpy as np
 
-from . import io
-from .figures.contact import variant
-from .soft_model import SoftSettings
-from .stats import newcombe_paired_difference, outcome_counts, paired_counts, wilson
+from pipeclog.data import io
+from pipeclog.figures.contact import variant
+from pipeclog.model.soft import SoftSettings
+from pipeclog.stats.intervals import (
+    newcombe_paired_difference,
+    outcome_counts,
+    paired_counts,
+    wilson,
+)
 
 
 def settings(ds) -> dict:
@@ -133,7 +138,7 @@ def table(datasets, names) -> str:
         f"J(D/d) at mu = {', '.join(f'{m:g}' for m in mus)}, N = {N}, "
         f"d = {float(warm.d) * 1e3:g} mm, every variant from the same initial columns (the "
         "same seeds); J = clogged / (clogged + flowed) over the healthy trials, Wilson 95% "
-        "intervals, decided trials in parentheses. Made by `python -m pipeclog.contact_study` "
+        "intervals, decided trials in parentheses. Made by `python -m pipeclog.studies.contact` "
         "from the sweeps " + ", ".join(f"`{n}`" for n in names)
         + f" (source: `{warm.attrs.get('source', '?')}`).",
         "",
@@ -185,7 +190,7 @@ def table(datasets, names) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.contact_study", description=__doc__,
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.studies.contact", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sweeps", nargs="+", required=True,
                     help="sweep datasets: a rigid warm start, optionally a rigid cold start, "

@@ -1,5 +1,5 @@
 """The power study's archive: finished jobs kept compactly in the repository, so the study
-(hours of CPU time: pipeclog.power) can run over several sessions and machines, and its
+(hours of CPU time: pipeclog.studies.power) can run over several sessions and machines, and its
 report be made again without simulating.
 
 One archive per setting, ``<power.archive>/<setting>.npz`` with its index ``<setting>.json``:
@@ -23,9 +23,9 @@ archive holds with today's spec and writes the per-scene table of ``power.table`
 pairs there are, headed with what is still missing (never the study's report: its verdicts
 need every job).
 
-    python -m pipeclog.power_archive pack --archive DIR JOB.nc ...
-    python -m pipeclog.power_archive status --archive DIR --block JSON [--seed S]
-    python -m pipeclog.power_archive interim --archive DIR --block JSON --table OUT.md
+    python -m pipeclog.studies.power_archive pack --archive DIR JOB.nc ...
+    python -m pipeclog.studies.power_archive status --archive DIR --block JSON [--seed S]
+    python -m pipeclog.studies.power_archive interim --archive DIR --block JSON --table OUT.md
         [--reference SETTING]   (pair against another setting, e.g. the paper preset)
 """
 
@@ -40,8 +40,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import convergence, io, power
-from .protocol import DEFAULT_SEED
+from pipeclog.data import io
+from pipeclog.model.protocol import DEFAULT_SEED
+from pipeclog.studies import convergence, power
 
 FORMAT = 1
 COST = ("cpu_seconds", "wall_seconds")
@@ -307,7 +308,7 @@ def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED,
         "",
         f"Not the study's report (its verdicts wait for every job): {len(sets)} of "
         f"{len(all_jobs)} jobs archived, {res.attrs['trials_of_asked']} trials. "
-        f"Made by `python -m pipeclog.power_archive interim` ({res.attrs['source']}); "
+        f"Made by `python -m pipeclog.studies.power_archive interim` ({res.attrs['source']}); "
         f"jobs from git {', '.join(c[:10] for c in json.loads(res.attrs['job_commits']))}.",
         "",
         "Missing: " + (_jobs_text(missing) if missing else "none") + ".",
@@ -318,7 +319,7 @@ def interim(archive_dir, block: dict, seed: int = DEFAULT_SEED,
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.power_archive",
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.studies.power_archive",
                                  description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("pack", help="add job datasets to the setting archives")

@@ -36,13 +36,13 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import io
-from .grid import fmt
-from .observables import compute_observables
-from .protocol import DEFAULT_SEED, SEED_RULE, PipePoint, run_trials
-from .settings import EngineSettings
-from .soft_model import SoftSettings, run_soft_trials
-from .stats import outcome_counts, wilson
+from pipeclog.data import io
+from pipeclog.model.observables import compute_observables
+from pipeclog.model.protocol import DEFAULT_SEED, SEED_RULE, PipePoint, run_trials
+from pipeclog.model.settings import EngineSettings
+from pipeclog.model.soft import SoftSettings, run_soft_trials
+from pipeclog.pipeline.grid import fmt
+from pipeclog.stats.intervals import outcome_counts, wilson
 
 CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash", "mu_w",
               "dispersity", "size_distribution")
@@ -184,7 +184,7 @@ def aggregate(
         owner[(*pos, t)] = i
         where.append((*pos, t))
     # every per-trial variable of any chunk: a chunk restored from the campaign archive
-    # (pipeclog.archive) lacks the solver diagnostics, and its bulk contacts where the archive
+    # (pipeclog.data.archive) lacks the solver diagnostics, and its bulk contacts where the archive
     # did not keep them; those trials stay at the fill value (not recorded)
     per_trial = list(dict.fromkeys(n for c in chunks for n in c.data_vars
                                    if c[n].dims == ("trial",)))
@@ -262,7 +262,7 @@ def _gather_samples(out, chunks, where, shape, sample):
     inst, cols = [], {n: [] for n in names}
     for c, w in zip(chunks, where, strict=True):
         if count not in c:
-            continue  # this chunk's samples were not kept (pipeclog.archive)
+            continue  # this chunk's samples were not kept (pipeclog.data.archive)
         flat = np.ravel_multi_index(
             tuple(np.broadcast_to(np.asarray(a), w[3].shape) for a in w), shape
         )

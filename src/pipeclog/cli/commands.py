@@ -21,20 +21,20 @@ import time
 
 import numpy as np
 
-from .observables import healthy_trials
-from .protocol import DEFAULT_SEED, PipePoint, run_trials
-from .settings import PRESETS, preset
-from .stats import outcome_counts, wilson
+from pipeclog.model.observables import healthy_trials
+from pipeclog.model.protocol import DEFAULT_SEED, PipePoint, run_trials
+from pipeclog.model.settings import PRESETS, preset
+from pipeclog.stats.intervals import outcome_counts, wilson
 
 # subcommands implemented in other modules: name -> (module, function)
 DELEGATED = {
-    "simulate-chunk": ("pipeclog.workflow_cli", "main_simulate_chunk"),
-    "aggregate": ("pipeclog.workflow_cli", "main_aggregate"),
-    "provenance": ("pipeclog.workflow_cli", "main_provenance"),
+    "simulate-chunk": ("pipeclog.cli.workflow", "main_simulate_chunk"),
+    "aggregate": ("pipeclog.cli.workflow", "main_aggregate"),
+    "provenance": ("pipeclog.cli.workflow", "main_provenance"),
     "check": ("pipeclog.checks", "main"),
-    "bench": ("pipeclog.bench", "main"),
-    "probe": ("pipeclog.probes", "main"),
-    "decide": ("pipeclog.decide", "main"),
+    "bench": ("pipeclog.studies.bench", "main"),
+    "probe": ("pipeclog.model.probes", "main"),
+    "decide": ("pipeclog.pipeline.decide", "main"),
 }
 
 
@@ -174,7 +174,7 @@ def cmd_simulate(argv):
 
 
 def cmd_scene(argv):
-    from .scene import SceneError, run_scene, shipped_scenes
+    from pipeclog.model.scene import SceneError, run_scene, shipped_scenes
 
     ap = argparse.ArgumentParser(
         prog="pipeclog scene",
@@ -188,7 +188,7 @@ def cmd_scene(argv):
                "thickness, the mean over the last step).")
     ap.add_argument("scene", nargs="?",
                     help="SCENE.json (D, H (m), mu, base, disks [[x, y, diameter]]; see "
-                         "pipeclog.scene) or the name of a shipped scene (see --list)")
+                         "pipeclog.model.scene) or the name of a shipped scene (see --list)")
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     ap.add_argument("--list", action="store_true",
                     help="list the shipped scenes with what each shows, and exit")
@@ -224,7 +224,7 @@ def cmd_scene(argv):
 
 
 def cmd_config(argv):
-    from .grid import ConfigError, validate_files
+    from pipeclog.pipeline.grid import ConfigError, validate_files
 
     ap = argparse.ArgumentParser(
         prog="pipeclog config",
@@ -239,7 +239,7 @@ def cmd_config(argv):
     except (ConfigError, OSError) as err:
         print(f"pipeclog config validate: {err}", file=sys.stderr)
         return 1
-    from .grid import chunk_paths, results_dir
+    from pipeclog.pipeline.grid import chunk_paths, results_dir
 
     jobs = sum(len(chunk_paths(config, s)) for s in config["sweeps"])
     print(f"{' + '.join(a.files)}: valid; run name {config['name']!r} (outputs under "
@@ -251,18 +251,18 @@ def cmd_config(argv):
 def cmd_variables(argv):
     from pathlib import Path
 
-    from .io import data_dictionary
+    from pipeclog.data.io import data_dictionary
 
     ap = argparse.ArgumentParser(
         prog="pipeclog variables",
         description="Print the data dictionary (every dataset variable: dims, units, dtype, "
         "meaning) generated from variables.yaml.")
     ap.add_argument("--write", action="store_true",
-                    help="write it to src/pipeclog/variables.md instead of printing it")
+                    help="write it to src/pipeclog/data/variables.md instead of printing it")
     a = ap.parse_args(argv)
     text = data_dictionary()
     if a.write:
-        out = Path(__file__).with_name("variables.md")
+        out = Path(__file__).parents[1] / "data" / "variables.md"
         out.write_text(text)
         print(f"wrote {out}")
     else:
@@ -278,8 +278,8 @@ def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     names = sorted(set(COMMANDS) | set(DELEGATED))
     if argv[:1] in (["--version"], ["-V"]):
-        from . import __version__
-        from .io import git_commit
+        from pipeclog import __version__
+        from pipeclog.data.io import git_commit
 
         print(f"pipeclog {__version__} (git {git_commit()})")
         return 0

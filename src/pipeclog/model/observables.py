@@ -47,8 +47,8 @@ import heapq
 
 import numpy as np
 
-from .protocol import TrialResults
-from .settings import QUIET_SPEED
+from pipeclog.model.protocol import TrialResults
+from pipeclog.model.settings import QUIET_SPEED
 
 GROUPS = ("core", "arch", "bulk")
 

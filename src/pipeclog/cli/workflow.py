@@ -1,11 +1,11 @@
 """Command-line entries the Snakemake rules call (SI units throughout).
 
-    python -m pipeclog.workflow_cli simulate-chunk --d 0.01 --D-over-d 2.5 --mu 0.4 --N 40 \\
+    python -m pipeclog.cli.workflow simulate-chunk --d 0.01 --D-over-d 2.5 --mu 0.4 --N 40 \\
         --trials 0:50 --output results/<name>/chunks/....nc
-    python -m pipeclog.workflow_cli aggregate --sweep n_scan \\
+    python -m pipeclog.cli.workflow aggregate --sweep n_scan \\
         --output results/<name>/sweeps/n_scan.nc \\
         CHUNK.nc ...
-    python -m pipeclog.workflow_cli provenance FILE.nc
+    python -m pipeclog.cli.workflow provenance FILE.nc
 
 ``main_simulate_chunk(argv)`` and ``main_aggregate(argv)`` are what ``pipeclog
 simulate-chunk`` / ``pipeclog aggregate`` run. Every option is checked before any trial
@@ -20,8 +20,9 @@ import json
 import signal
 import sys
 
-from . import grid, io
-from .protocol import DEFAULT_SEED, PipePoint
+from pipeclog.data import io
+from pipeclog.model.protocol import DEFAULT_SEED, PipePoint
+from pipeclog.pipeline import grid
 
 GROUPS = ("core", "arch", "bulk")
 
@@ -147,9 +148,9 @@ def simulate_parser():
         type=_json_object,
         default={},
         help="engine overrides as a JSON object, SI units: dt (s), tol (1), "
-        "max_iter (1), stop_speed (m/s), ... (see pipeclog.settings); or "
+        "max_iter (1), stop_speed (m/s), ... (see pipeclog.model.settings); or "
         '{"model": "soft", "soft": {"stiffness": 1e7, ...}} for the soft model '
-        "(pipeclog.soft_model)",
+        "(pipeclog.model.soft)",
     )
     p.add_argument(
         "--observables",
@@ -179,7 +180,7 @@ def simulate_parser():
     p.add_argument(
         "--from-archive",
         default="",
-        help="restore the chunk from this campaign archive (pipeclog.archive, .npz) instead "
+        help="restore the chunk from this campaign archive (pipeclog.data.archive, .npz) instead "
         "of simulating it; refused if the archived chunk's settings, seed or trials differ",
     )
     p.add_argument("--output", required=True, help="netCDF file to write (atomically)")
@@ -188,7 +189,7 @@ def simulate_parser():
 
 def _restore(a, h) -> int:
     """--from-archive: the archived chunk, checked against the options it would run with."""
-    from . import archive
+    from pipeclog.data import archive
 
     try:
         ds = archive.restore(a.from_archive, a.output)
@@ -237,7 +238,9 @@ def main_simulate_chunk(argv=None) -> int:
         )
     if a.from_archive:
         return _restore(a, h)
-    from .pipeline import simulate_chunk  # deferred: --help and bad options stay fast
+    from pipeclog.pipeline.chunks import (
+        simulate_chunk,  # deferred: --help and bad options stay fast
+    )
 
     argv = sys.argv[1:] if argv is None else list(argv)
     ds = simulate_chunk(
@@ -250,7 +253,7 @@ def main_simulate_chunk(argv=None) -> int:
         threads=a.threads,
         accuracy=a.accuracy,
         settings_hash=h,
-        command=["python -m pipeclog.workflow_cli simulate-chunk", *argv],
+        command=["python -m pipeclog.cli.workflow simulate-chunk", *argv],
     )
     io.write_dataset(ds, a.output)
     print(
@@ -291,7 +294,7 @@ def main_aggregate(argv=None) -> int:
     signal.signal(signal.SIGTERM, _terminate)
     p = aggregate_parser()
     a = p.parse_args(argv)
-    from .pipeline import aggregate, summary_table
+    from pipeclog.pipeline.chunks import aggregate, summary_table
 
     argv = sys.argv[1:] if argv is None else list(argv)
     short = [x for x in argv if not x.endswith(".nc") or x == a.output]
@@ -304,7 +307,7 @@ def main_aggregate(argv=None) -> int:
             sweep=a.sweep,
             sweep_config=a.sweep_config,
             command=[
-                "python -m pipeclog.workflow_cli aggregate",
+                "python -m pipeclog.cli.workflow aggregate",
                 *short,
                 f"<{len(a.chunks)} chunk files>",
             ],
@@ -345,7 +348,7 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or argv[0] not in COMMANDS:
         print(
-            f"usage: python -m pipeclog.workflow_cli {{{','.join(COMMANDS)}}} ...", file=sys.stderr
+            f"usage: python -m pipeclog.cli.workflow {{{','.join(COMMANDS)}}} ...", file=sys.stderr
         )
         return 2
     return COMMANDS[argv[0]](argv[1:])

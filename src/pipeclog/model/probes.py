@@ -37,9 +37,9 @@ import json
 import numpy as np
 import xarray as xr
 
-from . import engine
-from .protocol import DEFAULT_SEED, PipePoint, run_single, run_trials
-from .settings import EngineSettings, preset
+from pipeclog import engine
+from pipeclog.model.protocol import DEFAULT_SEED, PipePoint, run_single, run_trials
+from pipeclog.model.settings import EngineSettings, preset
 
 FINAL = "final"
 OUTCOMES = {"flowed": engine.FLOWED, "clogged": engine.CLOGGED}
@@ -102,7 +102,7 @@ DEFAULTS = {
     "d": 0.01,  # m, disk diameter
     "N": 40,  # disks per probe trial
     "search_trials": 20,  # trials tried per panel for one with the paper's outcome
-    "accuracy": "paper",  # engine preset (pipeclog.settings.PRESETS)
+    "accuracy": "paper",  # engine preset (pipeclog.model.settings.PRESETS)
     "movie": {"D_over_d": 2.8, "mu": 0.4, "frame_interval": 0.0025},  # clog_movie.gif; s
 }
 BATCH = 4  # trials run together while searching
@@ -345,7 +345,7 @@ def frame_contacts(ds: xr.Dataset, f: int) -> np.ndarray:
 
 def write_probe(name: str, out, cfg: dict | None = None, seed: int = DEFAULT_SEED, command=None):
     """Run a probe and write its dataset atomically, with provenance."""
-    from . import io
+    from pipeclog.data import io
 
     ds = run_probe(name, cfg, seed=seed)
     attrs = dict(ds.attrs)
@@ -359,7 +359,7 @@ def main(argv=None) -> int:
     import argparse
 
     ap = argparse.ArgumentParser(
-        prog="python -m pipeclog.probes", description="run one probe into a netCDF file"
+        prog="python -m pipeclog.model.probes", description="run one probe into a netCDF file"
     )
     ap.add_argument("probe", choices=PROBES)
     ap.add_argument("--block", default="{}", help="the config's probes: block, as JSON")

@@ -12,14 +12,14 @@ each point times the trials added. Claims are served cheapest first, whole or no
 a look spends at most an equal share of what is left of ``decide.budget_core_seconds`` over
 the looks left, so that one costly claim cannot take the budget of all the others. The
 added trials are written to ``decide.trials_file`` ({sweep: [{D_over_d, mu, N, trials,
-base}]}); every run of the config reads that file (``pipeclog.grid.apply_decided``), so a
+base}]}); every run of the config reads that file (``pipeclog.pipeline.grid.apply_decided``), so a
 fresh clone reproduces the report.
 Added trials have the indices after the existing ones and seeds from their index, so a point
 refined later equals one run with all its trials at once.
 
 A long campaign takes its looks one run at a time (``--looks-now 1``): the run stops after
 its look with the next look's trials written to the file and not simulated, so that they can
-be simulated and archived as parts of their own (``pipeclog.archive``) before the next run,
+be simulated and archived as parts of their own (``pipeclog.data.archive``) before the next run,
 which goes on from the file as if never stopped.
 
 Sequential rule: at most ``decide.looks`` looks, every interval of every look at level
@@ -41,7 +41,7 @@ from pathlib import Path
 
 import yaml
 
-from . import grid
+from pipeclog.pipeline import grid
 
 
 def _read(path):
@@ -53,7 +53,7 @@ def _write(path, doc):
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = p.with_name(p.name + ".tmp")
-    header = ("# Trials added by the decide loop (pipeclog decide; pipeclog.decide explains it).\n"
+    header = ("# Trials added by the decide loop (pipeclog decide; pipeclog.pipeline.decide explains it).\n"
               "# Read by every run of the config that names this file (decide.trials_file).\n")
     tmp.write_text(header + yaml.safe_dump(doc, sort_keys=False))
     os.replace(tmp, p)

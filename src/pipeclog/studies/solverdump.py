@@ -28,10 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import engine
-from .engine import core, trial
-from .protocol import DEFAULT_SEED, PipePoint, phase_params, prepare
-from .settings import EngineSettings
+from pipeclog import engine
+from pipeclog.engine import core, trial
+from pipeclog.model.protocol import DEFAULT_SEED, PipePoint, phase_params, prepare
+from pipeclog.model.settings import EngineSettings
 
 
 def delassus(m, ci, cj, C, rad, im, iI):

@@ -33,11 +33,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .io import canonical_json, config_hash
-from .protocol import DEFAULT_SEED, PipePoint
-from .settings import EngineSettings, preset
+from pipeclog.data.io import canonical_json, config_hash
+from pipeclog.model.protocol import DEFAULT_SEED, PipePoint
+from pipeclog.model.settings import EngineSettings, preset
 
-SCHEMA = Path(__file__).resolve().parents[2] / "config" / "config.schema.yaml"
+SCHEMA = Path(__file__).resolve().parents[3] / "config" / "config.schema.yaml"
 DEFAULT_CONFIG = SCHEMA.with_name("config.yaml")
 ENGINE_KEYS = tuple(f.name for f in EngineSettings.__dataclass_fields__.values())
 NUMBER = r"[0-9]+(\.[0-9]+)?"
@@ -368,7 +368,7 @@ def part_cost_seconds(config: dict, part: str, model: dict | None = None) -> flo
 
 
 def part_bulk_json(config: dict, part: str) -> str:
-    """The part's ``bulk_at`` per sweep, as pipeclog.archive pack's --bulk-at takes it."""
+    """The part's ``bulk_at`` per sweep, as pipeclog.data.archive pack's --bulk-at takes it."""
     return json.dumps({piece["sweep"]: piece["bulk_at"]
                        for piece in config["campaign"]["parts"][part] if piece.get("bulk_at")},
                       sort_keys=True)
@@ -418,10 +418,10 @@ def _at_N(value, N: int, default=None):
 
 def engine_settings(sweep: dict, N: int | None = None):
     """The sweep's engine settings at N: EngineSettings (rigid, its preset at N and the
-    overrides) or, with ``model: soft``, pipeclog.soft_model.SoftSettings. N may be left out
+    overrides) or, with ``model: soft``, pipeclog.model.soft.SoftSettings. N may be left out
     only when the preset is the same for every N."""
     if sweep.get("model", "rigid") == "soft":
-        from .soft_model import SoftSettings
+        from pipeclog.model.soft import SoftSettings
 
         return SoftSettings(**(sweep.get("soft") or {}))
     if N is None and isinstance(sweep.get("accuracy"), dict):
@@ -438,7 +438,7 @@ def trials_for(sweep: dict, N: int) -> int:
 
 def trials_at(sweep: dict, D_over_d: float, mu: float, N: int) -> int:
     """Trials at one grid point: the sweep's count for N, or more where ``extra_trials``
-    (written by the decide loop, ``pipeclog.decide``) raises it."""
+    (written by the decide loop, ``pipeclog.pipeline.decide``) raises it."""
     total = trials_for(sweep, N)
     key = (_seed_key(D_over_d), _seed_key(mu), int(N))
     for e in sweep.get("extra_trials", []):
@@ -456,7 +456,7 @@ def chunk_ranges(sweep: dict, N: int, D_over_d=None, mu=None) -> list[tuple[int,
 
 def apply_decided(config: dict, path) -> dict:
     """Merge the trials added by the decide loop (a YAML file {sweep: [{D_over_d, mu, N,
-    trials}]}, see ``pipeclog.decide``) into the sweeps' ``extra_trials``, in place. A
+    trials}]}, see ``pipeclog.pipeline.decide``) into the sweeps' ``extra_trials``, in place. A
     missing file adds nothing; a sweep of the file that the config lacks is skipped (the
     file may serve a larger config)."""
     path = Path(path)
@@ -584,7 +584,7 @@ def runtime_minutes(config: dict, wildcards) -> int:
                                       / (threads x 0.9 if threads > 1))
 
     ``cost(N, preset)``: core-seconds per trial measured by ``pipeclog bench`` for the sweep's
-    preset at N (``accuracy_at``, ``trial_cost_seconds``; src/pipeclog/costs.yaml, or the file
+    preset at N (``accuracy_at``, ``trial_cost_seconds``; src/pipeclog/pipeline/costs.yaml, or the file
     ``jobs.cost_file`` names), start-up the bench's measured job overhead; 0.9 the measured
     parallel efficiency of a batch (92-94% on 2 cores). Config keys (all optional):
     ``jobs.runtime_safety`` (default 3: the bench prices one D/d per N, other D/d cost up to

@@ -52,7 +52,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from . import __version__
+from pipeclog import __version__
 
 # CF-1.8: the newest version the CF checker (cfchecker 4.1) knows; the files use nothing of
 # 1.9 or later (tests/cf runs the checker on a chunk and a sweep file)
@@ -116,7 +116,7 @@ class VarSpec:
 @functools.cache
 def registry() -> dict[str, VarSpec]:
     """name -> VarSpec for every coordinate and variable of variables.yaml."""
-    text = resources.files("pipeclog").joinpath("variables.yaml").read_text()
+    text = resources.files("pipeclog.data").joinpath("variables.yaml").read_text()
     table = yaml.safe_load(text)
     out = {}
     for section, is_coord in (("coordinates", True), ("variables", False)):
@@ -141,19 +141,19 @@ def spec(name: str) -> VarSpec:
         return registry()[name]
     except KeyError:
         raise KeyError(
-            f"variable {name!r} is not in pipeclog/variables.yaml: add it there (units, "
+            f"variable {name!r} is not in pipeclog/data/variables.yaml: add it there (units, "
             "long_name, dims, dtype, group) before writing it"
         ) from None
 
 
 def data_dictionary() -> str:
     """Every coordinate and variable of the registry as a Markdown table (the data
-    dictionary, ``src/pipeclog/variables.md``: ``pipeclog variables --write``)."""
+    dictionary, ``src/pipeclog/data/variables.md``: ``pipeclog variables --write``)."""
     out = [
         "# Data dictionary",
         "",
         "Every coordinate and variable a pipeclog netCDF file can hold, generated from",
-        "`src/pipeclog/variables.yaml` by `pipeclog variables --write` (a test keeps the two",
+        "`src/pipeclog/data/variables.yaml` by `pipeclog variables --write` (a test keeps the two",
         "equal). Dims are those of a chunk file (one grid point); in a sweep file a per-trial",
         "variable is over (D_over_d, mu, N, trial) and a per-chunk scalar over (D_over_d, mu,",
         "N). Ragged groups: the count variable names its sample dimension (attribute",
@@ -306,7 +306,7 @@ def git_commit() -> str:
     files, or 'unknown' outside a git checkout. The one tracked file a run itself rewrites
     (WORKFLOW_OUTPUTS: the decide loop's trials file, recorded in each sweep's config
     instead) does not make it dirty; every other output goes under results/ (ignored)."""
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     try:
         sha = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"],

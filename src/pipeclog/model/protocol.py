@@ -29,9 +29,9 @@ import warnings
 import numba
 import numpy as np
 
-from . import engine
-from .engine.trial import DALIVE, DTF, DX, DY, DYREL, NDISK
-from .settings import QUIET_SPEED, STEEL_DENSITY, EngineSettings
+from pipeclog import engine
+from pipeclog.engine.trial import DALIVE, DTF, DX, DY, DYREL, NDISK
+from pipeclog.model.settings import QUIET_SPEED, STEEL_DENSITY, EngineSettings
 
 SEED_RULE = (
     "numpy.random.SeedSequence(entropy=seed, spawn_key=(round(d*1e6), round(D_over_d*1e6), "

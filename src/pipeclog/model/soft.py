@@ -15,8 +15,8 @@ import dataclasses
 
 import numpy as np
 
-from .engine import soft
-from .protocol import (
+from pipeclog.engine import soft
+from pipeclog.model.protocol import (
     DEFAULT_SEED,
     PipePoint,
     TrialResults,

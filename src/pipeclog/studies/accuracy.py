@@ -20,7 +20,7 @@ Per engine setting (the power study's settings, config/speed_accuracy.yaml):
   tangential impulses and the resulting relative velocities, the largest over the steps.
 
 Entry points: ``measure(settings)`` (one setting, a dict of numbers), ``table(rows)``;
-``python -m pipeclog.accuracy --block JSON --out file.json``.
+``python -m pipeclog.studies.accuracy --block JSON --out file.json``.
 """
 
 from __future__ import annotations
@@ -32,9 +32,11 @@ import warnings
 
 import numpy as np
 
-from . import engine, io, solverdump
-from .protocol import PipePoint
-from .settings import G_STANDARD, STEEL_DENSITY, EngineSettings
+from pipeclog import engine
+from pipeclog.data import io
+from pipeclog.model.protocol import PipePoint
+from pipeclog.model.settings import G_STANDARD, STEEL_DENSITY, EngineSettings
+from pipeclog.studies import solverdump
 
 D_DISK = 0.01  # m
 R_DISK = 0.5 * D_DISK
@@ -222,9 +224,9 @@ def table(rows: dict) -> str:
 
 
 def main(argv=None) -> int:
-    from . import power
+    from pipeclog.studies import power
 
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.accuracy",
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.studies.accuracy",
                                  description=__doc__.split("\n")[0])
     ap.add_argument("--block", required=True, help="JSON of the config's power block")
     ap.add_argument("--out", required=True, help="JSON file to write (numbers per setting)")

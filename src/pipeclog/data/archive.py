@@ -24,9 +24,9 @@ original provenance attributes, ``restored_from`` (the archive) and ``archived_a
 kept); the solver diagnostics an archive drops (residuals, sweep counts) are absent from it, and
 its sweep dataset has them only for the chunks simulated in place.
 
-    python -m pipeclog.archive pack --part NAME --output DIR/NAME.npz [--bulk-at JSON] CHUNK.nc ...
-    python -m pipeclog.archive status --archive DIR --parts NAME ...
-    python -m pipeclog.archive restore --archive DIR --chunks results/<name>/chunks
+    python -m pipeclog.data.archive pack --part NAME --output DIR/NAME.npz [--bulk-at JSON] CHUNK.nc ...
+    python -m pipeclog.data.archive status --archive DIR --parts NAME ...
+    python -m pipeclog.data.archive restore --archive DIR --chunks results/<name>/chunks
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import io
+from pipeclog.data import io
 
 # per-trial variables kept (the rest are solver diagnostics, recorded in the chunk files of the
 # machine that ran them)
@@ -135,7 +135,7 @@ def points_table(entries, arrays) -> str:
     """J per point of the archived chunks (tab-separated, the columns of the sweeps' tables;
     the cost as process CPU time per trial, steadier than wall time on a shared machine):
     the part's results at a glance, without restoring anything."""
-    from .stats import outcome_counts, wilson
+    from pipeclog.stats.intervals import outcome_counts, wilson
 
     per = {}
     for i, e in enumerate(entries):
@@ -310,7 +310,7 @@ def _trials(key: str) -> int:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.archive", description=__doc__,
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.data.archive", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("pack", help="archive finished chunk files")

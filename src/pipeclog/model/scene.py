@@ -29,9 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import engine
-from .engine.trial import DALIVE, DX, DY, NDISK
-from .settings import STEEL_DENSITY, EngineSettings
+from pipeclog import engine
+from pipeclog.engine.trial import DALIVE, DX, DY, NDISK
+from pipeclog.model.settings import STEEL_DENSITY, EngineSettings
 
 KEYS = {"D", "H", "mu", "mu_p", "mu_w", "base", "disks", "dt", "max_steps", "tol", "max_iter",
         "gravity", "description", "deposition_dt", "deposition_tol"}
@@ -65,7 +65,7 @@ def _num(scene, key, lo, hi, unit, default=None, open_low=False, optional=False)
 def shipped_scenes() -> dict[str, str]:
     """The scenes shipped with the package: {name: description}."""
     out = {}
-    for f in sorted(resources.files("pipeclog").joinpath("scenes").iterdir(),
+    for f in sorted(resources.files("pipeclog.model").joinpath("scenes").iterdir(),
                     key=lambda f: f.name):
         if f.name.endswith(".json"):
             out[f.name[:-5]] = json.loads(f.read_text()).get("description", "")
@@ -77,7 +77,7 @@ def shipped_scene_path(name: str):
     stem = name[:-5] if name.endswith(".json") else name
     if "/" in stem or "\\" in stem or not stem:
         return None
-    f = resources.files("pipeclog").joinpath("scenes", stem + ".json")
+    f = resources.files("pipeclog.model").joinpath("scenes", stem + ".json")
     return f if f.is_file() else None
 
 
@@ -200,7 +200,7 @@ def _replay_velocities(disks, has_base, pd, p, settle_steps, discharge_steps):
     protocol's bookkeeping (the plate removed after ``settle_steps``, a disk gone once its top
     is below the open end), to read the velocities the trial kernel does not export. Returns
     (x, y, vx, vy, w, alive indices)."""
-    from .engine.core import WARM_SLOTS
+    from pipeclog.engine.core import WARM_SLOTS
 
     n = len(disks)
     x, y = disks[:, 0].copy(), disks[:, 1].copy()

@@ -10,7 +10,7 @@ run, the config files and the commit recorded by the datasets it comes from, and
 publishing one run keeps the rows of the others' files. Publishing refuses datasets made
 from a dirty tree unless ``--allow-dirty``.
 
-    python -m pipeclog.publish --name default --configs config/config.yaml \\
+    python -m pipeclog.pipeline.publish --name default --configs config/config.yaml \\
         --datasets results/default/sweeps/*.nc --pairs SRC DEST [SRC DEST ...]
 """
 
@@ -127,7 +127,7 @@ def _manifest_rows(path: Path) -> dict[str, str]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.publish", description=__doc__,
+    ap = argparse.ArgumentParser(prog="python -m pipeclog.pipeline.publish", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--name", required=True, help="the run name (results/<name>/)")
     ap.add_argument("--configs", nargs="+", default=[], help="the config files of the run")

@@ -34,13 +34,14 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from . import engine, grid
-from .engine import core
-from .engine.core import WARM_SLOTS
-from .protocol import ConvergenceWarning, PipePoint, pipe_height, prepare, run_trials
-from .settings import EngineSettings, preset
+from pipeclog import engine
+from pipeclog.engine import core
+from pipeclog.engine.core import WARM_SLOTS
+from pipeclog.model.protocol import ConvergenceWarning, PipePoint, pipe_height, prepare, run_trials
+from pipeclog.model.settings import EngineSettings, preset
+from pipeclog.pipeline import grid
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 
 
 def _peak_mb():
@@ -113,11 +114,11 @@ SOFT_STIFFNESSES = (1.0e7, 1.0e8)  # N/m^2, the ends of the contact-model study'
 
 
 def time_soft(point, trials, stiffnesses=SOFT_STIFFNESSES, rigid=None):
-    """The soft contact model (pipeclog.soft_model: spring-dashpot, explicit steps at a
+    """The soft contact model (pipeclog.model.soft: spring-dashpot, explicit steps at a
     fraction of the contact time) on the same trials, one by one on one core, at each
     stiffness: median core-seconds per trial, steps per trial, and its ratio to the rigid
     model's (``rigid``: the rigid engine's seconds per trial on these trials, if given)."""
-    from .soft_model import SoftSettings, run_soft_trials
+    from pipeclog.model.soft import SoftSettings, run_soft_trials
 
     run_soft_trials(PipePoint(0.01, 2.6, 0.4, 4), 1, SoftSettings(), threads=1)  # compile
     out = {}
@@ -163,8 +164,8 @@ def hard_step_solvers(point, trial, settings, count=3, repeats=3):
     trial, each solved again from its warm start by every solver of HARD_STEP_SOLVERS: per
     step and solver, its sweeps and Newton steps, the complementarity residual reached and
     the seconds of one solve (median of ``repeats``, one core)."""
-    from . import solverdump
-    from .protocol import phase_params
+    from pipeclog.model.protocol import phase_params
+    from pipeclog.studies import solverdump
 
     out = []
     for phase in ("deposition", "discharge"):
@@ -313,7 +314,7 @@ def job_overhead(samples=3):
     compiled kernels, observables, writing the chunk file); median of `samples` after a
     warm-up."""
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, "-m", "pipeclog.workflow_cli", "simulate-chunk", "--d", "0.01",
+        cmd = [sys.executable, "-m", "pipeclog.cli.workflow", "simulate-chunk", "--d", "0.01",
                "--D-over-d", "2.6", "--mu", "0.4", "--N", "10", "--trials", "0:1",
                "--accuracy", "fast", "--observables", "core", "arch", "bulk", "--threads", "1",
                "--output", str(Path(tmp) / "chunk.nc")]
@@ -535,12 +536,12 @@ def _measure(quick, accuracy, from_run, run_config):
 
 def cost_model(out, ratio_to_paper=None) -> dict:
     """The measured per-trial costs of a bench run (``run``'s dict) as a cost model for the
-    SLURM runtimes (the format of src/pipeclog/costs.yaml, read by
-    ``pipeclog.grid.load_cost_model``; a config uses it through ``jobs.cost_file``). Presets
+    SLURM runtimes (the format of src/pipeclog/pipeline/costs.yaml, read by
+    ``pipeclog.pipeline.grid.load_cost_model``; a config uses it through ``jobs.cost_file``). Presets
     the run did not measure keep the shipped model's ratio to the paper preset."""
     from datetime import date
 
-    from .io import git_commit
+    from pipeclog.data.io import git_commit
 
     per = {name: {int(N): float(c) for N, c in sorted(cost.items())}
            for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items())}
@@ -594,7 +595,7 @@ def main(argv=None):
 
         Path(a.save_costs).write_text(
             "# pipeclog bench --save-costs: the cost model of the SLURM runtimes "
-            "(pipeclog.grid.runtime_minutes)\n" + yaml.safe_dump(cost_model(out), sort_keys=False))
+            "(pipeclog.pipeline.grid.runtime_minutes)\n" + yaml.safe_dump(cost_model(out), sort_keys=False))
     if a.json:
         print(json.dumps(out))
         return 0

@@ -11,10 +11,10 @@ contact arrays unpacked per clog.
     sweep.arch_contacts(2.6, 0.4, 50)    # {trial: DataFrame of its arch contacts}
 
 Units are those of the dataset (SI, ``variables.yaml``; the data dictionary
-``src/pipeclog/variables.md`` lists them); J, its interval and the counts follow the one
-definition of ``pipeclog.stats.outcome_counts`` (healthy decided trials). The dataset itself
+``src/pipeclog/data/variables.md`` lists them); J, its interval and the counts follow the one
+definition of ``pipeclog.stats.intervals.outcome_counts`` (healthy decided trials). The dataset itself
 is ``sweep.dataset`` (xarray, loaded into memory). A missing, corrupt or foreign file raises
-``pipeclog.io.DatasetError`` naming it.
+``pipeclog.data.io.DatasetError`` naming it.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd  # comes with xarray
 import xarray as xr
 
-from . import io
+from pipeclog.data import io
 
 COUNTS = ("n_trials", "n_clogged", "n_flowed", "n_undecided", "n_unhealthy")
 REL = 1e-6  # coordinate values closer than this (relative) are the same point
