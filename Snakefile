@@ -20,9 +20,9 @@
 # |-- sweeps/<sweep>.nc                      rule aggregate: (D_over_d, mu, N, trial), J
 # |-- tables/<sweep>.tsv                     rule aggregate: J per point (in the report)
 # |-- probes/<probe>.nc                      rule probe: snapshot runs for Figs. 3, S3, movie
-# |-- figures/                               workflow/figures.smk (list FIGURES), sweep_<sweep>.png
-# |-- paper_checks/                          workflow/checks.smk (list CHECKS)
-# |-- convergence/                           workflow/convergence.smk
+# |-- figures/                               workflow/rules/figures.smk (list FIGURES), sweep_<sweep>.png
+# |-- paper_checks/                          workflow/rules/checks.smk (list CHECKS)
+# |-- convergence/                           workflow/rules/convergence.smk
 # |-- logs/<rule>/...                        one log per job
 # `-- benchmarks/<rule>/...                  Snakemake benchmark: one tsv per job
 
@@ -63,15 +63,15 @@ wildcard_constraints:
     **{**grid.WILDCARDS, "cfg": re.escape(config["name"])},
 
 
-include: "workflow/simulate.smk"
-include: "workflow/campaign.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/campaign.smk"
 
 
-include: "workflow/figures.smk"
-include: "workflow/checks.smk"
-include: "workflow/convergence.smk"
-include: "workflow/studies.smk"
-include: "workflow/publish.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/checks.smk"
+include: "workflow/rules/convergence.smk"
+include: "workflow/rules/studies.smk"
+include: "workflow/rules/publish.smk"
 
 
 rule all:

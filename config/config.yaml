@@ -176,7 +176,7 @@ decide:
   alpha: 0.05
   budget_core_seconds: 5000
   max_trials_per_point: 1024
-# Speed/accuracy study (workflow/convergence.smk, `snakemake -c2 convergence`): each knob
+# Speed/accuracy study (workflow/rules/convergence.smk, `snakemake -c2 convergence`): each knob
 # alone from the paper preset on five N = 50 scenes, against the reference (dt = 1.25e-4 s,
 # tol = 1e-6), plus two combinations and the shipped fast/fine presets: 24 settings x 5 scenes
 # x 24 trials. Measured: ~730 core-s in all (the reference 0.9 and shuffled+tol=1e-6 0.84

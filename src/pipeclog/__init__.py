@@ -5,7 +5,8 @@ granular media in a two-dimensional vertical pipe" (non-smooth contact dynamics 
 as a reproducible pipeline. SI units throughout.
 """
 
-__version__ = "0.1.0"
+from pipeclog._version import __version__
+
 __all__ = ["__version__", "load_sweep"]
 
 

@@ -278,7 +278,7 @@ def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     names = sorted(set(COMMANDS) | set(DELEGATED))
     if argv[:1] in (["--version"], ["-V"]):
-        from pipeclog import __version__
+        from pipeclog._version import __version__
         from pipeclog.data.io import git_commit
 
         print(f"pipeclog {__version__} (git {git_commit()})")

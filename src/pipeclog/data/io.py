@@ -52,7 +52,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from pipeclog import __version__
+from pipeclog._version import __version__
 
 # CF-1.8: the newest version the CF checker (cfchecker 4.1) knows; the files use nothing of
 # 1.9 or later (tests/cf runs the checker on a chunk and a sweep file)

@@ -36,7 +36,7 @@ rule simulate:
         mem_mb=config["jobs"]["mem_mb"],
         runtime=lambda w: grid.runtime_minutes(config, w),
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "NUMBA_NUM_THREADS={threads} python -m pipeclog.cli.workflow simulate-chunk"
         " --sweep {wildcards.sweep} --settings-hash {wildcards.hash}"
@@ -73,7 +73,7 @@ rule aggregate:
         mem_mb=2000,
         runtime=10,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.cli.workflow aggregate --sweep {wildcards.sweep}"
         " --sweep-config {params.sweep_config:q} --output {output.sweep}"

@@ -43,7 +43,7 @@ rule paper_checks_report:
         mem_mb=2000,
         runtime=15,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.checks --claims {input.claims} --sweeps {input.sweeps}"
         " --out {params.out} --level {params.level} {params.decided} {params.strict}"

@@ -36,7 +36,7 @@ rule publish:
         name=config["name"],
         dirty="--allow-dirty" if _PUB_DIRTY else "",
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         _PUB_SHELL
 
@@ -56,6 +56,6 @@ rule publish_convergence:
         name=config["name"],
         dirty="--allow-dirty" if _PUB_DIRTY else "",
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         _PUB_SHELL

@@ -49,7 +49,7 @@ rule convergence_setting:
         mem_mb=1000,
         runtime=30,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "NUMBA_NUM_THREADS={threads} python -m pipeclog.studies.convergence run --spec {params.spec:q}"
         " --threads {threads} --out {output} > {log} 2>&1"
@@ -66,7 +66,7 @@ rule convergence:
         nc=CONVERGENCE[0],
         figure=report(
             CONVERGENCE[1],
-            caption="../src/pipeclog/figures/captions/speed_accuracy.rst",
+            caption="../../src/pipeclog/figures/captions/speed_accuracy.rst",
             category="Speed and accuracy",
         ),
         table=CONVERGENCE[2],
@@ -83,7 +83,7 @@ rule convergence:
         mem_mb=2000,
         runtime=10,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.studies.convergence report --block {params.block:q}"
         " --inputs {input.settings} --nc {output.nc} --figure {output.figure}"
@@ -149,7 +149,7 @@ rule power_chunk:
         mem_mb=1000,
         runtime=60,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "NUMBA_NUM_THREADS={threads} python -m pipeclog.studies.power run --spec {params.spec:q}"
         " --threads {threads} {params.restore} --out {output} > {log} 2>&1"
@@ -172,7 +172,7 @@ rule power_report:
         mem_mb=2000,
         runtime=10,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.studies.power report --block {params.block:q} --inputs {input}"
         " --nc {output.nc} --table {output.table} {params.vs} > {log} 2>&1"
@@ -190,7 +190,7 @@ rule power_accuracy:
         mem_mb=2000,
         runtime=30,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "NUMBA_NUM_THREADS=1 python -m pipeclog.studies.accuracy --block {params.block:q}"
         " --out {output} > {log} 2>&1"
@@ -207,7 +207,7 @@ rule power_pack:
             "true", "1", "yes") else "",
     threads: 1
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "test -n {params.archive:q} || {{ echo 'power_pack: set power.archive' >&2; exit 2; }};"
         " python -m pipeclog.studies.power_archive pack --archive {params.archive:q} {params.dirty}"
@@ -223,7 +223,7 @@ rule power_status:
         block=json.dumps(_POWER_BLOCK),
         seed=config["seed"],
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.studies.power_archive status --archive {params.archive:q}"
         " --block {params.block:q} --seed {params.seed} | tee {log}"
@@ -241,7 +241,7 @@ rule power_interim:
         block=json.dumps(_POWER_BLOCK),
         seed=config["seed"],
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.studies.power_archive interim --archive {params.archive:q}"
         " --block {params.block:q} --seed {params.seed} --table {output} > {log} 2>&1"

@@ -36,7 +36,7 @@ rule campaign_pack:
         mem_mb=4000,
         runtime=30,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.data.archive pack --part {wildcards.part} --output {output.npz}"
         " --bulk-at {params.bulk:q} {params.dirty} {input} > {log} 2>&1"
@@ -63,7 +63,7 @@ rule campaign_status:
         ),
         archive=_ARCHIVE_DIR,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.data.archive status --archive {params.archive:q} --parts {params.parts}"
         " | tee {log}"

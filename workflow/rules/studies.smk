@@ -26,7 +26,7 @@ rule contact_model_table:
         mem_mb=2000,
         runtime=10,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.studies.contact --sweeps {input} --out {output} > {log} 2>&1"
 

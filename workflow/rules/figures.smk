@@ -47,7 +47,7 @@ rule probe:
         mem_mb=1000,
         runtime=30,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "NUMBA_NUM_THREADS={threads} python -m pipeclog.model.probes {wildcards.probe}"
         " --block {params.block:q} --seed {params.seed} --out {output} > {log} 2>&1"
@@ -64,7 +64,7 @@ for _fid in _FIGURE_IDS:
             [
                 report(
                     p,
-                    caption=f"../src/pipeclog/figures/captions/{_fid}.rst",
+                    caption=f"../../src/pipeclog/figures/captions/{_fid}.rst",
                     category="Figures",
                     labels={"figure": _fid},
                 )
@@ -81,7 +81,7 @@ for _fid in _FIGURE_IDS:
             mem_mb=2000,
             runtime=10,
         conda:
-            "../envs/environment.yaml"
+            "../../envs/environment.yaml"
         shell:
             "python -m pipeclog.figures {params.fid} --inputs {input} --out {output}"
             " > {log} 2>&1"
@@ -93,7 +93,7 @@ rule sweep_figure:
     output:
         report(
             "results/{cfg}/figures/sweep_{sweep}.png",
-            caption="../src/pipeclog/figures/captions/sweep.rst",
+            caption="../../src/pipeclog/figures/captions/sweep.rst",
             category="Sweeps",
             labels={"sweep": "{sweep}"},
         ),
@@ -104,6 +104,6 @@ rule sweep_figure:
         mem_mb=2000,
         runtime=10,
     conda:
-        "../envs/environment.yaml"
+        "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.figures sweep --inputs {input} --out {output} > {log} 2>&1"
