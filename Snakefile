@@ -32,7 +32,7 @@ import sys
 
 from snakemake.utils import min_version, validate
 
-from pipeclog.pipeline import grid
+from pipeclog.pipeline import campaign, configs, costs, grid
 
 min_version("8.0")
 
@@ -46,14 +46,14 @@ if not workflow.overwrite_configfiles:
     configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
-grid.require_sweeps(config, workflow.overwrite_configfiles)  # with a hint on layering
+configs.require_sweeps(config, workflow.overwrite_configfiles)  # with a hint on layering
 validate(config, "config/config.schema.yaml")
 # the run name (results/<name>/) and publish folders from the config files given; merges
 # decide.trials_file (relative to the working directory)
-grid.prepare(config, configfiles=workflow.overwrite_configfiles)
+configs.prepare(config, configfiles=workflow.overwrite_configfiles)
 RESULTS = grid.results_dir(config)
 # `snakemake --report` reads a finished run; before one, say so instead of a missing file
-grid.require_finished_for_report(config, sys.argv, workflow.overwrite_configfiles)
+configs.require_finished_for_report(config, sys.argv, workflow.overwrite_configfiles)
 
 
 report: "workflow/report/workflow.rst"

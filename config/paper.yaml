@@ -28,7 +28,7 @@
 #   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml   # one part; commit
 #       paper_checks/paper/campaign/<part>.{npz,json,tsv}
 #   snakemake --cores 2 campaign_status --configfile config/paper.yaml   # which are archived
-#   python -m pipeclog.data.archive restore --archive paper_checks/paper/campaign \
+#   pipeclog archive restore --archive paper_checks/paper/campaign \
 #       --chunks results/paper/chunks   # when all are: every archived chunk at once (optional:
 #       the run below restores any missing one, a job each)
 #   snakemake --cores 2 figures paper_checks --configfile config/paper.yaml   # every figure

@@ -9,11 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pipeclog.cli.campaign import archive_main
 from pipeclog.cli.workflow import main_simulate_chunk
 from pipeclog.data import archive, io
 from pipeclog.model.protocol import PipePoint
 from pipeclog.model.settings import preset
-from pipeclog.pipeline import grid
+from pipeclog.pipeline import campaign, configs, grid
 from pipeclog.pipeline.chunks import aggregate, simulate_chunk
 
 FAST = preset("fast", max_settle_steps=600, max_discharge_steps=300)
@@ -93,7 +94,7 @@ def test_restore_all_writes_what_the_simulate_rule_writes(chunks, tmp_path, caps
     first = here / Path(chunks[0]).name
     io.write_dataset(archive.restore(adir / "a.npz", chunks[0]), first)  # as rule simulate
     before = first.read_bytes()
-    assert archive.main(["restore", "--archive", str(adir), "--chunks", str(into)]) == 0
+    assert archive_main(["restore", "--archive", str(adir), "--chunks", str(into)]) == 0
     assert "2 chunks restored" in capsys.readouterr().out
     assert sorted(p.name for p in here.iterdir()) == sorted(Path(c).name for c in chunks[:3])
     assert first.read_bytes() == before  # a chunk already there is left as it is
@@ -103,7 +104,7 @@ def test_restore_all_writes_what_the_simulate_rule_writes(chunks, tmp_path, caps
         assert (here / Path(c).name).read_bytes() == ref.read_bytes()
     assert archive.restore_all(adir, into) == (0, 3)
     # no such archive folder: a clear error, nothing written
-    assert archive.main(["restore", "--archive", str(tmp_path / "nope"), "--chunks",
+    assert archive_main(["restore", "--archive", str(tmp_path / "nope"), "--chunks",
                          str(tmp_path / "other")]) == 1
     assert "no such folder" in capsys.readouterr().err and not (tmp_path / "other").exists()
 
@@ -153,19 +154,19 @@ def test_campaign_parts_checked():
            "campaign": {"archive": "a", "parts": {
                "one": [{"sweep": "s", "select": {"D_over_d": [2.5]}}],
                "two": [{"sweep": "s", "select": {"D_over_d": [2.6]}}]}}}
-    grid.check_config(cfg)
+    configs.check_config(cfg)
     cfg["name"] = "t"
-    assert grid.part_chunks(cfg, "one") == [
+    assert campaign.part_chunks(cfg, "one") == [
         p for p in grid.chunk_paths(cfg, "s") if "Dd2.5_" in p]
     cfg["campaign"]["parts"]["two"][0]["select"] = {"D_over_d": [2.5, 2.6]}
     with pytest.raises(grid.ConfigError, match="also in part one"):
-        grid.check_config(cfg)
+        configs.check_config(cfg)
     cfg["campaign"]["parts"]["two"][0]["select"] = {"D_over_d": [2.7]}
     with pytest.raises(grid.ConfigError, match=r"\[2.7\] not in sweeps.s.D_over_d"):
-        grid.check_config(cfg)
+        configs.check_config(cfg)
     cfg["campaign"]["parts"]["two"][0] = {"sweep": "nope"}
     with pytest.raises(grid.ConfigError, match="'nope' is not a sweep"):
-        grid.check_config(cfg)
+        configs.check_config(cfg)
 
 
 def test_trials_the_decide_loop_adds_belong_to_no_part_until_one_names_them():
@@ -176,37 +177,37 @@ def test_trials_the_decide_loop_adds_belong_to_no_part_until_one_names_them():
                             "extra_trials": [{"D_over_d": 2.6, "mu": 0.4, "N": 10,
                                               "trials": 8}]}},
            "campaign": {"archive": "a", "parts": {"base": [{"sweep": "s"}]}}, "name": "t"}
-    grid.check_config(cfg)
+    configs.check_config(cfg)
     every = grid.chunk_paths(cfg, "s")
     assert len(every) == 2 + 4
-    base = grid.part_chunks(cfg, "base")
+    base = campaign.part_chunks(cfg, "base")
     assert base == [p for p in every if p.endswith(("t0-2.nc", "t2-4.nc"))] and len(base) == 4
     cfg["campaign"]["parts"]["look2"] = [{"sweep": "s", "trial_range": [4, 6]}]
     cfg["campaign"]["parts"]["look3"] = [{"sweep": "s", "trial_range": [6, None]}]
-    grid.check_config(cfg)
+    configs.check_config(cfg)
     for part, trials in (("look2", "t4-6"), ("look3", "t6-8")):
-        names = [Path(p).name for p in grid.part_chunks(cfg, part)]
+        names = [Path(p).name for p in campaign.part_chunks(cfg, part)]
         assert names == [f"d0.01_Dd2.6_mu0.4_N10_{trials}.nc"], part
-    in_parts = [p for part in cfg["campaign"]["parts"] for p in grid.part_chunks(cfg, part)]
+    in_parts = [p for part in cfg["campaign"]["parts"] for p in campaign.part_chunks(cfg, part)]
     assert sorted(in_parts) == sorted(every)
     # the projected cost counts the piece's chunks only
     model = {"job_overhead_seconds": 1.0, "ratio_to_paper": {},
              "seconds_per_trial": {"fast": {10: 0.5, 20: 1.0}}}
-    costs = {k: grid.part_cost_seconds(cfg, k, model) for k in ("base", "look2", "look3")}
+    costs = {k: campaign.part_cost_seconds(cfg, k, model) for k in ("base", "look2", "look3")}
     assert costs["base"] > 2 * costs["look2"] > 0 and costs["look2"] == costs["look3"]
     # a chunk in two parts, and an empty range, are config errors
     cfg["campaign"]["parts"]["look3"][0]["trial_range"] = [4, None]
     with pytest.raises(grid.ConfigError, match="trials from 4 .* also in part look2"):
-        grid.check_config(cfg)
+        configs.check_config(cfg)
     cfg["campaign"]["parts"]["look3"][0]["trial_range"] = [6, 6]
     with pytest.raises(grid.ConfigError, match=r"trial_range: \[6, 6\] is empty"):
-        grid.check_config(cfg)
+        configs.check_config(cfg)
 
 
 def test_status_names_archived_parts_and_checkpoints(chunks, tmp_path):
     archive.pack(chunks[:2], tmp_path / "a.npz", part="a")
     archive.pack(chunks[2:3], tmp_path / "b.checkpoint.npz", part="b")
-    text = archive.status(tmp_path, ["a", "b", "c"], {"b": 1.5, "c": 2.0})
+    text = campaign.status(tmp_path, ["a", "b", "c"], {"b": 1.5, "c": 2.0})
     assert "a: archived, 2 chunks, 6 trials" in text
     assert "b: not archived, ~1.50 core-hours projected; its checkpoint holds 1 finished" in text
     assert "c: not archived, ~2.00 core-hours projected" in text and "left: ~3.5" in text
@@ -219,16 +220,16 @@ def test_status_reports_an_archive_of_other_settings_as_stale(chunks, tmp_path):
     # the config asks for other settings (another hash) the archive is never restored, and
     # status must not call the part archived
     archive.pack(chunks[:2], tmp_path / "a.npz", part="a")
-    made = {archive._hash_of(e["key"]) for e in archive.load_index(tmp_path / "a.json")["chunks"]}
-    assert archive.status(tmp_path, ["a"], {"a": 1.0}, {"a": sorted(made)}).startswith(
+    made = {campaign._hash_of(e["key"]) for e in archive.load_index(tmp_path / "a.json")["chunks"]}
+    assert campaign.status(tmp_path, ["a"], {"a": 1.0}, {"a": sorted(made)}).startswith(
         "a: archived")
-    text = archive.status(tmp_path, ["a"], {"a": 1.0}, {"a": ["0123456789"]})
+    text = campaign.status(tmp_path, ["a"], {"a": 1.0}, {"a": ["0123456789"]})
     assert text.startswith("a: STALE archive (chunks of settings hash " + ", ".join(sorted(made)))
     assert "the config asks for 0123456789" in text and "left: ~1.0" in text
     archive.pack(chunks[2:3], tmp_path / "b.checkpoint.npz", part="b")
-    text = archive.status(tmp_path, ["b"], {"b": 1.0}, {"b": ["0123456789"]})
+    text = campaign.status(tmp_path, ["b"], {"b": 1.0}, {"b": ["0123456789"]})
     assert "b: not archived" in text and "its checkpoint is STALE (settings hash" in text
-    assert "b: not archived" in archive.status(tmp_path, ["b"], {"b": 1.0}, {"b": sorted(made)})
+    assert "b: not archived" in campaign.status(tmp_path, ["b"], {"b": 1.0}, {"b": sorted(made)})
     # the command line form: NAME=HOURS@HASH+HASH
-    assert archive.main(["status", "--archive", str(tmp_path), "--parts",
+    assert archive_main(["status", "--archive", str(tmp_path), "--parts",
                          "a=1.0@0123456789+abcdefabcd"]) == 0

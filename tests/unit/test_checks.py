@@ -9,6 +9,7 @@ import yaml
 from synthetic_sweeps import make_sweep, paper_like_J, write_paper_like
 
 from pipeclog import checks
+from pipeclog.cli.outputs import check_main
 
 PUBLISHED = Path(__file__).resolve().parents[2] / "paper_checks" / "published.yaml"
 N_BOOT = 200  # replicates in these tests (the real report uses published.yaml's default)
@@ -178,8 +179,8 @@ def test_cli_writes_reports_and_strict_exits_non_zero(tmp_path, capsys):
         folder / "n_scan.nc")
     claims = claims_file(tmp_path, {"transition_mu04", "theta_eq1"})
     args = ["--sweeps", str(folder), "--claims", str(claims), "--out", str(tmp_path / "out")]
-    assert checks.main(args) == 0
-    assert checks.main(args + ["--strict"]) == 1
+    assert check_main(args) == 0
+    assert check_main(args + ["--strict"]) == 1
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert set(report["claims"]) == {"transition_mu04", "theta_eq1"}
     for entry in report["claims"].values():

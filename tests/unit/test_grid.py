@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from pipeclog.model.settings import EngineSettings
-from pipeclog.pipeline import grid
+from pipeclog.pipeline import campaign, configs, costs, grid
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "config"
@@ -47,12 +47,12 @@ def base():
 
 
 def check(config):
-    return grid.check_config(grid.validate_schema(config, grid.load_schema()))
+    return configs.check_config(configs.validate_schema(config, configs.load_schema()))
 
 
 @pytest.mark.parametrize("name", ["config", "paper", "ci"])
 def test_shipped_configs_load(name):
-    config = grid.load_config(CONFIGS / f"{name}.yaml")
+    config = configs.load_config(CONFIGS / f"{name}.yaml")
     # the figures' sweeps; the default config adds the onset_* refinement sweeps of the checks
     # and the wide_* sweeps beyond the paper (polydisperse disks, 1.5 <= D/d <= 5)
     assert SWEEPS <= set(config["sweeps"])
@@ -66,7 +66,7 @@ def test_shipped_configs_load(name):
 
 
 def test_paper_config_is_table2():
-    cfg = grid.load_config(CONFIGS / "paper.yaml")["sweeps"]
+    cfg = configs.load_config(CONFIGS / "paper.yaml")["sweeps"]
     d10 = sorted(round(D / 10, 6) for D in TABLE2_D10)
     d12 = sorted(round(D / 12, 6) for D in TABLE2_D12)
     for name in ("n_scan", "mu_scan", "n40_d10"):
@@ -89,28 +89,28 @@ def test_paper_config_is_table2():
 
 
 def test_paper_campaign_parts_cover_every_point_once():
-    config = grid.load_config(CONFIGS / "paper.yaml")
+    config = configs.load_config(CONFIGS / "paper.yaml")
     config["name"] = "paper"
     in_parts = [p for part in config["campaign"]["parts"]
-                for p in grid.part_chunks(config, part)]
+                for p in campaign.part_chunks(config, part)]
     every = [p for name in config["sweeps"] for p in grid.chunk_paths(config, name)]
     assert sorted(in_parts) == sorted(every) and len(set(in_parts)) == len(in_parts)
     # each part fits a session: at most 2 core-hours as projected (paper preset per N; the
     # measured cost was ~2x that on the first part: ~2 h on 2 cores)
     for part in config["campaign"]["parts"]:
-        cost = grid.part_cost_seconds(config, part)
+        cost = campaign.part_cost_seconds(config, part)
         assert cost < 2 * 3600, (part, cost / 3600)
 
 
 def test_ci_config_is_tiny():
-    cfg = grid.load_config(CONFIGS / "ci.yaml")["sweeps"]
+    cfg = configs.load_config(CONFIGS / "ci.yaml")["sweeps"]
     for sweep in cfg.values():
         assert max(sweep["N"]) <= 25 and len(sweep["D_over_d"]) <= 3
         assert all(grid.trials_for(sweep, N) <= 10 for N in sweep["N"])
 
 
 def test_schema_mirrors_engine_bounds():
-    props = grid.load_schema()["$defs"]["sweep"]["properties"]
+    props = configs.load_schema()["$defs"]["sweep"]["properties"]
     for name in grid.ENGINE_KEYS:
         assert name in props, f"engine setting {name} missing from config.schema.yaml"
     for name, (lo, hi, unit) in EngineSettings.BOUNDS.items():
@@ -124,7 +124,7 @@ def test_every_schema_key_is_documented():
             assert "description" in prop, f"{where}.{key} lacks a description"
             walk(prop, f"{where}.{key}")
 
-    schema = grid.load_schema()
+    schema = configs.load_schema()
     walk(schema, "config")
     walk(schema["$defs"]["sweep"], "sweep")
     assert schema["additionalProperties"] is False
@@ -228,7 +228,7 @@ def test_extra_trials_add_chunks_at_their_point_only(tmp_path):
                                                            "trials": 10, "base": 4}],
                                                   "absent": [{"D_over_d": 2.0, "mu": 0.1,
                                                               "N": 5, "trials": 8}]}}))
-    grid.apply_decided(config, decided)
+    configs.apply_decided(config, decided)
     after = set(grid.chunk_paths(config, "s"))
     # 4 -> 10 trials at D/d = 2.5 with chunk 4: [0,4) kept, [4,8) and [8,10) added; 2.0 as it was
     assert before <= after
@@ -237,7 +237,7 @@ def test_extra_trials_add_chunks_at_their_point_only(tmp_path):
     assert grid.trials_at(config["sweeps"]["s"], 2.0, 0.4, 20) == 4
     assert grid.settings_hash(config["sweeps"]["s"], 1) == grid.settings_hash(base()["sweeps"]["s"]
                                                                              | {"chunk": 4}, 1)
-    grid.apply_decided(config, tmp_path / "missing.yaml")  # no file: nothing added, no error
+    configs.apply_decided(config, tmp_path / "missing.yaml")  # no file: nothing added, no error
 
 
 def test_settings_hash_is_per_sweep():
@@ -278,23 +278,23 @@ def test_accuracy_per_N_gives_each_N_its_presets_chunks_and_price():
     # the price of a job follows its N's preset (cost model: src/pipeclog/pipeline/costs.yaml)
     from types import SimpleNamespace
 
-    model = grid.load_cost_model()
+    model = costs.load_cost_model()
 
     def minutes(config, N):
         config["jobs"] = {"runtime_floor_minutes": 1}
-        return grid.runtime_minutes(config, SimpleNamespace(sweep="s", start=0, stop=5000,
+        return costs.runtime_minutes(config, SimpleNamespace(sweep="s", start=0, stop=5000,
                                                             N=N))
 
     assert minutes(mixed, 40) == minutes(fast, 40) < minutes(paper, 40)
     assert minutes(mixed, 20) == minutes(paper, 20)
-    assert grid.trial_cost_seconds(40, "fast", model) < grid.trial_cost_seconds(40, "paper",
+    assert costs.trial_cost_seconds(40, "fast", model) < costs.trial_cost_seconds(40, "paper",
                                                                                 model)
 
 
 def test_paths_match_the_rules_and_wildcards():
-    smk = (ROOT / "workflow" / "simulate.smk").read_text()
+    smk = (ROOT / "workflow" / "rules" / "simulate.smk").read_text()
     assert grid.CHUNK in smk and grid.SWEEP in smk
-    config = grid.load_config(CONFIGS / "paper.yaml")
+    config = configs.load_config(CONFIGS / "paper.yaml")
     pattern = grid.CHUNK + ".nc"
     for key, regex in grid.WILDCARDS.items():
         pattern = pattern.replace("{" + key + "}", f"(?P<{key}>{regex})")
@@ -311,13 +311,13 @@ def test_fmt_round_trips():
 def test_load_config_reads_yaml(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump(base()))
-    assert grid.load_config(path)["sweeps"]["s"]["N"] == [20]
+    assert configs.load_config(path)["sweeps"]["s"]["N"] == [20]
 
 
 def test_runtime_estimate_grows_with_N():
     from types import SimpleNamespace
 
-    config = grid.load_config(CONFIGS / "paper.yaml")
-    small = grid.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=25))
-    large = grid.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=500))
+    config = configs.load_config(CONFIGS / "paper.yaml")
+    small = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=25))
+    large = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=500))
     assert small == 5 and large > 4 * small  # the measured model: tests/unit/test_runtime_model.py

@@ -14,10 +14,10 @@ import pytest
 import yaml
 
 import pipeclog
-from pipeclog.cli import workflow as workflow_cli
 from pipeclog.cli import commands as cli
+from pipeclog.cli import workflow as workflow_cli
 from pipeclog.data import io
-from pipeclog.pipeline import grid, publish
+from pipeclog.pipeline import configs, grid, publish
 from pipeclog.stats import intervals as stats
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -104,11 +104,11 @@ def test_provenance_prints_a_command_that_pastes(sweep_file, capsys):
                                  "my config.yaml"]
     chunk = io.open_dataset(sweep_file.with_name("c2.5.nc"))
     argv = shlex.split(chunk.attrs["command"])  # a chunk's own command, quoted
-    assert argv[:3] == ["python", "-m", "pipeclog.cli.workflow"] and "--mu-w" in argv
+    assert argv[:3] == ["python", "-m", "pipeclog.cli"] and "--mu-w" in argv
 
 
 def test_regenerate_command_names_the_config():
-    cmd = grid.regenerate_command(None, "results/default/sweeps/n_scan.nc")
+    cmd = configs.regenerate_command(None, "results/default/sweeps/n_scan.nc")
     assert shlex.split(cmd)[-3:] == ["results/default/sweeps/n_scan.nc", "--configfile",
                                      "config/config.yaml"]
 
@@ -134,7 +134,7 @@ def test_errors_name_the_option_as_typed(capsys):
 
 
 def test_every_simulate_option_has_help_with_units():
-    proc = subprocess.run([sys.executable, "-m", "pipeclog.cli.commands", "simulate", "--help"],
+    proc = subprocess.run([sys.executable, "-m", "pipeclog.cli", "simulate", "--help"],
                           capture_output=True, text=True, check=True)
     for option in ("--d ", "--D-over-d", "--mu ", "--mu-w", "--N ", "--dt", "--tol"):
         assert option in proc.stdout
@@ -164,9 +164,9 @@ def test_config_validate(tmp_path, capsys):
 def test_layered_file_never_inherits_publish(tmp_path):
     mine = tmp_path / "mine.yaml"
     mine.write_text(yaml.safe_dump({"seed": 3}))
-    config = grid.validate_files([ROOT / "config" / "config.yaml", mine], decided=False)
+    config = configs.validate_files([ROOT / "config" / "config.yaml", mine], decided=False)
     assert config["name"] == "mine" and "publish" not in config
-    config = grid.validate_files([ROOT / "config" / "config.yaml"], decided=False)
+    config = configs.validate_files([ROOT / "config" / "config.yaml"], decided=False)
     assert config["name"] == "default" and config["publish"]["figures"] == "figures"
 
 

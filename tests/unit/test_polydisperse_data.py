@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeclog.cli import workflow as workflow_cli
 from pipeclog.cli import commands as cli
+from pipeclog.cli import workflow as workflow_cli
 from pipeclog.data import io
 from pipeclog.model.protocol import PipePoint, prepare
 from pipeclog.pipeline import grid

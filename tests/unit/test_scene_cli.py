@@ -22,7 +22,7 @@ def arch_scene(mu):
 
 
 def pipeclog(*args, env=None):
-    return subprocess.run([sys.executable, "-m", "pipeclog.cli.commands", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "pipeclog.cli", *args], capture_output=True,
                           text=True, env={**os.environ, **(env or {})}, timeout=600)
 
 

@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from pipeclog.cli import workflow as workflow_cli
+from pipeclog.cli import commands
 from pipeclog.data import io
 from pipeclog.pipeline.grid import settings_hash
 
@@ -45,7 +45,7 @@ BAD = [
 def test_bad_option(tmp_path, capsys, option, value, message):
     out = tmp_path / "chunk.nc"
     with pytest.raises(SystemExit) as exit_:
-        workflow_cli.main(["simulate-chunk", *with_option(option, value), "--output", str(out)])
+        commands.main(["simulate-chunk", *with_option(option, value), "--output", str(out)])
     assert exit_.value.code == 2
     assert re.search(message, capsys.readouterr().err)
     assert not out.exists() and list(tmp_path.iterdir()) == []
@@ -53,11 +53,11 @@ def test_bad_option(tmp_path, capsys, option, value, message):
 
 def test_help_names_units(capsys):
     with pytest.raises(SystemExit):
-        workflow_cli.main(["simulate-chunk", "--help"])
+        commands.main(["simulate-chunk", "--help"])
     text = capsys.readouterr().out
     assert "in m" in text and "dimensionless" in text and "dt (s)" in text
     with pytest.raises(SystemExit):
-        workflow_cli.main(["aggregate", "--help"])
+        commands.main(["aggregate", "--help"])
     assert "d in m" in capsys.readouterr().out
 
 
@@ -65,11 +65,11 @@ def test_simulate_then_aggregate(tmp_path, capsys):
     h = settings_hash({"accuracy": "fast", "observables": ["core"]}, 20250101)
     chunk = tmp_path / "c.nc"
     args = [*GOOD, "--accuracy", "fast", "--settings-hash", h, "--output", str(chunk)]
-    assert workflow_cli.main(["simulate-chunk", *args]) == 0
+    assert commands.main(["simulate-chunk", *args]) == 0
     ds = io.open_dataset(chunk, kind="chunk")
     assert ds.attrs["settings_hash"] == h and "simulate-chunk" in ds.attrs["command"]
     sweep, table = tmp_path / "s.nc", tmp_path / "s.tsv"
-    rc = workflow_cli.main(
+    rc = commands.main(
         [
             "aggregate",
             "--sweep",
@@ -85,7 +85,7 @@ def test_simulate_then_aggregate(tmp_path, capsys):
     )
     assert rc == 0 and table.read_text().startswith("D_over_d\tmu\tN")
     assert io.open_dataset(sweep, kind="sweep").attrs["sweep"] == "t"
-    assert workflow_cli.main(["provenance", str(sweep)]) == 0
+    assert commands.main(["provenance", str(sweep)]) == 0
     assert "to regenerate" in capsys.readouterr().out
 
 
@@ -93,11 +93,11 @@ def test_aggregate_truncated_chunk(tmp_path, capsys):
     bad = tmp_path / "bad_chunk.nc"
     bad.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\x00" * 64)
     out = tmp_path / "sweep.nc"
-    assert workflow_cli.main(["aggregate", "--output", str(out), str(bad)]) == 1
+    assert commands.main(["aggregate", "--output", str(out), str(bad)]) == 1
     assert "bad_chunk.nc: cannot be read as netCDF" in capsys.readouterr().err
     assert not out.exists()
 
 
 def test_unknown_subcommand(capsys):
-    assert workflow_cli.main(["simulate"]) == 2
+    assert commands.main(["simulate-chunks"]) == 2
     assert "simulate-chunk" in capsys.readouterr().err

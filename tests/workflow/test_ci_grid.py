@@ -23,7 +23,7 @@ import xarray as xr
 import yaml
 
 from pipeclog.data import io
-from pipeclog.pipeline import grid
+from pipeclog.pipeline import configs, grid
 
 ROOT = Path(__file__).resolve().parents[2]
 CI = ROOT / "config" / "ci.yaml"
@@ -83,7 +83,7 @@ def run(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def config():
-    return grid.load_config(CI)
+    return configs.load_config(CI)
 
 
 def test_every_sweep_dataset(run, config):
@@ -173,7 +173,7 @@ def test_targeted_reruns(run, tmp_path):
     other["sweeps"]["n40_d12"]["dt"] = 2.5e-4  # a parameter of one sweep
     (tmp_path / "dt.yaml").write_text(yaml.safe_dump(other))
     jobs = dry_run_jobs(run, tmp_path / "dt.yaml")
-    n12 = len(grid.chunk_paths(grid.load_config(CI), "n40_d12"))
+    n12 = len(grid.chunk_paths(configs.load_config(CI), "n40_d12"))
     assert jobs.get("simulate") == n12 and jobs.get("aggregate") == 1, jobs
 
 
@@ -395,7 +395,7 @@ def test_campaign_part_archived_then_restored(tmp_path):
     batch = tmp_path / "batch"
     batch.mkdir()
     shutil.copytree(first / "arch", batch / "arch")
-    subprocess.run([sys.executable, "-m", "pipeclog.data.archive", "restore", "--archive", "arch",
+    subprocess.run([sys.executable, "-m", "pipeclog.cli", "archive", "restore", "--archive", "arch",
                     "--chunks", "results/camp/chunks"], cwd=batch, check=True)
     plan = snakemake(batch, "simulations", "-n", configfile=path).stdout
     assert re.search(r"^simulate\s+1$", plan, re.M), plan

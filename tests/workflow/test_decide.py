@@ -27,7 +27,7 @@ pytestmark = pytest.mark.skipif(
 
 
 def decide(workdir, *configs, restart=False, looks_now=None):
-    cmd = [sys.executable, "-m", "pipeclog.pipeline.decide", "--cores", "2", "--configfile", str(CI),
+    cmd = [sys.executable, "-m", "pipeclog.cli", "decide", "--cores", "2", "--configfile", str(CI),
            *map(str, configs)] + (["--restart"] if restart else []) + (
            [f"--looks-now={looks_now}"] if looks_now else []) + [
            "--", "-s", str(ROOT / "Snakefile")]

@@ -19,7 +19,7 @@ rule campaign_pack:
     input:
         # ancient(): the archive is the chunks' source once written; the chunks a later run
         # restores from it are newer than it, and must not make it be packed again
-        lambda w: [ancient(p) for p in grid.part_chunks(config, w.part)],
+        lambda w: [ancient(p) for p in campaign.part_chunks(config, w.part)],
     output:
         npz=f"{_ARCHIVE_DIR}/{{part}}.npz",
         index=f"{_ARCHIVE_DIR}/{{part}}.json",
@@ -29,7 +29,7 @@ rule campaign_pack:
     log:
         f"{RESULTS}/logs/campaign/{{part}}.log",
     params:
-        bulk=lambda w: grid.part_bulk_json(config, w.part),
+        bulk=lambda w: campaign.part_bulk_json(config, w.part),
         dirty=_CAMPAIGN_DIRTY,
     threads: 1
     resources:
@@ -38,7 +38,7 @@ rule campaign_pack:
     conda:
         "../../envs/environment.yaml"
     shell:
-        "python -m pipeclog.data.archive pack --part {wildcards.part} --output {output.npz}"
+        "python -m pipeclog.cli archive pack --part {wildcards.part} --output {output.npz}"
         " --bulk-at {params.bulk:q} {params.dirty} {input} > {log} 2>&1"
 
 
@@ -58,12 +58,12 @@ rule campaign_status:
         f"{RESULTS}/logs/campaign/status.log",
     params:
         parts=lambda w: " ".join(
-            f"{p}={grid.part_cost_seconds(config, p) / 3600:.2f}@{'+'.join(grid.part_hashes(config, p))}"
+            f"{p}={campaign.part_cost_seconds(config, p) / 3600:.2f}@{'+'.join(campaign.part_hashes(config, p))}"
             for p in _PARTS
         ),
         archive=_ARCHIVE_DIR,
     conda:
         "../../envs/environment.yaml"
     shell:
-        "python -m pipeclog.data.archive status --archive {params.archive:q} --parts {params.parts}"
+        "python -m pipeclog.cli archive status --archive {params.archive:q} --parts {params.parts}"
         " | tee {log}"

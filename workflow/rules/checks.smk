@@ -14,7 +14,7 @@ CHECKS = [f"{RESULTS}/paper_checks/report.md", f"{RESULTS}/paper_checks/report.j
 _STRICT = str(config.get("strict", False)).lower() in ("true", "1", "yes")
 _DECIDE = config.get("decide", {})
 # the config files this run was given (the report names them), relative where possible
-_CONFIGS = grid.config_names(workflow.overwrite_configfiles)
+_CONFIGS = configs.config_names(workflow.overwrite_configfiles)
 # every interval at 1 - alpha / looks: the decide loop may look at the report `looks` times
 _LEVEL = 1.0 - float(_DECIDE.get("alpha", 0.05)) / int(_DECIDE.get("looks", 1))
 
@@ -45,7 +45,7 @@ rule paper_checks_report:
     conda:
         "../../envs/environment.yaml"
     shell:
-        "python -m pipeclog.checks --claims {input.claims} --sweeps {input.sweeps}"
+        "python -m pipeclog.cli check --claims {input.claims} --sweeps {input.sweeps}"
         " --out {params.out} --level {params.level} {params.decided} {params.strict}"
         " --configs {params.configs}"
         " > {log} 2>&1"

@@ -49,7 +49,7 @@ rule probe:
     conda:
         "../../envs/environment.yaml"
     shell:
-        "NUMBA_NUM_THREADS={threads} python -m pipeclog.model.probes {wildcards.probe}"
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.cli probe {wildcards.probe}"
         " --block {params.block:q} --seed {params.seed} --out {output} > {log} 2>&1"
 
 
@@ -83,7 +83,7 @@ for _fid in _FIGURE_IDS:
         conda:
             "../../envs/environment.yaml"
         shell:
-            "python -m pipeclog.figures {params.fid} --inputs {input} --out {output}"
+            "python -m pipeclog.cli figure {params.fid} --inputs {input} --out {output}"
             " > {log} 2>&1"
 
 
@@ -106,4 +106,4 @@ rule sweep_figure:
     conda:
         "../../envs/environment.yaml"
     shell:
-        "python -m pipeclog.figures sweep --inputs {input} --out {output} > {log} 2>&1"
+        "python -m pipeclog.cli figure sweep --inputs {input} --out {output} > {log} 2>&1"

@@ -9,14 +9,14 @@
 from pipeclog.pipeline.publish import showcase_paths as _showcase
 
 _PUB = config.get("publish", {})
-_PUB_CONFIGS = " ".join(grid.config_names(workflow.overwrite_configfiles))
+_PUB_CONFIGS = " ".join(configs.config_names(workflow.overwrite_configfiles))
 _PUB_MAIN = _showcase(FIGURES + CHECKS + CONTACT, _PUB)
 _PUB_CONV = _showcase(CONVERGENCE, _PUB)
 _PUB_DIRTY = str(config.get("allow_dirty", False)).lower() in ("true", "1", "yes")
 _PUB_SHELL = (
     "if [ -z '{params.pairs}' ]; then echo 'the config {params.name} publishes nothing"
     " (its last config file has no publish key)' >&2; exit 1; fi;"
-    " python -m pipeclog.pipeline.publish --name {params.name} --configs {params.configs}"
+    " python -m pipeclog.cli publish --name {params.name} --configs {params.configs}"
     " --datasets {input.datasets} --pairs {params.pairs} {params.dirty} > {log} 2>&1"
 )
 

@@ -34,11 +34,11 @@ rule simulate:
     threads: config["jobs"]["threads"]
     resources:
         mem_mb=config["jobs"]["mem_mb"],
-        runtime=lambda w: grid.runtime_minutes(config, w),
+        runtime=lambda w: costs.runtime_minutes(config, w),
     conda:
         "../../envs/environment.yaml"
     shell:
-        "NUMBA_NUM_THREADS={threads} python -m pipeclog.cli.workflow simulate-chunk"
+        "NUMBA_NUM_THREADS={threads} python -m pipeclog.cli simulate-chunk"
         " --sweep {wildcards.sweep} --settings-hash {wildcards.hash}"
         " --d {wildcards.d} --D-over-d {wildcards.D_over_d} --mu {wildcards.mu}"
         " --N {wildcards.N} {params.mu_w} {params.sizes}"
@@ -65,7 +65,7 @@ rule aggregate:
         "results/{cfg}/benchmarks/aggregate/{sweep}.tsv"
     params:
         sweep_config=lambda w: grid.sweep_json(config, w.sweep),
-        regenerate=lambda w, output: grid.regenerate_command(
+        regenerate=lambda w, output: configs.regenerate_command(
             workflow.overwrite_configfiles, output.sweep
         ),
     threads: 1
@@ -75,7 +75,7 @@ rule aggregate:
     conda:
         "../../envs/environment.yaml"
     shell:
-        "python -m pipeclog.cli.workflow aggregate --sweep {wildcards.sweep}"
+        "python -m pipeclog.cli aggregate --sweep {wildcards.sweep}"
         " --sweep-config {params.sweep_config:q} --output {output.sweep}"
         " --table {output.table} --regenerate {params.regenerate:q} {input.chunks}"
         " > {log} 2>&1"

@@ -4,7 +4,7 @@
 aggregated sweep datasets ``results/<name>/sweeps/{sweep}.nc`` and returns one entry per claim id:
 published, measured, low, high (95% interval), verdict in {"pass", "fail", "not enough data"},
 the reason, and the per-point numbers behind it. ``write_report`` writes report.md and
-report.json. Command line: ``python -m pipeclog.checks --sweeps results/default/sweeps --out
+report.json. Command line: ``pipeclog check --sweeps results/default/sweeps --out
 paper_checks [--strict]`` (--strict: exit status 1 when any claim fails).
 
 Dataset layout read (see variables.yaml): per-trial variables over (D_over_d, mu, N, trial),
@@ -42,10 +42,10 @@ from pipeclog.checks.data import (
     j_points,
     resolve,
 )
-from pipeclog.checks.report import main, to_json, write_report
+from pipeclog.checks.report import to_json, write_report
 from pipeclog.checks.statistics import STATISTICS
 
 __all__ = ["CANONICAL", "NED", "STATISTICS", "VERDICTS", "NotEnoughData", "Source", "canonical",
            "check_claim", "diagnose", "eq1_theta", "eq8_boundary", "index_of", "j_points",
-           "load_claims", "main", "open_sweeps", "resolve", "run_checks", "sweep_files",
+           "load_claims", "open_sweeps", "resolve", "run_checks", "sweep_files",
            "to_json", "verdict", "write_report"]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pipeclog.data import points
 from pipeclog.stats import intervals as stats
 from pipeclog.stats.intervals import outcome_counts
 
@@ -127,7 +128,7 @@ def index_of(ds, coord, value):
     if coord not in ds.coords:
         raise NotEnoughData(f"coordinate {coord!r} absent")
     vals = np.atleast_1d(np.asarray(ds[coord].values, dtype=float))
-    hit = np.flatnonzero(np.isclose(vals, float(value), rtol=0, atol=1e-6))
+    hit = points.matches(vals, value)
     if hit.size == 0:
         raise NotEnoughData(f"{coord} = {value} not in the grid {vals.tolist()}")
     return int(hit[0])
@@ -176,7 +177,7 @@ def j_points(src, opts, **extra):
 
 
 def point_index(P, x, need_usable=True):
-    hit = np.flatnonzero(np.isclose(P["x"], x, rtol=0, atol=1e-6))
+    hit = points.matches(P["x"], x)
     if hit.size == 0:
         raise NotEnoughData(f"D/d = {x} not in the grid")
     i = int(hit[0])
@@ -240,11 +241,11 @@ def point_rows(src, xs, P=None, **extra):
     for x in np.atleast_1d(np.asarray(xs, dtype=float)):
         n = None
         if P is not None:
-            hit = np.flatnonzero(np.isclose(P["x"], x, rtol=0, atol=1e-6))
+            hit = points.matches(P["x"], x)
             n = int(P["n"][hit[0]]) if hit.size else None
         cost = None
         if "core_seconds_per_trial" in src.ds.variables:
-            hit = np.flatnonzero(np.isclose(src.x, x, rtol=0, atol=1e-6))
+            hit = points.matches(src.x, x)
             if hit.size:
                 c = canonical(src.ds, src.ds["core_seconds_per_trial"].expand_dims("trial"))
                 v = c[(hit[0], idx.get("mu", 0), idx.get("N", 0), 0)]

@@ -7,7 +7,9 @@
     pipeclog config validate FILE...   check config files (layered in order) as snakemake would
     pipeclog variables  the data dictionary: every dataset variable with its units
     pipeclog provenance FILE           how a dataset was made, and the command that remakes it
-    pipeclog simulate-chunk / aggregate / check   the workflow's steps
+    pipeclog simulate-chunk / aggregate / probe / figure / check   the workflow's steps
+    pipeclog archive    the campaign archive: pack, status, restore
+    pipeclog publish    copy a finished run's figures and report to the showcase
     pipeclog --version
 """
 
@@ -26,15 +28,13 @@ from pipeclog.model.protocol import DEFAULT_SEED, PipePoint, run_trials
 from pipeclog.model.settings import PRESETS, preset
 from pipeclog.stats.intervals import outcome_counts, wilson
 
-# subcommands implemented in other modules: name -> (module, function)
-DELEGATED = {
-    "simulate-chunk": ("pipeclog.cli.workflow", "main_simulate_chunk"),
-    "aggregate": ("pipeclog.cli.workflow", "main_aggregate"),
-    "provenance": ("pipeclog.cli.workflow", "main_provenance"),
-    "check": ("pipeclog.checks", "main"),
-    "bench": ("pipeclog.studies.bench", "main"),
-    "probe": ("pipeclog.model.probes", "main"),
-    "decide": ("pipeclog.pipeline.decide", "main"),
+# the commands of the other cli modules: name -> module (imported when used, so that
+# `pipeclog --help` and each workflow job load only what they run); each module's COMMANDS
+# maps the name to its function of argv
+ELSEWHERE = {
+    "simulate-chunk": "workflow", "aggregate": "workflow", "provenance": "workflow",
+    "archive": "campaign", "decide": "campaign", "publish": "campaign",
+    "probe": "outputs", "figure": "outputs", "check": "outputs",
 }
 
 
@@ -224,7 +224,8 @@ def cmd_scene(argv):
 
 
 def cmd_config(argv):
-    from pipeclog.pipeline.grid import ConfigError, validate_files
+    from pipeclog.pipeline.configs import validate_files
+    from pipeclog.pipeline.grid import ConfigError
 
     ap = argparse.ArgumentParser(
         prog="pipeclog config",
@@ -276,7 +277,7 @@ COMMANDS = {"simulate": cmd_simulate, "scene": cmd_scene, "config": cmd_config,
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    names = sorted(set(COMMANDS) | set(DELEGATED))
+    names = sorted(set(COMMANDS) | set(ELSEWHERE))
     if argv[:1] in (["--version"], ["-V"]):
         from pipeclog._version import __version__
         from pipeclog.data.io import git_commit
@@ -290,14 +291,9 @@ def main(argv=None):
     cmd, rest = argv[0], argv[1:]
     if cmd in COMMANDS:
         return COMMANDS[cmd](rest)
-    if cmd in DELEGATED:
-        mod, fn = DELEGATED[cmd]
-        try:
-            func = getattr(importlib.import_module(mod), fn)
-        except (ImportError, AttributeError):
-            print(f"pipeclog {cmd}: not available in this version", file=sys.stderr)
-            return 2
-        return func(rest) or 0
+    if cmd in ELSEWHERE:
+        module = importlib.import_module(f"pipeclog.cli.{ELSEWHERE[cmd]}")
+        return module.COMMANDS[cmd](rest) or 0
     print(f"pipeclog: unknown command {cmd!r}; commands: {', '.join(names)}", file=sys.stderr)
     return 2
 

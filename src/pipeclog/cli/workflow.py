@@ -1,11 +1,11 @@
 """Command-line entries the Snakemake rules call (SI units throughout).
 
-    python -m pipeclog.cli.workflow simulate-chunk --d 0.01 --D-over-d 2.5 --mu 0.4 --N 40 \\
+    python -m pipeclog.cli simulate-chunk --d 0.01 --D-over-d 2.5 --mu 0.4 --N 40 \\
         --trials 0:50 --output results/<name>/chunks/....nc
-    python -m pipeclog.cli.workflow aggregate --sweep n_scan \\
+    python -m pipeclog.cli aggregate --sweep n_scan \\
         --output results/<name>/sweeps/n_scan.nc \\
         CHUNK.nc ...
-    python -m pipeclog.cli.workflow provenance FILE.nc
+    python -m pipeclog.cli provenance FILE.nc
 
 ``main_simulate_chunk(argv)`` and ``main_aggregate(argv)`` are what ``pipeclog
 simulate-chunk`` / ``pipeclog aggregate`` run. Every option is checked before any trial
@@ -253,7 +253,7 @@ def main_simulate_chunk(argv=None) -> int:
         threads=a.threads,
         accuracy=a.accuracy,
         settings_hash=h,
-        command=["python -m pipeclog.cli.workflow simulate-chunk", *argv],
+        command=["python -m pipeclog.cli simulate-chunk", *argv],
     )
     io.write_dataset(ds, a.output)
     print(
@@ -307,7 +307,7 @@ def main_aggregate(argv=None) -> int:
             sweep=a.sweep,
             sweep_config=a.sweep_config,
             command=[
-                "python -m pipeclog.cli.workflow aggregate",
+                "python -m pipeclog.cli aggregate",
                 *short,
                 f"<{len(a.chunks)} chunk files>",
             ],
@@ -342,17 +342,3 @@ COMMANDS = {
     "aggregate": main_aggregate,
     "provenance": main_provenance,
 }
-
-
-def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else list(argv)
-    if not argv or argv[0] not in COMMANDS:
-        print(
-            f"usage: python -m pipeclog.cli.workflow {{{','.join(COMMANDS)}}} ...", file=sys.stderr
-        )
-        return 2
-    return COMMANDS[argv[0]](argv[1:])
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -22,25 +22,23 @@ force distributions read a few points), since at every point they would be most 
 archive. A restored chunk carries its
 original provenance attributes, ``restored_from`` (the archive) and ``archived_as`` (what was
 kept); the solver diagnostics an archive drops (residuals, sweep counts) are absent from it, and
-its sweep dataset has them only for the chunks simulated in place.
+its sweep dataset has them only for the chunks simulated in place. The archive's file format
+and its checks are ``pipeclog.data.cache``'s (entries of kind ``chunk``).
 
-    python -m pipeclog.data.archive pack --part NAME --output DIR/NAME.npz [--bulk-at JSON] CHUNK.nc ...
-    python -m pipeclog.data.archive status --archive DIR --parts NAME ...
-    python -m pipeclog.data.archive restore --archive DIR --chunks results/<name>/chunks
+    pipeclog archive pack --part NAME --output DIR/NAME.npz [--bulk-at JSON] CHUNK.nc ...
+    pipeclog archive status --archive DIR --parts NAME ...
+    pipeclog archive restore --archive DIR --chunks results/<name>/chunks
 """
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
-import zipfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from pipeclog.data import io
+from pipeclog.data import cache, io, points
+from pipeclog.data.cache import CacheError as ArchiveError
 
 # per-trial variables kept (the rest are solver diagnostics, recorded in the chunk files of the
 # machine that ran them)
@@ -56,11 +54,6 @@ KEEP_SAMPLE = {"arch_contact": ("arch_fn", "arch_ft", "arch_kind", "arch_angle")
                "trial_disk": ("disk_diameter",)}
 COORDS = ("d", "D_over_d", "mu", "N")
 COST = ("wall_seconds", "core_seconds", "cpu_seconds")
-FORMAT = 1
-
-
-class ArchiveError(ValueError):
-    """An archive that is missing, corrupt, or does not hold the chunk asked for."""
 
 
 def _key(chunk_path: str) -> str:
@@ -75,12 +68,8 @@ def _key(chunk_path: str) -> str:
 def _selected(ds, select: dict | None) -> bool:
     if not select:
         return False
-    return all(any(np.isclose(float(ds[k]), float(v)) for v in values)
+    return all(any(points.same(float(ds[k]), v) for v in values)
                for k, values in select.items())
-
-
-def _packed(values: np.ndarray) -> np.ndarray:
-    return values.astype(np.float32) if values.dtype.kind == "f" else values
 
 
 def pack(paths, output, part: str = "", bulk_at: dict | None = None,
@@ -94,39 +83,31 @@ def pack(paths, output, part: str = "", bulk_at: dict | None = None,
     arrays, entries = {}, []
     for i, path in enumerate(sorted(str(p) for p in paths)):
         ds = io.open_dataset(path, kind="chunk")
-        commit = str(ds.attrs.get("git_commit", "unknown"))
-        if not allow_dirty and (commit.endswith("-dirty") or commit == "unknown"):
-            raise ArchiveError(f"{path}: made by git {commit}, not a committed checkout "
-                               "(rerun from a clean one, or allow_dirty=true)")
+        cache.require_committed(path, ds.attrs, allow_dirty)
         keep_bulk = _selected(ds, bulk_at.get(str(ds.attrs.get("sweep", ""))))
         kept = [n for n in KEEP_TRIAL if n in ds and (keep_bulk or n != "bulk_contact_count")]
         kept += [n for s, names in KEEP_SAMPLE.items() if keep_bulk or s != "bulk_contact"
                  for n in names if n in ds]
         for n in kept:
-            arrays[f"{i}/{n}"] = _packed(ds[n].values)
+            arrays[f"{i}/{n}"] = cache.packed(ds[n].values)
         arrays[f"{i}/trial"] = ds["trial"].values
         entries.append({
             "key": _key(path),
             "coords": {k: ds[k].values.item() for k in COORDS},
             "cost": {k: float(ds[k]) for k in COST if k in ds},
-            "attrs": {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()},
+            "attrs": cache.plain_attrs(ds.attrs),
             "variables": kept,
             "bulk": keep_bulk,
         })
     index = {
-        "format": FORMAT,
+        "format": cache.FORMAT,
         "part": part,
         "archive": output.name,
         "chunks": entries,
         "bulk_at": bulk_at,
         "created_by": io.provenance_attrs("pipeclog campaign archive")["source"],
     }
-    output.parent.mkdir(parents=True, exist_ok=True)
-    tmp = output.with_name(f".{output.name}.part")
-    with open(tmp, "wb") as fh:
-        np.savez_compressed(fh, **arrays)
-    tmp.replace(output)
-    io.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n", output.with_suffix(".json"))
+    cache.write(output, index, arrays)
     io.write_text(points_table(entries, arrays), output.with_suffix(".tsv"))
     return index
 
@@ -165,28 +146,12 @@ def points_table(entries, arrays) -> str:
 
 
 def load_index(path) -> dict:
-    path = Path(path)
-    try:
-        index = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as err:
-        raise ArchiveError(f"{path}: cannot be read as an archive index ({err})") from err
-    if index.get("format") != FORMAT:
-        raise ArchiveError(f"{path}: archive format {index.get('format')!r}, expected {FORMAT}")
-    return index
+    return cache.load_index(path, "chunk")
 
 
 def chunk_sources(archive_dir) -> dict[str, str]:
     """{chunk key: archive .npz path} over every index in ``archive_dir`` (none if absent)."""
-    out = {}
-    d = Path(archive_dir)
-    if not d.is_dir():
-        return out
-    for jp in sorted(d.glob("*.json")):
-        index = load_index(jp)
-        npz = str(jp.with_name(index["archive"]))
-        for e in index["chunks"]:
-            out[e["key"]] = npz
-    return out
+    return {key: npz for key, (npz, _) in cache.sources(archive_dir, "chunk").items()}
 
 
 def source_of(sources: dict, w) -> list[str]:
@@ -205,12 +170,7 @@ def restore(archive, chunk_path) -> xr.Dataset:
     if pos is None:
         raise ArchiveError(f"{archive}: holds no chunk {key}")
     e = index["chunks"][pos]
-    try:
-        with np.load(archive) as z:
-            values = {n: z[f"{pos}/{n}"] for n in ["trial", *e["variables"]]}
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as err:
-        raise ArchiveError(f"{archive}: corrupt or incomplete ({type(err).__name__}: {err}); "
-                           "check it out again from git") from err
+    values = cache.entry_arrays(archive, str(pos), ["trial", *e["variables"]])
     c = e["coords"]
     ds = xr.Dataset(coords={"d": float(c["d"]), "D_over_d": float(c["D_over_d"]),
                             "mu": float(c["mu"]), "N": np.int32(c["N"]),
@@ -224,9 +184,8 @@ def restore(archive, chunk_path) -> xr.Dataset:
                                                           ds[count].values.astype(np.int64)))
     for k, v in e["cost"].items():
         ds[k] = float(v)
-    kept = "float32 of " + " ".join(e["variables"])
     ds.attrs = {**e["attrs"], "restored_from": f"{archive.name} (part {index['part']})",
-                "archived_as": kept}
+                "archived_as": cache.kept_note(e)}
     return io.annotate(ds)
 
 
@@ -244,123 +203,3 @@ def restore_all(archive_dir, chunks_dir) -> tuple[int, int]:
         io.write_dataset(restore(npz, target), target)
         done += 1
     return done, there
-
-
-def _hash_of(key: str) -> str:
-    """The settings hash in a chunk key (<sweep>/<hash>/<file>)."""
-    return key.split("/")[1]
-
-
-def _stale_hashes(index_path: Path, wanted) -> set[str]:
-    """The settings hashes of the index's chunks that are not in ``wanted`` (none when
-    ``wanted`` is None: nothing to compare with)."""
-    if wanted is None:
-        return set()
-    return {_hash_of(e["key"]) for e in load_index(index_path)["chunks"]} - set(wanted)
-
-
-def status(archive_dir, parts, projected: dict | None = None,
-           hashes: dict | None = None) -> str:
-    """A line per part: archived (chunks, trials, CPU hours of its jobs' trials, the commit)
-    or not yet (with its projected core-hours, if given); then the total left. ``hashes``
-    ({part: settings hashes the config asks for}): an archive holding chunks of any other
-    hash is *stale* (made with other engine settings, so never restored): said so, and
-    counted as left."""
-    lines, left = [], 0.0
-    projected = projected or {}
-    hashes = hashes or {}
-    for part in parts:
-        jp = Path(archive_dir) / f"{part}.json"
-        stale = _stale_hashes(jp, hashes.get(part)) if jp.exists() else set()
-        if stale:
-            cost = projected.get(part)
-            left += cost or 0.0
-            lines.append(f"{part}: STALE archive (chunks of settings hash "
-                         f"{', '.join(sorted(stale))}; the config asks for "
-                         f"{', '.join(sorted(hashes[part]))}): it is never restored; delete "
-                         f"{part}.npz, .json and .tsv and rerun the part"
-                         + (f", ~{cost:.2f} core-hours projected" if cost is not None else ""))
-            continue
-        if not jp.exists():
-            cost = projected.get(part)
-            left += cost or 0.0
-            cp = Path(archive_dir) / f"{part}.checkpoint.json"
-            held = ""
-            if cp.exists():
-                old = _stale_hashes(cp, hashes.get(part))
-                held = (f"; its checkpoint is STALE (settings hash {', '.join(sorted(old))}): "
-                        "delete its three files" if old else
-                        f"; its checkpoint holds {len(load_index(cp)['chunks'])} finished chunks")
-            lines.append(f"{part}: not archived" + (f", ~{cost:.2f} core-hours projected"
-                                                    if cost is not None else "") + held)
-            continue
-        index = load_index(jp)
-        trials = sum(_trials(e["key"]) for e in index["chunks"])
-        cpu_h = sum(e["cost"].get("cpu_seconds", 0.0) for e in index["chunks"]) / 3600
-        lines.append(f"{part}: archived, {len(index['chunks'])} chunks, {trials} trials, "
-                     f"{cpu_h:.2f} CPU hours, made by {index['created_by']}")
-    if projected:
-        lines.append(f"left: ~{left:.1f} core-hours projected")
-    return "\n".join(lines)
-
-
-def _trials(key: str) -> int:
-    start, stop = Path(key).stem.rsplit("_t", 1)[1].split("-")
-    return int(stop) - int(start)
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.data.archive", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    p = sub.add_parser("pack", help="archive finished chunk files")
-    p.add_argument("--part", required=True, help="the part's name (config campaign.parts)")
-    p.add_argument("--output", required=True, help="the archive, DIR/NAME.npz")
-    p.add_argument("--bulk-at", default="{}",
-                   help='points whose bulk contacts are kept, as JSON {sweep: {coordinate: '
-                   'values}}, e.g. {"mu_scan": {"D_over_d": [2.7]}}')
-    p.add_argument("--allow-dirty", action="store_true",
-                   help="archive chunks made from a checkout with uncommitted changes")
-    p.add_argument("chunks", nargs="+", help="chunk netCDF files")
-    s = sub.add_parser("status", help="which parts of a campaign are archived")
-    s.add_argument("--archive", required=True, help="the archive folder")
-    s.add_argument("--parts", nargs="*", default=[],
-                   help="the config's parts, each NAME, NAME=HOURS (projected core-hours) or "
-                   "NAME=HOURS@HASH+HASH... (with the settings hashes the config asks for: an "
-                   "archive of other hashes is reported stale)")
-    r = sub.add_parser("restore", help="restore every archived chunk at once (before a run "
-                       "that assembles a campaign: far faster than one job a chunk)")
-    r.add_argument("--archive", required=True, help="the archive folder")
-    r.add_argument("--chunks", required=True,
-                   help="the run's chunk folder, results/<name>/chunks; chunks already "
-                   "there are left as they are")
-    a = ap.parse_args(argv)
-    try:
-        if a.cmd == "restore":
-            if not Path(a.archive).is_dir():
-                raise ArchiveError(f"--archive {a.archive}: no such folder")
-            done, there = restore_all(a.archive, a.chunks)
-            print(f"{a.chunks}: {done} chunks restored from {a.archive}, {there} already there")
-        elif a.cmd == "pack":
-            index = pack(a.chunks, a.output, part=a.part, bulk_at=json.loads(a.bulk_at),
-                         allow_dirty=a.allow_dirty)
-            print(f"wrote {a.output}: {len(index['chunks'])} chunks")
-        else:
-            names, projected, hashes = [], {}, {}
-            for p in a.parts:
-                name, _, rest = p.partition("=")
-                names.append(name)
-                hours, _, hs = rest.partition("@")
-                if hours:
-                    projected[name] = float(hours)
-                if hs:
-                    hashes[name] = hs.split("+")
-            print(status(a.archive, names, projected, hashes))
-    except (ArchiveError, io.DatasetError, json.JSONDecodeError) as err:
-        print(f"archive: {err}", file=sys.stderr)
-        return 1
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

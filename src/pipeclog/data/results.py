@@ -26,10 +26,9 @@ import numpy as np
 import pandas as pd  # comes with xarray
 import xarray as xr
 
-from pipeclog.data import io
+from pipeclog.data import io, points
 
 COUNTS = ("n_trials", "n_clogged", "n_flowed", "n_undecided", "n_unhealthy")
-REL = 1e-6  # coordinate values closer than this (relative) are the same point
 
 
 @dataclasses.dataclass
@@ -61,9 +60,9 @@ class Sweep:
         df = self.points()
         for key, value in (("mu", mu), ("N", N)):
             have = np.unique(df[key].to_numpy(float))
-            if not np.any(np.abs(have - value) <= REL * max(1.0, abs(value))):
+            if not np.any(points.is_point(have, value)):
                 raise ValueError(f"{self.name}: no {key} = {value:g} (it has {list(have)})")
-        keep = (np.abs(df["mu"] - mu) <= REL * max(1.0, mu)) & (df["N"] == int(N))
+        keep = points.is_point(df["mu"], mu) & (df["N"] == int(N))
         return df[keep].sort_values("D_over_d").reset_index(drop=True)
 
     def trials(self) -> pd.DataFrame:
@@ -99,8 +98,8 @@ class Sweep:
         clogged trials whose arch was recorded (forces in N/m, angles in rad)."""
         df = self.samples("arch_contact")
         at = (
-            (np.abs(df["D_over_d"] - D_over_d) <= REL * max(1.0, D_over_d))
-            & (np.abs(df["mu"] - mu) <= REL * max(1.0, mu))
+            points.is_point(df["D_over_d"], D_over_d)
+            & points.is_point(df["mu"], mu)
             & (df["N"] == int(N))
         )
         return {

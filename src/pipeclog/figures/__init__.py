@@ -12,7 +12,7 @@ Captions (for the Snakemake report) are the files ``captions/<id>.rst`` next to 
 ``SWEEP_FIGURE`` (id ``sweep``) is the J(D/d) figure every sweep of a config gets, whatever
 its name (``results/<name>/figures/sweep_<sweep>.png``).
 
-Draw one figure: ``python -m pipeclog.figures fig2a --inputs results/default/sweeps/n_scan.nc
+Draw one figure: ``pipeclog figure fig2a --inputs results/default/sweeps/n_scan.nc
 --out figures/fig2a.png figures/fig2a.pdf``, or from Python ``render("fig2a", [...], [...])``.
 """
 

@@ -11,11 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeclog.data import io
+from pipeclog.data import io, points
 from pipeclog.figures.theory import G_DEFAULT, free_flow_time
 from pipeclog.stats.intervals import wilson
-
-REL = 1e-6  # two coordinate values closer than this (relative) are the same point
 
 
 def coord(ds, dim) -> np.ndarray:
@@ -25,7 +23,7 @@ def coord(ds, dim) -> np.ndarray:
 def loc(ds, dim, value) -> int | None:
     """Index of ``value`` along ``dim`` (None if the dataset lacks it)."""
     v = coord(ds, dim)
-    hit = np.flatnonzero(np.abs(v - value) <= REL * max(1.0, abs(value)))
+    hit = points.matches(v, value)
     return int(hit[0]) if len(hit) else None
 
 

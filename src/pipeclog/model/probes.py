@@ -353,23 +353,3 @@ def write_probe(name: str, out, cfg: dict | None = None, seed: int = DEFAULT_SEE
         f"pipeclog probe {name}", command=command, probe_config=probe_config(cfg), **attrs
     )
     return io.write_dataset(ds, out, fill_integers=False)
-
-
-def main(argv=None) -> int:
-    import argparse
-
-    ap = argparse.ArgumentParser(
-        prog="python -m pipeclog.model.probes", description="run one probe into a netCDF file"
-    )
-    ap.add_argument("probe", choices=PROBES)
-    ap.add_argument("--block", default="{}", help="the config's probes: block, as JSON")
-    ap.add_argument("--seed", type=int, default=DEFAULT_SEED)
-    ap.add_argument("--out", required=True)
-    args = ap.parse_args(argv)
-    write_probe(args.probe, args.out, json.loads(args.block), seed=args.seed)
-    print(f"wrote {args.out}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -12,7 +12,7 @@ each point times the trials added. Claims are served cheapest first, whole or no
 a look spends at most an equal share of what is left of ``decide.budget_core_seconds`` over
 the looks left, so that one costly claim cannot take the budget of all the others. The
 added trials are written to ``decide.trials_file`` ({sweep: [{D_over_d, mu, N, trials,
-base}]}); every run of the config reads that file (``pipeclog.pipeline.grid.apply_decided``), so a
+base}]}); every run of the config reads that file (``pipeclog.pipeline.configs.apply_decided``), so a
 fresh clone reproduces the report.
 Added trials have the indices after the existing ones and seeds from their index, so a point
 refined later equals one run with all its trials at once.
@@ -30,7 +30,6 @@ by how many looks the loop ends up taking.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -41,7 +40,7 @@ from pathlib import Path
 
 import yaml
 
-from pipeclog.pipeline import grid
+from pipeclog.pipeline import configs, grid
 
 
 def _read(path):
@@ -53,7 +52,8 @@ def _write(path, doc):
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = p.with_name(p.name + ".tmp")
-    header = ("# Trials added by the decide loop (pipeclog decide; pipeclog.pipeline.decide explains it).\n"
+    header = ("# Trials added by the decide loop (pipeclog decide; pipeclog.pipeline.decide "
+              "explains it).\n"
               "# Read by every run of the config that names this file (decide.trials_file).\n")
     tmp.write_text(header + yaml.safe_dump(doc, sort_keys=False))
     os.replace(tmp, p)
@@ -135,7 +135,7 @@ def merge(old, new):
 
 def _config(files):
     """The config as snakemake sees it: the files merged in order, validated, defaults."""
-    return grid.validate_files(files, decided=False)
+    return configs.validate_files(files, decided=False)
 
 
 def run_snakemake(configfiles, cores, extra):
@@ -147,42 +147,25 @@ def run_snakemake(configfiles, cores, extra):
     subprocess.run(cmd, check=True)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(
-        prog="pipeclog decide",
-        description="Add trials where a paper claim is undecided, look again, and stop when "
-        "every claim is decided, after decide.looks looks, or at decide.budget_core_seconds "
-        "(core-seconds, estimated from each point's measured cost per trial).")
-    ap.add_argument("--configfile", nargs="*", default=None,
-                    help="config file(s), as for snakemake (default: config/config.yaml)")
-    ap.add_argument("--cores", type=int, default=2, help="cores for snakemake (default 2)")
-    ap.add_argument("--report", default=None,
-                    help="the report the checks rule writes (default: "
-                    "results/<name>/paper_checks/report.json of the config's run name)")
-    ap.add_argument("--restart", action="store_true",
-                    help="forget the trials file and start again from the first look")
-    ap.add_argument("--looks-now", type=int, default=None, metavar="K",
-                    help="take at most K looks in this run, then pause: the trials planned "
-                    "after the last are written to the trials file, not simulated, and the "
-                    "next run (without --restart) goes on with them; for a campaign whose "
-                    "added trials are archived between looks (config/README.md)")
-    ap.add_argument("snakemake_args", nargs=argparse.REMAINDER,
-                    help="after --: more snakemake arguments")
-    a = ap.parse_args(argv)
-    if a.looks_now is not None and a.looks_now < 1:
-        ap.error(f"--looks-now {a.looks_now}: need at least 1 look")
-    files = a.configfile or ["config/config.yaml"]
+def run(configfiles=None, cores: int = 2, report=None, restart: bool = False,
+        looks_now: int | None = None, snakemake_args=()) -> int:
+    """The loop: a look (the workflow with its checks' report) after another, each adding
+    trials where claims are undecided, until every claim is decided, after ``decide.looks``
+    looks, when the budget is spent, or, with ``looks_now``, after that many looks of this
+    run (paused: the next run goes on). Returns an exit status."""
+    files = configfiles or ["config/config.yaml"]
     config = _config(files)
     dec = config["decide"]
     if not dec.get("trials_file"):
-        ap.error("config key decide.trials_file: not set (the loop needs a file of its own "
-                 "to write the trials it adds to, e.g. paper_checks/decided.yaml)")
+        raise configs.ConfigError(
+            "config key decide.trials_file: not set (the loop needs a file of its own to "
+            "write the trials it adds to, e.g. paper_checks/decided.yaml)")
     path = Path(dec["trials_file"])
     results = Path(grid.results_dir(config))
-    report_path = Path(a.report) if a.report else results / "paper_checks" / "report.json"
-    state = {} if a.restart else _read(path)
+    report_path = Path(report) if report else results / "paper_checks" / "report.json"
+    state = {} if restart else _read(path)
     looks, budget = int(dec["looks"]), float(dec["budget_core_seconds"])
-    extra = [x for x in a.snakemake_args if x != "--"]
+    extra = [x for x in snakemake_args if x != "--"]
     look = first = int(state.get("looks_taken", 0))
     spent = float(state.get("core_seconds_estimated", 0.0))
     doc = {"looks": looks, "alpha": dec["alpha"], "budget_core_seconds": budget,
@@ -192,7 +175,7 @@ def main(argv=None):
            "trials": state.get("trials", {})}
     _write(path, doc)
     while True:
-        run_snakemake(a.configfile, a.cores, extra)
+        run_snakemake(configfiles, cores, extra)
         look += 1
         doc["looks_taken"] = look
         text = report_path.read_text()
@@ -209,7 +192,7 @@ def main(argv=None):
         if look >= looks:
             doc["stopped"] = f"after the last of {looks} looks"
             break
-        cfg = grid.apply_decided(_config(files), path)
+        cfg = configs.apply_decided(_config(files), path)
         rows, cost, notes = plan(report, cfg, spent, budget, looks_left=looks - look)
         doc["notes"] = notes
         if not rows:
@@ -223,7 +206,7 @@ def main(argv=None):
         doc["trials_added"] = sum(r["trials"] - r["base"] for rs in doc["trials"].values()
                                   for r in rs)
         doc["core_seconds_estimated"] = round(spent, 1)
-        paused = a.looks_now is not None and look - first >= a.looks_now
+        paused = looks_now is not None and look - first >= looks_now
         if paused:
             doc["stopped"] = (f"paused after look {look} (--looks-now): the trials it added "
                               "are not simulated yet")
@@ -234,11 +217,8 @@ def main(argv=None):
             print(f"decide: {doc['stopped']}; run again to go on", flush=True)
             return 0
     _write(path, doc)
-    run_snakemake(a.configfile, a.cores, extra)  # the report again, with the final state
+    run_snakemake(configfiles, cores, extra)  # the report again, with the final state
     print(f"decide: stopped ({doc['stopped']}) after {look} looks; {doc['trials_added']} "
           f"trials added, ~{spent:.0f} core-s", flush=True)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -10,17 +10,15 @@ run, the config files and the commit recorded by the datasets it comes from, and
 publishing one run keeps the rows of the others' files. Publishing refuses datasets made
 from a dirty tree unless ``--allow-dirty``.
 
-    python -m pipeclog.pipeline.publish --name default --configs config/config.yaml \\
+    pipeclog publish --name default --configs config/config.yaml \\
         --datasets results/default/sweeps/*.nc --pairs SRC DEST [SRC DEST ...]
 """
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import os
 import shutil
-import sys
 from pathlib import Path
 
 MANIFEST = "PUBLISHED.md"
@@ -124,31 +122,3 @@ def _manifest_rows(path: Path) -> dict[str, str]:
         if len(cells) == 6 and cells[0].startswith("`") and cells[0] != "`file`":
             rows[cells[0].strip("`")] = line
     return rows
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.pipeline.publish", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--name", required=True, help="the run name (results/<name>/)")
-    ap.add_argument("--configs", nargs="+", default=[], help="the config files of the run")
-    ap.add_argument("--datasets", nargs="+", default=[],
-                    help="sweep datasets whose recorded commits the manifest names")
-    ap.add_argument("--pairs", nargs="+", required=True, metavar="PATH",
-                    help="source and destination, alternating")
-    ap.add_argument("--allow-dirty", action="store_true",
-                    help="publish datasets made from a tree with uncommitted changes")
-    args = ap.parse_args(argv)
-    if len(args.pairs) % 2:
-        ap.error("--pairs: an even number of paths (source destination ...)")
-    pairs = list(zip(args.pairs[::2], args.pairs[1::2], strict=True))
-    try:
-        for m in publish(pairs, args.name, args.configs, args.datasets, args.allow_dirty):
-            print(f"wrote {m}")
-    except ValueError as err:
-        print(err, file=sys.stderr)
-        return 2
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
