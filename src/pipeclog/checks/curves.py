@@ -17,17 +17,8 @@ import json
 
 import numpy as np
 
-from pipeclog.checks.data import (
-    NotEnoughData,
-    curve_table,
-    diagnose,
-    in_range,
-    index_of,
-    j_points,
-    point_index,
-    point_rows,
-    resolve,
-)
+from pipeclog.checks import data as sweep_data
+from pipeclog.checks.data import NotEnoughData
 from pipeclog.stats import intervals as stats
 from pipeclog.stats import onset
 
@@ -35,11 +26,11 @@ from pipeclog.stats import onset
 def _sources(candidates, sweeps, needs, pool):
     """The sources of one curve: all present candidates if pooled, else the first present."""
     if not pool:
-        return [resolve(candidates, sweeps, needs)]
+        return [sweep_data.resolve(candidates, sweeps, needs)]
     out, why = [], []
     for cand in candidates:
         try:
-            out.append(resolve([cand], sweeps, needs))
+            out.append(sweep_data.resolve([cand], sweeps, needs))
         except NotEnoughData as e:
             why.append(str(e))
     if not out:
@@ -63,17 +54,17 @@ def pooled_points(sources, opts, bounds, **extra):
     """(x, k, n, table, used sources, skipped) over the usable points in ``bounds``."""
     best, skipped, lacking = {}, {}, []
     for src in sources:
-        P = j_points(src, opts, **extra)
-        for i in np.flatnonzero(in_range(P["x"], bounds)):
+        P = sweep_data.j_points(src, opts, **extra)
+        for i in np.flatnonzero(sweep_data.in_range(P["x"], bounds)):
             key = round(float(P["x"][i]), 6)
             if not P["usable"][i]:
                 if P["n_total"][i] > 0:
                     skipped[f"{src}@{key:g}"] = P["reason"][i]
-                    lacking += point_rows(src, [P["x"][i]], P, **extra)
+                    lacking += sweep_data.point_rows(src, [P["x"][i]], P, **extra)
                 continue
             row = (src, int(P["k"][i]), int(P["n"][i]),
-                   curve_table(P, np.arange(len(P["x"])) == i),
-                   point_rows(src, [P["x"][i]], P, **extra)[0])
+                   sweep_data.curve_table(P, np.arange(len(P["x"])) == i),
+                   sweep_data.point_rows(src, [P["x"][i]], P, **extra)[0])
             if key in best and not _same_trials(best[key][0], src):
                 # other simulations of the point (disk size or engine settings differ, or
                 # unknown): the source listed first keeps it
@@ -110,7 +101,7 @@ def stat_onset(claim, st, sweeps, opts, rng, needs):
     focus = [p for p in points if lo_f <= p["D_over_d"] <= hi_f]
     return {"measured": r["value"], "low": r["low"], "high": r["high"],
             "data": " + ".join(used), "detail": detail, "points": points, "focus": focus,
-            "diagnostics": diagnose(sources[0], near)}
+            "diagnostics": sweep_data.diagnose(sources[0], near)}
 
 
 def stat_onset_slope(claim, st, sweeps, opts, rng, needs):
@@ -130,8 +121,8 @@ def stat_onset_slope(claim, st, sweeps, opts, rng, needs):
             sources = _sources(cands, sweeps, needs, claim.get("pool", False))
             extra = {}
             if sel is not None:
-                extra = {sel: index_of(sources[0].ds, sel, v)}
-                if any(index_of(s.ds, sel, v) != extra[sel] for s in sources[1:]):
+                extra = {sel: sweep_data.index_of(sources[0].ds, sel, v)}
+                if any(sweep_data.index_of(s.ds, sel, v) != extra[sel] for s in sources[1:]):
                     raise NotEnoughData(f"{sel} = {v} at different indices in {sources}")
             x, k, n, _, used, _, pts = pooled_points(sources, opts,
                                                 bounds or st.get("range", [2.0, 3.0]), **extra)
@@ -171,20 +162,20 @@ def stat_J_drop(claim, st, sweeps, opts, rng, needs):
     ks, ns, rows, seen, left_out, points, lacking = [], [], [], set(), {}, [], []
     for group in st["curves"]:
         try:
-            src = resolve([group], sweeps, needs)
+            src = sweep_data.resolve([group], sweeps, needs)
         except NotEnoughData as e:
             left_out[group["sweep"]] = str(e)
             continue
         over = group["over"]
         for j, v in enumerate(np.atleast_1d(src.ds[over].values)):
-            P = j_points(src, opts, **{over: j})
+            P = sweep_data.j_points(src, opts, **{over: j})
             key = tuple(round(float(np.atleast_1d(src.ds[c].values)[src.fixed.get(c, j)]), 6)
                         for c in ("mu", "N"))
             name = f"{src}[{over}={v:g}]"
             if key in seen:
                 continue
             try:
-                i = [point_index(P, x) for x in (sat_x, a, b)]
+                i = [sweep_data.point_index(P, x) for x in (sat_x, a, b)]
             except NotEnoughData as e:
                 left_out[name] = str(e)
                 lacking += e.points or []
@@ -195,7 +186,7 @@ def stat_J_drop(claim, st, sweeps, opts, rng, needs):
                 left_out[name] = (f"J({sat_x:g}) = {Js:.3f}: " + ("saturated" if Js >= sat_J
                                                                else "not clogging"))
                 continue
-            points += point_rows(src, [a, b], P, **{over: j})
+            points += sweep_data.point_rows(src, [a, b], P, **{over: j})
             ks.append(P["k"][i[1:]])
             ns.append(P["n"][i[1:]])
             rows.append({"curve": name, f"J({a:g})": P["k"][i[1]] / P["n"][i[1]],

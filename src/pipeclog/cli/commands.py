@@ -162,14 +162,17 @@ def cmd_simulate(argv):
                point=dict(d=a.d, D_over_d=a.D_over_d, mu=a.mu, mu_w=a.mu_w, N=a.N,
                           dispersity=a.dispersity, size_distribution=a.size_distribution),
                seed=a.seed, settings=settings.as_dict())
-    if a.json:
-        print(json.dumps(out))
-    else:
-        print(f"D/d = {a.D_over_d}, mu = {a.mu}, N = {a.N}, d = {a.d} m: "
-              f"J = {J:.3f}  (95% Wilson [{lo:.3f}, {hi:.3f}])")
-        print(f"clogged {clogged}, flowed {flowed}, undecided {undecided}, unhealthy "
-              f"{unhealthy} of {len(o)} trials (J leaves the last two out); "
-              f"{wall / len(o):.3f} s per trial ({threads} cores)")
+    return _emit(out, a.json, [
+        f"D/d = {a.D_over_d}, mu = {a.mu}, N = {a.N}, d = {a.d} m: "
+        f"J = {J:.3f}  (95% Wilson [{lo:.3f}, {hi:.3f}])",
+        f"clogged {clogged}, flowed {flowed}, undecided {undecided}, unhealthy "
+        f"{unhealthy} of {len(o)} trials (J leaves the last two out); "
+        f"{wall / len(o):.3f} s per trial ({threads} cores)"])
+
+
+def _emit(out: dict, as_json: bool, lines) -> int:
+    """A command's result: one JSON object on stdout (``--json``), else lines for a reader."""
+    print(json.dumps(out) if as_json else "\n".join(lines))
     return 0
 
 
@@ -210,17 +213,12 @@ def cmd_scene(argv):
     out = {k: res[k] for k in ("outcome", "remaining", "steps", "time", "max_speed",
                                "max_penetration", "disks", "positions", "velocities")}
     out["contacts"] = res["contact_list"]
-    if a.json:
-        print(json.dumps(out))
-    else:
-        print(f"{out['outcome']}: {out['remaining']} disks left after {out['steps']} steps, "
-              f"t = {out['time']:.4f} s, max speed {out['max_speed']:.3g} m/s, "
-              f"max penetration {out['max_penetration']:.3g} m")
-        for c in out["contacts"]:
-            if c["f_n"] > 0:
-                print(f"  contact {c['i']}-{c['j']}: f_n = {c['f_n']:.6g} N/m, "
-                      f"f_t = {c['f_t']:.6g} N/m")
-    return 0
+    return _emit(out, a.json, [
+        f"{out['outcome']}: {out['remaining']} disks left after {out['steps']} steps, "
+        f"t = {out['time']:.4f} s, max speed {out['max_speed']:.3g} m/s, "
+        f"max penetration {out['max_penetration']:.3g} m",
+        *(f"  contact {c['i']}-{c['j']}: f_n = {c['f_n']:.6g} N/m, f_t = {c['f_t']:.6g} N/m"
+          for c in out["contacts"] if c["f_n"] > 0)])
 
 
 def cmd_config(argv):

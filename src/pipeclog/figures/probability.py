@@ -52,13 +52,20 @@ def _J_family(ax, ds, family, fixed, label, cmap):
         style.note(ax, "no decided trials")
 
 
+def _by_disk_size(ds_d10, ds_d12):
+    """A one-panel figure for Fig. 1's two disk sizes: (figure, axes, [(dataset, colour,
+    marker, d in mm)] for d = 10 and 12 mm)."""
+    fig, ax = style.figure()
+    sizes = [(ds, c, m, data.disk_diameter(ds) * 1e3)
+             for ds, c, m in ((ds_d10, "C0", "o"), (ds_d12, "C3", "s"))]
+    return fig, ax[0, 0], sizes
+
+
 def plot_fig1e(ds_d10, ds_d12, out):
     """J vs D/d at N = 40, mu = 0.4 for d = 10 and 12 mm (Wilson 95% intervals)."""
-    fig, ax = style.figure()
-    ax = ax[0, 0]
+    fig, ax, sizes = _by_disk_size(ds_d10, ds_d12)
     drawn = 0
-    for ds, c, m in ((ds_d10, "C0", "o"), (ds_d12, "C3", "s")):
-        d_mm = data.disk_diameter(ds) * 1e3
+    for ds, c, m, d_mm in sizes:
         x, J, lo, hi = data.j_curve(ds, mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
         if len(x):
             _errorbar(ax, x, J, lo, hi, color=c, marker=m, label=f"$d = {d_mm:g}$ mm")
@@ -82,11 +89,9 @@ def plot_fig1e(ds_d10, ds_d12, out):
 
 def plot_fig1f(ds_d10, ds_d12, out):
     """Bulk packing fraction phi_b vs D/d (mean and standard deviation over trials)."""
-    fig, ax = style.figure()
-    ax = ax[0, 0]
+    fig, ax, sizes = _by_disk_size(ds_d10, ds_d12)
     drawn = 0
-    for ds, c, m in ((ds_d10, "C0", "o"), (ds_d12, "C3", "s")):
-        d_mm = data.disk_diameter(ds) * 1e3
+    for ds, c, m, d_mm in sizes:
         sel = dict(mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
         xs, mean, sd = [], [], []
         for x in data.coord(ds, "D_over_d"):
@@ -181,6 +186,11 @@ def plot_fig2c(ds_mu, out):
     return style.save(fig, out)
 
 
+def _mu_curve(k, m, c) -> dict:
+    """How the curve of the k-th friction coefficient ``m`` is drawn, in colour ``c``."""
+    return dict(color=c, marker=style.MARKERS[k % 10], ms=3, label=rf"$\mu = {m:g}$")
+
+
 def _mean_family(ax, ds, var, scale, where=None, drop=False):
     N = only(ds, "N", 50)
     mus = data.coord(ds, "mu")
@@ -188,15 +198,7 @@ def _mean_family(ax, ds, var, scale, where=None, drop=False):
     for k, (m, c) in enumerate(zip(mus, style.colors(len(mus), "plasma"), strict=True)):
         x, mean, err, n = data.mean_curve(ds, var, where=where, scale=scale, mu=m, N=N)
         if len(x):
-            ax.errorbar(
-                x,
-                mean,
-                yerr=err,
-                color=c,
-                marker=style.MARKERS[k % 10],
-                ms=3,
-                label=rf"$\mu = {m:g}$",
-            )
+            ax.errorbar(x, mean, yerr=err, **_mu_curve(k, m, c))
             drawn += 1
     if not drawn:
         style.note(ax, "no trials")
@@ -238,17 +240,7 @@ def plot_figS1c(ds_mu, out):
     for k, (m, c) in enumerate(zip(mus, style.colors(len(mus), "plasma"), strict=True)):
         x, P, lo, hi, n = data.fraction_curve(ds_mu, "t_f", _free(ds_mu), mu=m, N=N)
         if len(x):
-            _errorbar(
-                ax,
-                x,
-                P,
-                lo,
-                hi,
-                color=c,
-                marker=style.MARKERS[k % 10],
-                ms=3,
-                label=rf"$\mu = {m:g}$",
-            )
+            _errorbar(ax, x, P, lo, hi, **_mu_curve(k, m, c))
             drawn += 1
     if not drawn:
         style.note(ax, "n = 0 clogs with an arch")
