@@ -7,8 +7,9 @@ compiled kernels on disk so a Snakemake job does not pay the compile time again.
 
 numba invalidates a cached kernel only when its own file changes, not when a kernel it calls
 in another file does; a stale cache would silently run old physics. So the cache lives in a
-folder named by a hash of every engine source file (``PIPECLOG_CACHE_DIR`` or
-``~/.cache/pipeclog``): any edit of the engine starts a fresh cache.
+folder named by a hash of every engine source file, in subfolders too, with their paths, and
+of this file (``source_hash``; under ``PIPECLOG_CACHE_DIR`` or ``~/.cache/pipeclog``): any
+edit, rename or new file in the engine, or a change of the flags, starts a fresh cache.
 Setting ``NUMBA_DISABLE_JIT=1`` runs every kernel as plain Python (used by a few tests).
 
 Start-up: the first kernel a process loads makes numba import ``numba.np.arraymath``, which
@@ -42,16 +43,23 @@ _import_arraymath_without_blas_probe()
 _ENGINE = Path(__file__).parent / "engine"
 
 
-def _source_hash() -> str:
+def source_hash(engine_dir: Path = _ENGINE, flags_file: Path = Path(__file__)) -> str:
+    """The cache key: 16 hex digits of a hash of numba's version, of every .py file under
+    ``engine_dir`` (subfolders too), each with its path relative to it (sorted by that path, so
+    a renamed or moved kernel file counts), and of ``flags_file`` (this module)."""
     h = hashlib.sha256(numba.__version__.encode())
-    for f in sorted(_ENGINE.glob("*.py")) + [Path(__file__)]:
+    files = sorted((f.relative_to(engine_dir).as_posix(), f) for f in engine_dir.rglob("*.py"))
+    for rel, f in files:
+        h.update(b"\0" + rel.encode() + b"\0")
         h.update(f.read_bytes())
+    h.update(b"\0_numba.py\0")
+    h.update(flags_file.read_bytes())
     return h.hexdigest()[:16]
 
 
 if not os.environ.get("NUMBA_CACHE_DIR"):
     _root = Path(os.environ.get("PIPECLOG_CACHE_DIR", Path.home() / ".cache" / "pipeclog"))
-    numba.config.CACHE_DIR = str(_root / f"numba-{_source_hash()}")
+    numba.config.CACHE_DIR = str(_root / f"numba-{source_hash()}")
 
 FLAGS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")
 

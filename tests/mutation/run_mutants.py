@@ -34,20 +34,25 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 DYN = "tests/physics/test_dynamics.py"
 SOLVER = "tests/physics/test_solver.py"
-CORE = "engine/core.py"
+# where the mutated lines live (under src/pipeclog)
+STATE = "engine/state.py"
+CONTACTS = "engine/contacts.py"
+LOCAL = "engine/local.py"
+NLGS = "engine/nlgs.py"
+STEP = "engine/step.py"
 TRIAL = "engine/trial.py"
 
 # name: (what it breaks, [(file under src/pipeclog, old, new)], [killer test node ids])
 MUTANTS = {
     "friction_sign": (
         "the tangential impulse pushes along the slip instead of against it",
-        [(CORE, "    rt = -utf / wt\n", "    rt = utf / wt\n")],
+        [(LOCAL, "    rt = -utf / wt\n", "    rt = utf / wt\n")],
         [f"{DYN}::test_sliding_disk_ends_rolling_at_two_thirds_of_its_speed",
          f"{DYN}::test_impact_of_two_disks_matches_rigid_body_mechanics"],
     ),
     "inertia_factor": (
         "moment of inertia m R^2 instead of m R^2 / 2",
-        [(CORE, "return 1.0 / mass, 2.0 / (mass * rad * rad)",
+        [(STATE, "return 1.0 / mass, 2.0 / (mass * rad * rad)",
           "return 1.0 / mass, 1.0 / (mass * rad * rad)")],
         [f"{DYN}::test_sliding_disk_ends_rolling_at_two_thirds_of_its_speed",
          f"{DYN}::test_impact_of_two_disks_matches_rigid_body_mechanics",
@@ -55,62 +60,69 @@ MUTANTS = {
     ),
     "theta_swap": (
         "positions updated with theta and 1 - theta swapped",
-        [(CORE, "x[i] += h * ((1.0 - th) * v0x[i] + th * vx[i])",
+        [(STEP, "x[i] += h * ((1.0 - th) * v0x[i] + th * vx[i])",
           "x[i] += h * (th * v0x[i] + (1.0 - th) * vx[i])"),
-         (CORE, "y[i] += h * ((1.0 - th) * v0y[i] + th * vy[i])",
+         (STEP, "y[i] += h * ((1.0 - th) * v0y[i] + th * vy[i])",
           "y[i] += h * (th * v0y[i] + (1.0 - th) * vy[i])")],
         [f"{DYN}::test_free_fall_is_the_exact_discrete_theta_solution"],
     ),
     "end_velocity_update": (
         "positions updated with the end-of-step velocity only",
-        [(CORE, "x[i] += h * ((1.0 - th) * v0x[i] + th * vx[i])", "x[i] += h * vx[i]"),
-         (CORE, "y[i] += h * ((1.0 - th) * v0y[i] + th * vy[i])", "y[i] += h * vy[i]")],
-        [f"{DYN}::test_free_fall_is_the_exact_discrete_theta_solution"],
+        [(STEP, "x[i] += h * ((1.0 - th) * v0x[i] + th * vx[i])", "x[i] += h * vx[i]"),
+         (STEP, "y[i] += h * ((1.0 - th) * v0y[i] + th * vy[i])", "y[i] += h * vy[i]")],
+        [f"{DYN}::test_free_fall_is_the_exact_discrete_theta_solution",
+         f"{DYN}::test_sliding_disk_moves_by_the_exact_discrete_theta_solution"],
+    ),
+    "theta_swap_x": (
+        "the horizontal position updated with theta and 1 - theta swapped (free fall sees y only)",
+        [(STEP, "x[i] += h * ((1.0 - th) * v0x[i] + th * vx[i])",
+          "x[i] += h * (th * v0x[i] + (1.0 - th) * vx[i])")],
+        [f"{DYN}::test_sliding_disk_moves_by_the_exact_discrete_theta_solution"],
     ),
     "wall_mu": (
         "the wall contacts take the disk-disk friction mu_p instead of mu_w",
-        [(CORE, "wn_wall, wt_wall, p.mu_w)", "wn_wall, wt_wall, p.mu_p)")],
+        [(CONTACTS, "wn_wall, wt_wall, p.mu_w)", "wn_wall, wt_wall, p.mu_p)")],
         [f"{DYN}::test_bare_arch_threshold_of_the_contact_that_binds"],
     ),
     "plate_mu": (
         "the plate contact takes the wall friction mu_w instead of mu_b",
-        [(CORE, "wn_wall, wt_wall, p.mu_b)", "wn_wall, wt_wall, p.mu_w)")],
+        [(CONTACTS, "wn_wall, wt_wall, p.mu_b)", "wn_wall, wt_wall, p.mu_w)")],
         [f"{DYN}::test_sliding_disk_ends_rolling_at_two_thirds_of_its_speed"],
     ),
     "disk_mu": (
         "the disk-disk contacts take the wall friction mu_w instead of mu_p",
-        [(CORE, "dx / dist, dyy / dist, gap, wn, wt, p.mu_p)",
+        [(CONTACTS, "dx / dist, dyy / dist, gap, wn, wt, p.mu_p)",
           "dx / dist, dyy / dist, gap, wn, wt, p.mu_w)"),
-         (CORE, " " * 33 + "p.mu_p)", " " * 33 + "p.mu_w)")],
+         (CONTACTS, " " * 33 + "p.mu_p)", " " * 33 + "p.mu_w)")],
         [f"{DYN}::test_bare_arch_threshold_of_the_contact_that_binds",
          f"{DYN}::test_impact_of_two_disks_matches_rigid_body_mechanics"],
     ),
     "gap_sign": (
         "the gap term of the contact law with the wrong sign (an open gap pushes apart)",
-        [(CORE, "target = unf + Q[k, 2]", "target = unf - Q[k, 2]")],
+        [(LOCAL, "target = unf + Q[k, 2]", "target = unf - Q[k, 2]")],
         [f"{DYN}::test_disk_above_the_plate_falls_freely_until_the_gap_closes_and_never_rebounds"],
     ),
     "wtt_pair_no_rotation": (
         "Delassus W_tt of a disk pair without the rotational terms R^2 / I",
-        [(CORE, "wt = wn + ri * ri * iI[i] + rad[j] * rad[j] * iI[j]", "wt = wn")],
+        [(CONTACTS, "wt = wn + ri * ri * iI[i] + rad[j] * rad[j] * iI[j]", "wt = wn")],
         [f"{DYN}::test_impact_of_two_disks_matches_rigid_body_mechanics"],
     ),
     "wtt_obstacle_no_rotation": (
         "Delassus W_tt of a wall or plate contact without the rotational term R^2 / I",
-        [(CORE, "wt_wall = im[i] + ri * ri * iI[i]", "wt_wall = im[i]")],
+        [(CONTACTS, "wt_wall = im[i] + ri * ri * iI[i]", "wt_wall = im[i]")],
         [f"{DYN}::test_sliding_disk_ends_rolling_at_two_thirds_of_its_speed"],
     ),
     "force_free_exit_unchecked": (
         "a sweep ending with every impulse zero is taken as converged although it changed "
         "impulses (a stale warm start hid a closing contact)",
-        [(CORE, "        elif not loaded and not changed:\n", "        elif not loaded:\n"),
-         (CORE, "err = 1.0 if changed else 0.0  # the change is all", "err = 0.0  #")],
+        [(NLGS, "        elif not loaded and not changed:\n", "        elif not loaded:\n"),
+         (NLGS, "err = 1.0 if changed else 0.0  # the change is all", "err = 0.0  #")],
         [f"{SOLVER}::test_stale_warm_impulse_that_opens_a_closing_contact_is_not_converged",
          f"{SOLVER}::test_pyramid_step_with_a_stale_warm_impulse_matches_the_cold_start"],
     ),
     "warm_start_dropped": (
         "contacts found again start from zero impulse (no force memory)",
-        [(CORE, "for s in range(ws_cnt[i]):", "for s in range(0):")],
+        [(CONTACTS, "for s in range(ws_cnt[i]):", "for s in range(0):")],
         [f"{DYN}::test_arch_survives_the_plate_removal_only_through_its_force_memory"],
     ),
     "cold_start_forced": (

@@ -107,7 +107,7 @@ class Bodies:
     (``inverse_mass_and_inertia``), so the tests of rolling and impacts see it."""
 
     def __init__(self, x, y, rad, rho, vx=None, vy=None, w=None):
-        from pipeclog.engine.core import WARM_SLOTS
+        from pipeclog.engine.state import WARM_SLOTS
 
         self.x = np.array(x, float)
         self.y = np.array(y, float)
@@ -130,7 +130,7 @@ class Bodies:
 
     def step(self, p, has_base):
         """One step; returns the number of contacts and the step's sweeps."""
-        from pipeclog.engine.core import step
+        from pipeclog.engine.step import step
 
         m, it, _, _, _, _, self.rng = step(self.S, self.W, self.order, self.n, has_base, p,
                                            self.rng)

@@ -2,7 +2,7 @@
 the walls as capsules (rounded ends), the capacity of the contact list and of the warm-start
 slots, and the initial column of the protocol.
 
-Detection is called directly (engine/core.py ``detect``) on hand-made configurations; the
+Detection is called directly (engine/contacts.py ``detect``) on hand-made configurations; the
 expectations are computed here from the geometry, pair by pair, with no sweep.
 """
 
@@ -11,14 +11,21 @@ import pytest
 from conftest import D_DISK, R_DISK, RHO
 
 from pipeclog import engine
-from pipeclog.engine.core import (
+from pipeclog.engine.contacts import detect, remember, warm_start
+from pipeclog.engine.state import (
     BASE,
+    W_C,
+    W_CI,
+    W_CJ,
+    W_PERM,
+    W_R,
+    W_WS_CNT,
+    W_WS_J,
+    W_WS_R,
     WALL_LEFT,
     WALL_RIGHT,
     WARM_SLOTS,
-    detect,
-    remember,
-    warm_start,
+    grow_contacts,
 )
 from pipeclog.model.protocol import PipePoint, initial_column, pipe_height
 from pipeclog.model.settings import EngineSettings
@@ -158,6 +165,27 @@ def test_contact_capacity_covers_every_contact_a_pipe_allows():
     # a disk is the candidate of at most its 6 neighbours and 2 obstacles (a wall, the
     # plate): the warm-start slots hold all of them
     assert WARM_SLOTS >= 8
+
+
+def test_grown_contact_arrays_keep_the_slots_state_py_documents():
+    # W's slots as engine/state.py names them: a grown W has per-contact rows of the stated
+    # shapes and types, room for the contacts asked for (at least twice the rows), and the
+    # very same per-disk warm-start memory.
+    n, cap = 5, 4
+    W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
+         np.zeros((cap, 2)), np.empty(cap, np.int64), np.arange(n, dtype=np.int64),
+         np.zeros((n, WARM_SLOTS), np.int64), np.ones((n, WARM_SLOTS, 2)))
+    for m in (3, 9, 40):
+        W2 = grow_contacts(W, m)
+        rows = W2[W_CI].shape[0]
+        assert len(W2) == 8 and rows >= max(m, 2 * cap)
+        for slot in (W_CI, W_CJ, W_PERM):
+            assert W2[slot].shape == (rows,) and W2[slot].dtype == np.int64
+        assert W2[W_C].shape == (rows, 6) and W2[W_R].shape == (rows, 2)
+        assert (W2[W_R] == 0.0).all()  # no impulse before the warm start
+        for slot in (W_WS_CNT, W_WS_J, W_WS_R):
+            assert np.shares_memory(W2[slot], W[slot])
+            np.testing.assert_array_equal(W2[slot], W[slot])
 
 
 def test_warm_start_slots_overflow_drops_only_the_extra_contacts():

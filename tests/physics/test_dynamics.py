@@ -4,7 +4,7 @@ memory across the plate's removal (warm and cold start), and the energy balance.
 
 Statics (the arch tests) cannot see inertia, theta or the contact law's gap term; these can.
 Every expectation below is derived here from mechanics (the step of the Moreau-Jean scheme as
-stated in engine/core.py's docstring, conservation laws, force balances), never read from the
+stated in engine/step.py's docstring, conservation laws, force balances), never read from the
 engine. Sizes: one to a dozen disks, a few hundred steps.
 """
 
@@ -28,6 +28,7 @@ WIDE = 0.1  # m, a pipe wide enough that a lone disk in its middle never meets a
 # Machine precision of a position near 1 m after a few hundred steps: each step rounds a
 # handful of times at ulp(1 m) = 2.2e-16 m, so the accumulated error stays below 1e-12 m.
 ATOL_Y = 1e-12  # m
+ATOL_X = 1e-12  # m, the same for a position near 0.05 m
 # A lone contact is solved exactly by one single-contact solve (its Delassus matrix is
 # diagonal); the second sweep confirms the fixed point. A cap of 20 sweeps is ample, and keeps
 # a broken solve that never converges from running 20000 sweeps a step.
@@ -37,7 +38,7 @@ LONE_SWEEPS = 20
 # ---------------------------------------------------------------- the theta scheme
 @pytest.mark.parametrize("theta", [0.5, 0.75, 1.0])
 def test_free_fall_is_the_exact_discrete_theta_solution(theta):
-    # The step (engine/core.py): V_{k+1} = V_k - g h (no contact), and
+    # The step (engine/step.py): V_{k+1} = V_k - g h (no contact), and
     # X_{k+1} = X_k + h ((1 - theta) V_k + theta V_{k+1}). From rest, V_k = -k g h, so
     # y_{k+1} = y_k - g h^2 (k + theta) and y_n = y_0 - g h^2 (n (n - 1) / 2 + n theta).
     # theta and 1 - theta differ here by g h^2 n (2 theta - 1) (3.7e-4 m at theta = 0.75
@@ -126,6 +127,47 @@ def test_sliding_disk_ends_rolling_at_two_thirds_of_its_speed(v0):
     assert (n_roll - 1) * h <= t_roll <= n_roll * h
     assert b.vx[0] == pytest.approx(2 / 3 * v0, rel=1e-12)
     assert b.w[0] * R_DISK == pytest.approx(-b.vx[0], rel=1e-12)
+
+
+@pytest.mark.parametrize("v0", [0.5, -0.3])
+@pytest.mark.parametrize("theta", [0.75, 1.0])
+def test_sliding_disk_moves_by_the_exact_discrete_theta_solution(theta, v0):
+    # Free fall sees theta only in y; here the horizontal velocity changes within each step,
+    # so x sees it too. A disk resting on the plate (gap 0, so the normal impulse is m g h
+    # each step and y, v_y stay put) launched sideways at v0 without spin slides: the plate's
+    # friction impulse mu_b m g h takes a h off v each step (a = mu_b g, s = sign v0), and
+    # spins it up against the slip (test_sliding_disk_ends_rolling...): v_k = v0 - s k a h while it
+    # slides. The slip v + w R = v0 - 3 s k a h reaches 0 within step n_roll = ceil(|v0| /
+    # (3 a h)), which ends rolling at v_r = 2/3 v0 (the angular momentum about the contact
+    # point), a speed it keeps. The update X_{k+1} = X_k + h ((1 - theta) V_k + theta V_{k+1})
+    # then gives, while sliding (n < n_roll),
+    #     x_n = x_0 + n h v0 - s a h^2 (n (n - 1) / 2 + n theta),
+    # at n_roll x_{n_roll - 1} + h ((1 - theta) v_{n_roll - 1} + theta v_r), and h v_r a step
+    # after. theta and 1 - theta swapped differ by s a h^2 n (2 theta - 1) (3.7e-5 m at
+    # theta = 0.75 after 100 steps), the end velocity alone by s a h^2 n (1 - theta).
+    b = Bodies([0.5 * WIDE - np.sign(v0) * 0.02], [R_DISK], R_DISK, RHO, vx=[v0])
+    p = EngineSettings(theta=theta, max_iter=LONE_SWEEPS).kernel(WIDE, 1.0, MU_P, MU_W,
+                                                                 mu_b=MU_B, base_y=0.0)
+    h, a, s = p.dt, MU_B * p.g, np.sign(v0)
+    x0 = b.x[0]
+    n_roll = int(np.ceil(abs(v0) / (3 * a * h)))
+    v_r = 2 / 3 * v0
+    assert 20 < n_roll < 200  # the slide lasts many steps, and the run sees its end
+
+    def x_sliding(n):
+        return x0 + n * h * v0 - s * a * h * h * (n * (n - 1) / 2 + n * theta)
+
+    x_roll = x_sliding(n_roll - 1) + h * ((1 - theta) * (v0 - s * (n_roll - 1) * a * h)
+                                          + theta * v_r)
+    for n in range(1, 201):
+        b.step(p, has_base=True)
+        if n < n_roll:
+            expected = x_sliding(n)
+        else:
+            expected = x_roll + (n - n_roll) * h * v_r
+        assert abs(b.x[0] - expected) <= ATOL_X, (n, b.x[0] - expected)
+        assert abs(b.y[0] - R_DISK) <= ATOL_Y and abs(b.vy[0]) <= 1e-12
+    assert b.vx[0] == pytest.approx(v_r, rel=1e-12)
 
 
 # ---------------------------------------------------------------- impact of two disks
@@ -293,7 +335,7 @@ def test_kinetic_energy_never_increases_in_collisions_without_gravity():
 
 
 def test_energy_rises_at_most_by_the_midpoint_work_of_the_obstacles():
-    # With gravity at theta = 1/2 the step changes E = KE + m g y by (engine/core.py's step;
+    # With gravity at theta = 1/2 the step changes E = KE + m g y by (engine/step.py's step;
     # u_b the local velocities at the step's start): sum_k r_k . (u_b,k + u_k) / 2. Between
     # two disks gravity does not change the relative velocity (u_b = u_free), so those terms
     # and the rest are <= 0 as in the gravity-free case; at a wall or the plate

@@ -18,7 +18,8 @@ from conftest import (
 )
 
 from pipeclog import engine
-from pipeclog.engine.core import BASE, WARM_SLOTS, step
+from pipeclog.engine.state import BASE, WARM_SLOTS
+from pipeclog.engine.step import step
 from pipeclog.model.protocol import PipePoint, pipe_height, prepare, run_trials
 from pipeclog.model.settings import EngineSettings
 

@@ -20,7 +20,7 @@ from conftest import (
 )
 
 from pipeclog import engine
-from pipeclog.engine.trial import DYREL
+from pipeclog.engine.state import DYREL
 from pipeclog.model.observables import compute_observables
 from pipeclog.model.protocol import ConvergenceWarning, PipePoint, run_trials
 from pipeclog.model.settings import EngineSettings, preset

@@ -133,7 +133,7 @@ def test_t_f_on_a_real_run_is_the_last_time_a_disk_moved_faster_than_flow_speed(
     # t_clog - dt (that disk may leave the pipe with the last step: the disks that stay may
     # have stopped long before). A disk faster than a larger flow_speed is faster
     # than a smaller one: each disk's t_f can only be earlier at the larger flow_speed.
-    from pipeclog.engine.trial import DALIVE, DTF
+    from pipeclog.engine.state import DALIVE, DTF
     from pipeclog.model.protocol import run_trials
 
     point = PipePoint(D_DISK, 2.6, 0.9, 20)  # deep in the clogging regime (Fig. 2(b))

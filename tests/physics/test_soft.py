@@ -186,21 +186,21 @@ def test_arch_released_from_the_plate_holds_or_falls():
 def test_protocol_trial_of_an_arch_clogs_and_is_healthy():
     """engine.soft.run_soft_trial on the arch (mu = 1.2): deposited, released, clogged with
     its three disks, healthy (no overflow), whether or not the contacts are kept."""
-    from pipeclog.engine import trial
+    from pipeclog.engine import state
 
     D = Arch.D
     theta = math.acos(0.5 * D / (2 * R_DISK) - 0.5)
     for cap in (1, 32):
         x = np.array([R_DISK, D / 2, D - R_DISK])
         y = np.array([R_DISK, R_DISK + 2 * R_DISK * math.sin(theta), R_DISK])
-        stats = np.zeros(trial.NSTATS)
-        disk = np.zeros((3, trial.NDISK))
+        stats = np.zeros(state.NSTATS)
+        disk = np.zeros((3, state.NDISK))
         cont = np.zeros((cap, 6))
         k_n, e = 1.0e7, 0.3
         dt = soft.soft_time_step(k_n, MASS, e)
         soft.run_soft_trial(x, y, np.full(3, R_DISK), np.full(3, RHO), True, D, 0.1, k_n,
                             2 / 7 * k_n, soft.damping_ratio(e), 1.2, 1.2, dt, G, 1e-5,
                             int(1.0 / dt), 1e-6, int(1.0 / dt), 1e-3, 20, stats, disk, cont)
-        assert stats[trial.OUTCOME] == trial.CLOGGED and stats[trial.REMAINING] == 3
-        assert stats[trial.OVERFLOW] == 0
-    assert int(stats[trial.N_CONTACTS]) == 4  # two wall contacts, two disk-disk
+        assert stats[state.OUTCOME] == state.CLOGGED and stats[state.REMAINING] == 3
+        assert stats[state.OVERFLOW] == 0
+    assert int(stats[state.N_CONTACTS]) == 4  # two wall contacts, two disk-disk

@@ -24,15 +24,9 @@ import pytest
 from conftest import R_DISK, RHO, Bodies
 
 from pipeclog import engine
-from pipeclog.engine.core import (
-    ORDER_DETECTION,
-    STOP_QUAD,
-    WALL_LEFT,
-    WALL_RIGHT,
-    WARM_SLOTS,
-    complementarity_residual,
-    gauss_seidel,
-)
+from pipeclog.engine.local import ORDER_DETECTION, complementarity_residual
+from pipeclog.engine.nlgs import STOP_QUAD, gauss_seidel
+from pipeclog.engine.state import W_C, W_WS_CNT, W_WS_R, WALL_LEFT, WALL_RIGHT, WARM_SLOTS
 from pipeclog.model.settings import EngineSettings
 
 ANGLE = np.radians(30.0)
@@ -110,7 +104,7 @@ def test_pyramid_step_with_a_stale_warm_impulse_matches_the_cold_start():
     normal = {}
     for warm in (STALE, 0.0):
         b = Bodies(x, y, R_DISK, RHO, vx=[-SPEED, 0.0, 0.0])
-        ws_cnt, ws_j, ws_r = b.W[5:8]
+        ws_cnt, ws_j, ws_r = b.W[W_WS_CNT:W_WS_R + 1]
         assert ws_j.shape[1] == WARM_SLOTS
         ws_cnt[0] = 1  # the top disk (candidate, lower index) remembers its right contact
         ws_j[0, 0] = 2
@@ -118,7 +112,7 @@ def test_pyramid_step_with_a_stale_warm_impulse_matches_the_cold_start():
         vx0 = b.vx.copy()
         m, it = b.step(p, has_base=False)
         ci, cj, R = b.contacts
-        C = b.W[2]
+        C = b.W[W_C]
         pairs = [(int(ci[k]), int(cj[k])) for k in range(m)]
         assert (0, 1) in pairs and (0, 2) in pairs
         assert pairs.index((0, 1)) < pairs.index((0, 2))  # the closing contact is visited first

@@ -6,8 +6,8 @@ velocities) of the solution our Gauss-Seidel reaches from the same warm start wh
 import numpy as np
 import pytest
 
-from pipeclog.engine import newton
-from pipeclog.engine.core import SOLVER_NEWTON
+from pipeclog.engine import banded, newton
+from pipeclog.engine.step import SOLVER_NEWTON
 from pipeclog.model.protocol import PipePoint
 from pipeclog.model.settings import EngineSettings
 from pipeclog.pipeline.grid import settings_hash
@@ -43,10 +43,10 @@ def test_band_solve_matches_a_dense_solve():
     LU = np.zeros((n, 3 * bw + 1))
     LU[:, bw:] = _banded(A, bw)  # the solver's layout: col - row + 2 bw
     x = b.copy()
-    assert newton.band_solve(n, LU, bw, x)
+    assert banded.band_solve(n, LU, bw, x)
     np.testing.assert_allclose(x, np.linalg.solve(A, b), rtol=1e-9, atol=1e-9)
     singular = np.zeros((n, 3 * bw + 1))
-    assert not newton.band_solve(n, singular, bw, np.ones(n))
+    assert not banded.band_solve(n, singular, bw, np.ones(n))
 
 
 def test_newton_is_recorded_and_reaches_the_kernel():
@@ -73,7 +73,7 @@ def test_banded_delassus_and_free_velocity_are_the_dense_ones(hard):
         st = p["state"]
         rad, im, iI = p["bodies"]
         m = st.m
-        bw = newton.half_bandwidth(m, st.ci, st.cj, len(rad))
+        bw = banded.half_bandwidth(m, st.ci, st.cj, len(rad))
         Wb = np.empty((2 * m, 2 * bw + 1))
         q = np.empty(2 * m)
         diag = np.empty(2 * m)

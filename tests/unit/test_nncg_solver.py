@@ -6,7 +6,7 @@ Gauss-Seidel reaches from the same warm start when run tight."""
 import numpy as np
 import pytest
 
-from pipeclog.engine.core import SOLVER_NLGS, SOLVER_NNCG
+from pipeclog.engine.step import SOLVER_NLGS, SOLVER_NNCG
 from pipeclog.model.protocol import PipePoint
 from pipeclog.model.settings import PRESETS, EngineSettings
 from pipeclog.pipeline.grid import settings_hash

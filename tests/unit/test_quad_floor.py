@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 
 from pipeclog import engine
-from pipeclog.engine.core import ORDER_DETECTION, STOP_QUAD, STOP_QUAD_DV, gauss_seidel
+from pipeclog.engine.local import ORDER_DETECTION
+from pipeclog.engine.nlgs import STOP_QUAD, STOP_QUAD_DV, gauss_seidel
 from pipeclog.model.settings import LMGC90_QUAD_FLOOR, PRESETS, EngineSettings
 from pipeclog.pipeline.grid import settings_hash
 

@@ -4,7 +4,7 @@ key existed stay."""
 
 import pytest
 
-from pipeclog.engine.core import STOP_QUAD, STOP_QUAD_DV
+from pipeclog.engine.nlgs import STOP_QUAD, STOP_QUAD_DV
 from pipeclog.model.settings import PRESETS, EngineSettings
 from pipeclog.pipeline.grid import settings_hash
 

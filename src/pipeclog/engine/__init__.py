@@ -1,13 +1,20 @@
-"""Physics only: numba kernels over plain arrays (no files, no xarray, no seeds policy)."""
+"""Physics only: numba kernels over plain arrays (no files, no xarray, no seeds policy).
 
-from pipeclog.engine.core import (
+The modules, each importing only those above it in this list:
+    state.py     the state S and W, the solvers' rows and a trial's record, slot by slot
+    contacts.py  detection at the predicted configuration, and the warm start
+    local.py     the contact law of one contact on the packed rows; the residual
+    nlgs.py      nonlinear Gauss-Seidel (the default solver)
+    nncg.py      nonsmooth nonlinear conjugate gradient
+    banded.py    band storage and a banded LU solve, for newton.py
+    newton.py    sweeps, then a proximal Newton method
+    step.py      one Moreau-Jean step: the prediction, the solver's dispatch, the update
+    trial.py     the paper's protocol for one trial, and a batch of them
+    soft.py      a second contact model (soft disks), in the same protocol
+"""
+
+from pipeclog.engine.state import (
     BASE,
-    WALL_LEFT,
-    WALL_RIGHT,
-    grow_contacts,
-    inverse_mass_and_inertia,
-)
-from pipeclog.engine.trial import (
     CLOGGED,
     FLOWED,
     NSTATS,
@@ -16,6 +23,12 @@ from pipeclog.engine.trial import (
     PROFILE_PHASES,
     STAT_NAMES,
     UNDECIDED,
+    WALL_LEFT,
+    WALL_RIGHT,
+    grow_contacts,
+    inverse_mass_and_inertia,
+)
+from pipeclog.engine.trial import (
     advance,
     contact_capacity,
     rescale_warm_start,

@@ -1,7 +1,7 @@
 """The step's contact problem by a proximal semismooth Newton method on banded matrices, handed
 over from the sweeps when they stall (engine setting ``solver: newton``).
 
-Same model and same step as core.gauss_seidel and nncg.nncg (Moreau-Jean, IQS and Coulomb);
+Same model and same step as nlgs.gauss_seidel and nncg.nncg (Moreau-Jean, IQS and Coulomb);
 only how the step's problem is solved differs. In local coordinates (solverdump's notation)
 
     u = W r + q,  W = G M^-1 G^T,  q = G V_free + (max(0, g_k) / h, 0)_k,
@@ -26,15 +26,15 @@ impulses too, in a few Newton steps (BENCHMARKS.md, "A proximal Newton hand-over
 starts at C_MIN; an inner solve that fails raises c a hundredfold (a better conditioned,
 shorter step) and one that succeeds lowers it tenfold again.
 
-Contacts come in height order (core.detect), and in a pipe narrower than 3 d each contact
+Contacts come in height order (contacts.detect), and in a pipe narrower than 3 d each contact
 shares a disk only with contacts a few places away in that order: W, and the Newton matrix
 built from its rows, are banded, of half-bandwidth ``bw`` rows (measured per step). Each Newton
-step is a banded LU solve with threshold partial pivoting, O(m bw^2), and a backtracking line
-search on |F|^2.
+step is a banded LU solve with threshold partial pivoting (banded.py), O(m bw^2), and a
+backtracking line search on |F|^2.
 
 The hybrid (``solve``): sweeps first, up to ``handover`` of them (engine setting
 ``newton_handover``, default HANDOVER), tested on the natural-map residual: nncg's, or with
-``newton_sweeps: nlgs`` the exact-skipping Gauss-Seidel's (core.gauss_seidel with
+``newton_sweeps: nlgs`` the exact-skipping Gauss-Seidel's (nlgs.gauss_seidel with
 STOP_RESIDUAL); a step still above ``tol`` is handed to the proximal Newton method, from the
 warm start and, if that fails, from the sweeps' iterate; if neither reaches ``tol`` within
 NEWTON_MAX iterations, the sweeps go on from where they were, up to ``max_iter``. Everything
@@ -45,14 +45,14 @@ count.
 import numpy as np
 
 from pipeclog._numba import jit
-from pipeclog.engine.core import (
+from pipeclog.engine.banded import band_matvec, band_solve, half_bandwidth
+from pipeclog.engine.local import (
     ORDER_DETECTION,
-    STOP_RESIDUAL,
-    gauss_seidel,
     local_velocity,
     natural_map_terms,
     relative_residual,
 )
+from pipeclog.engine.nlgs import STOP_RESIDUAL, gauss_seidel
 from pipeclog.engine.nncg import nncg
 
 SWEEPS_NNCG = 0  # the sweeps around the Newton method: nncg's
@@ -64,26 +64,6 @@ OUTER_MAX = 60  # proximal (outer) iterations
 INNER_MAX = 30  # Newton steps of one proximal problem
 NEWTON_MAX = 150  # Newton steps of one attempt in all
 INNER_TOL = 1e-3  # an inner solve converges at |F| <= INNER_TOL tol |r|
-PIVOT_THRESHOLD = 0.1  # band_solve keeps a diagonal pivot this large against its column
-
-
-@jit
-def half_bandwidth(m, ci, cj, n):
-    """Half-bandwidth (rows) of W in contact order: 2 kmax + 2, kmax the largest distance in
-    the order between two contacts that share a disk (the + 2 lets a tangent row mix in its
-    normal row)."""
-    lo = np.full(n, m, np.int64)
-    hi = np.full(n, -1, np.int64)
-    for k in range(m):
-        for b in (ci[k], cj[k]):
-            if b >= 0:
-                lo[b] = min(lo[b], k)
-                hi[b] = max(hi[b], k)
-    kmax = 0
-    for b in range(n):
-        if hi[b] >= 0:
-            kmax = max(kmax, hi[b] - lo[b])
-    return 2 * kmax + 2
 
 
 @jit
@@ -123,19 +103,10 @@ def build(m, ci, cj, C, rad, im, iI, vx, vy, w, h, bw, Wb, q, diag):
 
 
 @jit
-def _matvec(n2, Wb, bw, r, out):
-    for row in range(n2):
-        s = 0.0
-        for col in range(max(0, row - bw), min(n2, row + bw + 1)):
-            s += Wb[row, col - row + bw] * r[col]
-        out[row] = s
-
-
-@jit
 def _ac(m, Wb, bw, q, qc, c, diag, mu, r, u, F):
     """u = W_c r + q_c and Alart-Curnier's F(r) for the proximal problem; returns |F|^2."""
     n2 = 2 * m
-    _matvec(n2, Wb, bw, r, u)
+    band_matvec(n2, Wb, bw, r, u)
     f = 0.0
     for row in range(n2):
         u[row] += c * diag[row] * r[row] + qc[row]
@@ -186,63 +157,9 @@ def _jacobian(m, Wb, bw, c, diag, mu, r, u, A):
 
 
 @jit
-def band_solve(n, A, bw, x):
-    """Solve A d = x in place (x becomes d): banded LU with threshold partial pivoting (the
-    diagonal is kept while it is at least PIVOT_THRESHOLD of the column's largest entry, so a
-    well-conditioned sticking block needs no row exchange), lower bandwidth bw, upper bandwidth
-    up to 2 bw after exchanges, in A[row, col - row + 2 bw]; the fill of each row is tracked,
-    so rows without exchanges cost a band of bw. False if a pivot vanishes."""
-    ext = np.empty(n, np.int64)  # the last column of each row that may be nonzero
-    for i in range(n):
-        ext[i] = min(n - 1, i + bw)
-    for k in range(n):
-        p = k
-        big = 0.0
-        for i in range(k, min(n, k + bw + 1)):
-            big = max(big, abs(A[i, k - i + 2 * bw]))
-        if big == 0.0:
-            return False
-        if abs(A[k, 2 * bw]) < PIVOT_THRESHOLD * big:
-            for i in range(k + 1, min(n, k + bw + 1)):
-                if abs(A[i, k - i + 2 * bw]) == big:
-                    p = i
-                    break
-        if p != k:
-            last = max(ext[k], ext[p])
-            for col in range(k, last + 1):
-                t = A[k, col - k + 2 * bw]
-                A[k, col - k + 2 * bw] = A[p, col - p + 2 * bw]
-                A[p, col - p + 2 * bw] = t
-            ext[k], ext[p] = last, last
-            t = x[k]
-            x[k] = x[p]
-            x[p] = t
-        piv = A[k, 2 * bw]
-        ak = A[k]
-        stop = ext[k] - k + 2 * bw + 1  # row k's entries: ak[2 bw + 1 : stop]
-        for i in range(k + 1, min(n, k + bw + 1)):
-            ai = A[i]
-            shift = k - i  # column col sits at col - k + 2 bw in ak, at that + shift in ai
-            f = ai[2 * bw + shift] / piv
-            if f != 0.0:
-                for c in range(2 * bw + 1, stop):
-                    ai[c + shift] -= f * ak[c]
-                ext[i] = max(ext[i], ext[k])
-                x[i] -= f * x[k]
-            ai[2 * bw + shift] = 0.0
-    for k in range(n - 1, -1, -1):
-        ak = A[k]
-        s = x[k]
-        for c in range(2 * bw + 1, ext[k] - k + 2 * bw + 1):
-            s -= ak[c] * x[c + k - 2 * bw]
-        x[k] = s / ak[2 * bw]
-    return True
-
-
-@jit
 def residual(m, Wb, bw, q, diag, mu, r, gh, u):
-    """core.complementarity_residual's measure of impulses r[2m] from W and q."""
-    _matvec(2 * m, Wb, bw, r, u)
+    """local.complementarity_residual's measure of impulses r[2m] from W and q."""
+    band_matvec(2 * m, Wb, bw, r, u)
     sum_e = 0.0
     sum_r = 0.0
     for k in range(m):

@@ -1,7 +1,7 @@
 """The step's contact problem solved by nonsmooth nonlinear conjugate gradient (NNCG) on the
 Gauss-Seidel iterates, to a residual of the contact law (engine setting ``solver: nncg``).
 
-Same model and same step as core.gauss_seidel (Moreau-Jean, IQS and Coulomb, exact
+Same model and same step as nlgs.gauss_seidel (Moreau-Jean, IQS and Coulomb, exact
 single-contact solves on the packed rows): only the iteration differs. NNCG (Silcowitz,
 Niebe and Erleben, "A nonsmooth nonlinear conjugate gradient method for interactive contact
 force problems", The Visual Computer 26, 2010) reads one Gauss-Seidel sweep as a gradient
@@ -13,14 +13,14 @@ step, r' = GS(r), -grad = r' - r, and adds to it Fletcher-Reeves conjugate direc
 
 so the slow, smooth modes of a wedged column (Gauss-Seidel's error there decays like
 1 - O(1/n^2) a sweep) are crossed like conjugate gradients cross them. Each iteration costs
-one sweep with every contact solved (the exact skip of core.gauss_seidel does not apply: the
+one sweep with every contact solved (the exact skip of nlgs.gauss_seidel does not apply: the
 momentum step moves every impulse) and one pass that applies beta p to the bodies. It starts
 from the warm start and each iterate is a Gauss-Seidel sweep's, so where the problem has many
 solutions (a hyperstatic packing) it ends near the one Gauss-Seidel reaches from there.
 
 Convergence: every ``check_every`` iterations, after the sweep and before the momentum step,
 the natural-map residual of the contact law relative to the impulse scale (the measure of
-core.complementarity_residual, floored by rho g h) is below ``tol`` (such as 1e-8); the
+local.complementarity_residual, floored by rho g h) is below ``tol`` (such as 1e-8); the
 returned iterate is then that sweep's, inside every friction cone. The momentum step is not
 taken on a test iteration, so the iterate tested is the one returned. With ``stall`` > 0 a
 step also stops when its residual, below STALL_FACTOR tol, has not halved in ``stall``
@@ -34,12 +34,13 @@ contact order on one thread: bitwise the same whatever the chunking and the thre
 import numpy as np
 
 from pipeclog._numba import jit
-from pipeclog.engine.core import (
+from pipeclog.engine.local import (
     ORDER_DETECTION,
     apply_impulse,
     pack,
     packed_residual_sums,
     relative_residual,
+    unpack,
     update_contact,
 )
 
@@ -103,12 +104,5 @@ def nncg(m, ci, cj, C, R, perm, vx, vy, w, rad, im, iI, order, nalive, h, g, tol
                 P[k, 0] = pn + D[k, 0]
                 P[k, 1] = pt + D[k, 1]
         gg_old = gg
-    for a in range(nalive):
-        i = order[a]
-        vx[i] = V[i, 0]
-        vy[i] = V[i, 1]
-        w[i] = V[i, 2]
-    for kk in range(m):
-        R[perm[kk], 0] = Q[kk, 6]
-        R[perm[kk], 1] = Q[kk, 7]
+    unpack(V, Q, perm, m, order, nalive, vx, vy, w, R)
     return it, it * m, err

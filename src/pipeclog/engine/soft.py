@@ -1,11 +1,11 @@
 """A second contact model: soft disks (discrete element method, spring-dashpot contacts with
-Cundall-Strack friction), in the same pipe as the rigid engine (core.py).
+Cundall-Strack friction), in the same pipe as the rigid engine (step.py).
 
-Bodies as in core.py: centre ``x[n], y[n]`` (m), velocity ``vx[n], vy[n]`` (m/s), angular
+Bodies as in state.py: centre ``x[n], y[n]`` (m), velocity ``vx[n], vy[n]`` (m/s), angular
 velocity ``w[n]`` (rad/s, counter-clockwise), radius ``rad[n]`` (m), mass ``mass[n]`` (kg) and
 moment of inertia ``inertia[n]`` (kg m^2) of a disk of unit thickness (1 m, as LMGC90's 2D
 disks), so forces are per metre of thickness (N/m) and stiffnesses N/m per metre (N/m^2).
-Obstacles as in core.py: the walls x = 0 and x = D from y = 0 to y = H as zero-thickness
+Obstacles as in state.py: the walls x = 0 and x = D from y = 0 to y = H as zero-thickness
 segments (a disk below a wall's lower end meets its corner), and, while present, the base
 plate y = base_y.
 
@@ -37,14 +37,11 @@ import math
 import numpy as np
 
 from pipeclog._numba import jit, pjit, prange
-from pipeclog.engine.core import BASE, WALL_LEFT, WALL_RIGHT
-from pipeclog.engine.trial import (
+from pipeclog.engine.contacts import sort_by_height
+from pipeclog.engine.state import (
+    BASE,
     CLOGGED,
-    DALIVE,
     DISCHARGE_STEPS,
-    DTF,
-    DX,
-    DY,
     DYREL,
     FINAL_CONVERGED,
     FLOWED,
@@ -64,10 +61,10 @@ from pipeclog.engine.trial import (
     T_END,
     TOTAL_STEPS,
     UNDECIDED,
-    _keep_in_pipe,
-    _max_speed,
-    _top,
+    WALL_LEFT,
+    WALL_RIGHT,
 )
+from pipeclog.engine.trial import _keep_in_pipe, _max_speed, _top, export_disks
 
 SLOTS = 12  # remembered contacts per disk (a disk in 2D touches at most ~8 bodies)
 EMPTY = -99
@@ -241,17 +238,6 @@ def forces(x, y, vx, vy, w, rad, mass, alive, order, nalive, D, H, has_base, bas
 
 
 @jit
-def sort_by_height(order, nalive, y):
-    for a in range(1, nalive):  # insertion sort: the order changes little between steps
-        i = order[a]
-        b = a - 1
-        while b >= 0 and y[order[b]] > y[i]:
-            order[b + 1] = order[b]
-            b -= 1
-        order[b + 1] = i
-
-
-@jit
 def advance(x, y, vx, vy, w, mass, inertia, order, nalive, fx, fy, tq, dt):
     """Symplectic Euler: velocities from the forces, then positions from the new velocities."""
     for a in range(nalive):
@@ -388,11 +374,7 @@ def run_soft_trial(x, y, rad, rho, has_base, D, H, k_n, k_t, zeta, mu_p, mu_w, d
     stats[MAX_SPEED_END] = _max_speed(order, nalive, vx, vy, w, rad)
     stats[TOTAL_STEPS] = settle + ds
     stats[FINAL_CONVERGED] = 1.0  # explicit time stepping: nothing to converge
-    for i in range(n):
-        disk[i, DX] = x[i]
-        disk[i, DY] = y[i]
-        disk[i, DALIVE] = 1.0 if alive[i] else 0.0
-        disk[i, DTF] = last_fast[i]
+    export_disks(x, y, alive, last_fast, disk)
 
 
 @pjit

@@ -9,64 +9,62 @@ whole column is also a rigid solution); the discharge runs until every disk has 
 
 Inputs per trial: initial centres ``x0[n], y0[n]`` (m), radii ``rad[n]`` (m), densities
 ``rho[n]`` (kg/m^3). As in LMGC90's 2D models a disk is a cylinder of unit thickness (1 m), so
-its mass is rho pi R^2 times 1 m and contact forces are per metre of thickness (N/m). Outputs:
-``stats[NSTATS]`` (indices below), ``disk[n, NDISK]`` (final x, y, alive, t_f, y at release),
-``cont[rows, 6]`` (final contacts: candidate, antagonist, n_x, n_y, r_n, r_t) and optional
-snapshots during the discharge.
+its mass is rho pi R^2 times 1 m and contact forces are per metre of thickness (N/m). Outputs
+(their layouts, and those of the state S and W the step advances: state.py): ``stats[NSTATS]``,
+``disk[n, NDISK]`` (final x, y, alive, t_f, y at release), ``cont[rows, 6]`` (final contacts:
+candidate, antagonist, n_x, n_y, f_n, f_t) and optional snapshots during the discharge.
 """
 
 import numpy as np
 
 from pipeclog._numba import jit, pjit, prange
-from pipeclog.engine.core import (
+from pipeclog.engine.local import complementarity_residual
+from pipeclog.engine.state import (
+    _NBINS,
+    _PROFILE_VISITS,
+    CAP_HITS,
+    CAP_HITS_SETTLE,
+    CLOGGED,
+    CONTACT_SOLVES,
+    CONTACT_UPDATES,
+    DALIVE,
+    DISCHARGE_STEPS,
+    DTF,
+    DX,
+    DY,
+    DYREL,
+    FINAL_CONVERGED,
+    FLOWED,
+    H_P_F,
+    H_P_I,
+    ITER_MAX,
+    ITER_MEAN,
+    MAX_COMPL,
+    MAX_COMPL_DISCHARGE,
+    MAX_PEN,
+    MAX_RES,
+    MAX_RES_DISCHARGE,
+    MAX_SPEED_END,
+    N_CONTACTS,
+    NDISK,
+    OUTCOME,
+    OVERFLOW,
+    PROFILE,
+    RELEASE_SPEED,
+    REMAINING,
+    SETTLE_STEPS,
+    SETTLED,
+    SWEEP_BIN_EDGES,
+    T_CLOG,
+    T_END,
+    TOTAL_ITER,
+    TOTAL_STEPS,
+    UNDECIDED,
     WARM_SLOTS,
-    complementarity_residual,
     grow_contacts,
     inverse_mass_and_inertia,
-    step,
 )
-
-# stats[] layout (CAP_HITS: discharge steps that hit the sweep cap; the deposition's impacts
-# are counted apart in CAP_HITS_SETTLE: they do not touch the clog decision)
-OUTCOME, SETTLE_STEPS, SETTLED, H_P_I, DISCHARGE_STEPS, T_END, H_P_F, REMAINING = range(8)
-MAX_PEN, MAX_RES, ITER_MEAN, ITER_MAX, CAP_HITS, MAX_SPEED_END, OVERFLOW, N_CONTACTS = range(8, 16)
-TOTAL_STEPS, TOTAL_ITER, CONTACT_UPDATES, T_CLOG, MAX_RES_DISCHARGE, CAP_HITS_SETTLE = range(
-    16, 22
-)
-FINAL_CONVERGED, RELEASE_SPEED, CONTACT_SOLVES = 22, 23, 24
-# then a profile of the work, counted rather than timed: the steps and the contact visits of
-# each phase, by the number of sweeps the step took (bins: 1, 2-50, 51-100, 101-1000, more);
-# stats[PROFILE + _PROFILE_VISITS * kind + _NBINS * phase + bin], kind 0 steps, 1 visits,
-# phase 0 deposition, 1 discharge
-PROFILE = 25
-SWEEP_BIN_EDGES = (1, 50, 100, 1000)
-PROFILE_BINS = ("1", "2-50", "51-100", "101-1000", "over-1000")
-PROFILE_PHASES = ("deposition", "discharge")
-_NBINS = len(PROFILE_BINS)
-_PROFILE_VISITS = _NBINS * len(PROFILE_PHASES)  # offset of the visit counts after the steps
-# then the largest complementarity residual of a step (core.complementarity_residual: the
-# distance of the step's impulses from solving its contact problem, relative to the impulse
-# scale), over every step and over the discharge's
-MAX_COMPL = PROFILE + 2 * _PROFILE_VISITS
-MAX_COMPL_DISCHARGE = MAX_COMPL + 1
-NSTATS = MAX_COMPL + 2
-STAT_NAMES = (
-    "outcome", "settle_steps", "settled", "h_p_i", "discharge_steps", "t_end", "h_p_f",
-    "remaining", "max_penetration", "max_residual", "iterations_mean", "iterations_max",
-    "cap_hits", "max_speed_end", "overflow", "contacts_final", "total_steps",
-    "total_iterations", "contact_updates", "t_clog", "max_residual_discharge",
-    "cap_hits_settle", "final_converged", "release_speed", "contact_solves",
-) + tuple(f"{kind}_{phase}_sweeps_{b}" for kind in ("steps", "visits")
-          for phase in PROFILE_PHASES for b in PROFILE_BINS) + (
-    "max_complementarity", "max_complementarity_discharge",
-)
-
-FLOWED, CLOGGED, UNDECIDED = 0, 1, 2
-OUTCOME_NAMES = ("flowed", "clogged", "undecided")
-
-# disk[] layout
-DX, DY, DALIVE, DTF, DYREL = range(5)
-NDISK = 5
+from pipeclog.engine.step import step
 
 
 @jit
@@ -79,10 +77,10 @@ def contact_capacity(n):
 
 @jit
 def advance(S, W, order, nalive, has_base, p, rng):
-    """One time step (``core.step``) with room for every contact it finds: a step that finds
+    """One time step (``step.step``) with room for every contact it finds: a step that finds
     more contacts than W has rows is taken again with a larger W. Returns (W, contacts,
     sweeps, single-contact solves, residual, largest overlap (m), rng); a step that needs no
-    more room gives the same numbers as ``core.step``."""
+    more room gives the same numbers as ``step.step``."""
     while True:
         m, it, solves, err, pen, of, rng = step(S, W, order, nalive, has_base, p, rng)
         if not of:
@@ -198,6 +196,18 @@ def _snapshot(k, x, y, alive, m, ci, cj, C, R, h, snap_disk, snap_cont, snap_nc)
         snap_disk[k, i, 2] = 1.0 if alive[i] else 0.0
     snap_nc[k] = _export_contacts(m, ci, cj, C, R, h, snap_cont[k])
     return snap_nc[k] == m
+
+
+@jit
+def export_disks(x, y, alive, last_fast, disk):
+    """The final disks into the record disk[n, NDISK]: centre (m), alive (1/0), t_f (s; the
+    last time the disk was faster than flow_speed); the y at the plate's removal is written
+    at the removal. Both contact models' trials end with it."""
+    for i in range(x.shape[0]):
+        disk[i, DX] = x[i]
+        disk[i, DY] = y[i]
+        disk[i, DALIVE] = 1.0 if alive[i] else 0.0
+        disk[i, DTF] = last_fast[i]
 
 
 @jit
@@ -334,11 +344,7 @@ def run_trial(x0, y0, rad, rho, has_base, pd, p, rng, stats, disk, cont, snap_st
     stats[N_CONTACTS] = _export_contacts(m, ci, cj, C, R, p.dt, cont)
     if cont.shape[0] > 1 and stats[N_CONTACTS] < m:
         stats[OVERFLOW] = 1.0
-    for i in range(n):
-        disk[i, DX] = x[i]
-        disk[i, DY] = y[i]
-        disk[i, DALIVE] = 1.0 if alive[i] else 0.0
-        disk[i, DTF] = last_fast[i]
+    export_disks(x, y, alive, last_fast, disk)
     return rng
 
 

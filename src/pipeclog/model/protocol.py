@@ -30,7 +30,8 @@ import numba
 import numpy as np
 
 from pipeclog import engine
-from pipeclog.engine.trial import DALIVE, DTF, DX, DY, DYREL, NDISK
+from pipeclog.data.points import coordinate_key
+from pipeclog.engine.state import DALIVE, DTF, DX, DY, DYREL, NDISK
 from pipeclog.model.settings import QUIET_SPEED, STEEL_DENSITY, EngineSettings
 
 SEED_RULE = (
@@ -103,10 +104,10 @@ def check_number(name, value, lo, hi, unit, open_low=False):
 
 
 def seed_sequence(point: PipePoint, trial: int, seed: int = DEFAULT_SEED):
-    key = (
-        int(round(point.d * 1e6)), int(round(point.D_over_d * 1e6)), int(round(point.mu * 1e6)),
-        int(point.N), int(trial),
-    )
+    # the coordinates' keys (pipeclog.data.points): two values are the same grid point exactly
+    # when they seed the same trials
+    key = (coordinate_key(point.d), coordinate_key(point.D_over_d), coordinate_key(point.mu),
+           int(point.N), int(trial))
     return np.random.SeedSequence(entropy=int(seed), spawn_key=key)
 
 

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeclog import engine
-from pipeclog.engine.trial import DALIVE, DX, DY, NDISK
+from pipeclog.engine.state import DALIVE, DX, DY, NDISK
 from pipeclog.model.settings import STEEL_DENSITY, EngineSettings
 
 KEYS = {"D", "H", "mu", "mu_p", "mu_w", "base", "disks", "dt", "max_steps", "tol", "max_iter",
@@ -200,7 +200,7 @@ def _replay_velocities(disks, has_base, pd, p, settle_steps, discharge_steps):
     protocol's bookkeeping (the plate removed after ``settle_steps``, a disk gone once its top
     is below the open end), to read the velocities the trial kernel does not export. Returns
     (x, y, vx, vy, w, alive indices)."""
-    from pipeclog.engine.core import WARM_SLOTS
+    from pipeclog.engine.state import WARM_SLOTS
 
     n = len(disks)
     x, y = disks[:, 0].copy(), disks[:, 1].copy()
