@@ -233,3 +233,24 @@ def test_status_reports_an_archive_of_other_settings_as_stale(chunks, tmp_path):
     # the command line form: NAME=HOURS@HASH+HASH
     assert archive_main(["status", "--archive", str(tmp_path), "--parts",
                          "a=1.0@0123456789+abcdefabcd"]) == 0
+
+
+def test_a_corrupt_archive_is_named_and_nothing_is_restored_from_it(tmp_path):
+    # an archive's files are checked against the SHA256SUMS written with them before any is
+    # read: a truncated .npz (a bad checkout) is refused naming it, and nothing is restored
+    point = PipePoint(d=0.01, D_over_d=2.5, mu=0.4, N=6)
+    path = tmp_path / "results/x/chunks/s/0123456789/d0.01_Dd2.5_mu0.4_N6_t0-2.nc"
+    ds = simulate_chunk(point, 2, preset("fast"), sweep="s", observables=("core",))
+    ds.attrs["git_commit"] = "0" * 40
+    io.write_dataset(ds, path)
+    adir = tmp_path / "archive"
+    archive.pack([path], adir / "p.npz", part="p")
+    assert archive.chunk_sources(adir)  # intact: listed
+    npz = adir / "p.npz"
+    npz.write_bytes(npz.read_bytes()[:-50])
+    into = tmp_path / "restored"
+    with pytest.raises(archive.ArchiveError, match=r"p\.npz: its SHA-256 .* corrupt or truncated"):
+        archive.restore_all(adir, into)
+    assert not into.exists()
+    assert archive_main(["restore", "--archive", str(adir), "--chunks", str(into)]) == 1
+    assert not into.exists()

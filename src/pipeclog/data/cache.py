@@ -17,12 +17,16 @@ of entries share this format (``KINDS``):
 
 Floating-point values are kept as float32 (``packed``: 7 significant digits), integers
 exactly. Entries are written only from committed code (``require_committed``): an archive
-stands for a commit anyone can check out. Every failure to read an archive is a
-:class:`CacheError` naming the file.
+stands for a commit anyone can check out. Every archive folder holds ``SHA256SUMS`` (the
+format of ``sha256sum``, so ``sha256sum -c SHA256SUMS`` checks it by hand too): the checksum
+of each archive's two files, written with them and checked before any is read
+(``check_sums``), so a corrupt or truncated file is named and nothing is taken from it. Every
+failure to read an archive is a :class:`CacheError` naming the file.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import zipfile
 from pathlib import Path
@@ -32,6 +36,7 @@ import numpy as np
 from pipeclog.data import io
 
 FORMAT = 1
+SUMS = "SHA256SUMS"  # the checksums of an archive folder's files
 KINDS = {"chunk": ("chunks", "key"), "job": ("jobs", "job")}  # kind: (index list, key field)
 
 
@@ -101,6 +106,55 @@ def write(npz, index: dict, arrays: dict) -> None:
         tmp.unlink(missing_ok=True)
         raise
     io.write_text(json.dumps(index, indent=1, sort_keys=True) + "\n", npz.with_suffix(".json"))
+    record_sums(npz.parent, [npz, npz.with_suffix(".json")])
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def read_sums(archive_dir) -> dict[str, str]:
+    """{file name: SHA-256} of an archive folder's ``SHA256SUMS`` (empty if it has none)."""
+    path = Path(archive_dir) / SUMS
+    if not path.exists():
+        return {}
+    sums = {}
+    for line in path.read_text().splitlines():
+        digest, _, name = line.partition("  ")
+        if len(digest) != 64 or not name:
+            raise CacheError(f"{path}: not a checksum line: {line!r}")
+        sums[name] = digest
+    return sums
+
+
+def record_sums(archive_dir, files) -> None:
+    """Write the checksums of ``files`` (in ``archive_dir``) into its ``SHA256SUMS``, keeping
+    the other files' lines."""
+    archive_dir = Path(archive_dir)
+    sums = read_sums(archive_dir)
+    for f in files:
+        sums[Path(f).name] = _sha256(Path(f))
+    io.write_text("".join(f"{d}  {n}\n" for n, d in sorted(sums.items())), archive_dir / SUMS)
+
+
+def check_sums(archive_dir, files) -> None:
+    """Refuse the archive files whose content is not what ``SHA256SUMS`` recorded (a corrupt
+    or truncated checkout), or that it does not list, naming the first such file."""
+    archive_dir = Path(archive_dir)
+    sums = read_sums(archive_dir)
+    for f in files:
+        name = Path(f).name
+        if name not in sums:
+            raise CacheError(f"{archive_dir / name}: not in {archive_dir / SUMS} (an archive "
+                             "file is written with its checksum: pack it again)")
+        if _sha256(archive_dir / name) != sums[name]:
+            raise CacheError(f"{archive_dir / name}: its SHA-256 is not the one {SUMS} "
+                             "recorded: the file is corrupt or truncated (check it out again "
+                             "from git); nothing was restored from it")
 
 
 def sources(archive_dir, kind: str, pattern: str = "*.json") -> dict[str, tuple[str, dict]]:
@@ -112,8 +166,10 @@ def sources(archive_dir, kind: str, pattern: str = "*.json") -> dict[str, tuple[
         return out
     entries, key = KINDS[kind]
     for jp in sorted(d.glob(pattern)):
+        check_sums(d, [jp])
         index = load_index(jp, kind)
         npz = str(jp.with_name(index["archive"]))
+        check_sums(d, [npz])
         for e in index[entries]:
             out[e[key]] = (npz, e)
     return out
