@@ -70,6 +70,7 @@ include: "workflow/rules/campaign.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/checks.smk"
 include: "workflow/rules/convergence.smk"
+include: "workflow/rules/power.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/publish.smk"
 

@@ -187,7 +187,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: "speed/accuracy study (pipeclog.studies.convergence, rule convergence): each knob changed alone from the base preset, on reference scenes, against the reference setting; absent keys take pipeclog.studies.convergence.DEFAULTS"
+    description: "speed/accuracy study (pipeclog.studies.convergence, rule convergence): each knob changed alone from the base preset, on reference scenes, against the reference setting; absent keys take pipeclog.studies.convergence.design.DEFAULTS"
     properties:
       d:
         type: number
@@ -279,7 +279,7 @@ properties:
   power:
     type: object
     additionalProperties: false
-    description: "J with power (pipeclog.studies.power, rule power): candidate settings against a reference setting, paired trials, one job per (setting, scene, chunk); absent keys take pipeclog.studies.power.DEFAULTS. Only a config that sets it runs it (config/speed_accuracy.yaml)"
+    description: "J with power (pipeclog.studies.power, rule power): candidate settings against a reference setting, paired trials, one job per (setting, scene, chunk); absent keys take pipeclog.studies.power.design.DEFAULTS. Only a config that sets it runs it (config/speed_accuracy.yaml)"
     properties:
       d: {type: number, exclusiveMinimum: 0, maximum: 1, description: "disk diameter (m)"}
       N: {type: integer, minimum: 2, maximum: 100000, description: "disks per trial"}
@@ -302,13 +302,13 @@ properties:
       trials: {type: integer, minimum: 1, maximum: 1000000, description: "trials per scene and setting (the same indices in every setting)"}
       equivalence_margin: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a setting is equivalent to the reference when every scene's 95% interval of J - J_ref lies inside +-this (1)"}
       chunk: {type: integer, minimum: 1, maximum: 1000000, description: "trials per job"}
-      archive: {type: string, description: "directory of the study's archive (pipeclog.studies.power_archive: one .npz + .json per setting, committed); jobs it holds with today's spec are restored, not simulated; empty: none"}
+      archive: {type: string, description: "directory of the study's archive (pipeclog.studies.power.store: one .npz + .json per setting, committed); jobs it holds with today's spec are restored, not simulated; empty: none"}
       reference: {type: string, description: "id of the reference setting (one of settings)"}
       target_half_width: {type: number, exclusiveMinimum: 0, maximum: 1, description: "wanted half-width of the 95% interval of J - J_ref per scene (1)"}
       settings:
         type: object
         minProperties: 1
-        description: "id -> {preset (default paper), trials (default power.trials), engine overrides (pipeclog.model.settings.EngineSettings fields, deposition_dt/tol/check_every/solver included; checked by pipeclog.studies.power.engine_of)}"
+        description: "id -> {preset (default paper), trials (default power.trials), engine overrides (pipeclog.model.settings.EngineSettings fields, deposition_dt/tol/check_every/solver included; checked by pipeclog.studies.power.design.engine_of)}"
         additionalProperties:
           type: [object, "null"]
 

@@ -13,8 +13,8 @@
 # 7,100, newton 3,000, paper 1,900; at N = 500 paper 17,400, dep_fast 3,800, fast 2,800),
 # more than a session: run it in parts and keep each part's jobs in the archive below
 #   snakemake --cores 2 power_pack --configfile config/config.yaml config/speed_accuracy.yaml
-#   (every job; after part of a run: python -m pipeclog.studies.power_archive pack --archive
-#   paper_checks/power results/speed_accuracy/power/jobs/*/*.nc)
+#   (every job; after part of a run: pipeclog power-archive pack
+#   --archive paper_checks/power results/speed_accuracy/power/jobs/*/*.nc)
 #   snakemake --cores 1 power_status --configfile config/config.yaml config/speed_accuracy.yaml
 name: speed_accuracy
 publish:
@@ -44,8 +44,8 @@ power:
                  # up to ~1670 pairs for a half-width of 0.03); 1280 where it is not (the
                  # presets' discordance there, 0.16-0.27 at 512 pairs, asks for 660-1140)
   chunk: 256
-  # finished jobs, committed (pipeclog.studies.power_archive): `snakemake -c2 power_pack ...` after a
-  # run or part of one; a later run restores them instead of simulating
+  # finished jobs, committed (pipeclog.studies.power.store): `snakemake -c2 power_pack ...`
+  # after a run or part of one; a later run restores them instead of simulating
   archive: paper_checks/power
   target_half_width: 0.03
   reference: reference
@@ -71,9 +71,9 @@ power:
                          deposition_dt: 1.0e-3, deposition_tol: 1.0e-3,
                          deposition_check_every: 10}
     # converged discharge after a deposition at dt = 1e-3 s with the paper's tolerance: added
-    # when the errors without sampling (pipeclog.studies.accuracy) showed that the fast deposition's
-    # solver settings (tol 1e-3 tested every 10 sweeps) release a bare three-disk arch from a
-    # bed still moving at ~6e-6 m/s, after which it falls even at 1.3 times its threshold
-    # friction, whatever the discharge's solver
+    # when the errors without sampling (pipeclog.studies.accuracy) showed that the fast
+    # deposition's solver settings (tol 1e-3 tested every 10 sweeps) release a bare
+    # three-disk arch from a bed still moving at ~6e-6 m/s, after which it falls even at 1.3
+    # times its threshold friction, whatever the discharge's solver
     converged_dep_dt: {solver: nncg, residual_tol: 1.0e-6, deposition_solver: nlgs,
                        deposition_dt: 1.0e-3}

@@ -1,6 +1,6 @@
-"""The onset statistic (pipeclog.stats.onset) on outcomes drawn from known onsets, at the trial counts
-of config/config.yaml: the coarse figure grid with 64 trials a point and the refinement points,
-0.02 apart within 0.1 of the edge, with 128. An estimator biased beyond its interval, or an
+"""The onset statistic (pipeclog.stats.onset) on outcomes drawn from known onsets, at the trial
+counts of config/config.yaml: the coarse figure grid with 64 trials a point and the refinement
+points, 0.02 apart within 0.1 of the edge, with 128. An estimator biased beyond its interval, or an
 interval that misses the true onset more often than its level allows, fails here.
 """
 

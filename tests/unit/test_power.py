@@ -1,4 +1,5 @@
-"""The power study (pipeclog.studies.power) and the errors without sampling (pipeclog.studies.accuracy)."""
+"""The power study (pipeclog.studies.power) and the errors without sampling
+(pipeclog.studies.accuracy)."""
 
 import warnings
 
@@ -8,7 +9,8 @@ import xarray as xr
 
 from pipeclog.model.settings import preset
 from pipeclog.stats.intervals import newcombe_paired_difference, paired_counts
-from pipeclog.studies import accuracy, power
+from pipeclog.studies import accuracy, runner
+from pipeclog.studies.power import design, figure, report, stats
 
 TINY = {
     "N": 10, "trials": 6, "chunk": 4,
@@ -52,61 +54,61 @@ def test_paired_counts_drop_undecided_pairs():
 
 def test_block_errors_name_the_setting():
     with pytest.raises(ValueError, match="power.reference='nope'"):
-        power.block_with_defaults({**TINY, "reference": "nope"})
+        design.block_with_defaults({**TINY, "reference": "nope"})
     with pytest.raises(ValueError, match=r"power.settings.bad: unknown engine settings \['dtt'\]"):
-        power.block_with_defaults({**TINY, "settings": {**TINY["settings"], "bad": {"dtt": 1}}})
+        design.block_with_defaults({**TINY, "settings": {**TINY["settings"], "bad": {"dtt": 1}}})
     with pytest.raises(ValueError, match="deposition_dt=0.5 is out of range"):
-        power.block_with_defaults({**TINY, "settings": {**TINY["settings"],
+        design.block_with_defaults({**TINY, "settings": {**TINY["settings"],
                                                         "bad": {"deposition_dt": 0.5}}})
 
 
 def test_chunks_cover_each_settings_trials_once_and_caps_follow_each_phase_dt():
-    b = power.block_with_defaults(TINY)
+    b = design.block_with_defaults(TINY)
     for sid in b["settings"]:
         idx = []
-        for s, k, c in power.jobs(b):
+        for s, k, c in design.jobs(b):
             if s == sid and k == 0:
-                sp = power.spec_of(b, s, k, c)
+                sp = design.spec_of(b, s, k, c)
                 idx += range(sp["trial_start"], sp["trial_start"] + sp["trials"])
-        assert idx == list(range(power.trials_of(b, sid)))
-    e = power.engine_of(b, "dep_fast")
+        assert idx == list(range(design.trials_of(b, sid)))
+    e = design.engine_of(b, "dep_fast")
     assert e.max_discharge_steps == 2000 and e.max_settle_steps == 3000  # 3 s at 1e-3 s
     with pytest.raises(ValueError, match="no chunk 2"):
-        power.spec_of(b, "paper", 0, 2)
+        design.spec_of(b, "paper", 0, 2)
 
 
 def test_a_scene_with_its_own_chunk_keeps_the_other_jobs_and_covers_its_trials_once():
     """A scene's ``chunk`` (short jobs at N = 500): more trials there add jobs, and every job
     that was there keeps its spec (an archived job stays valid)."""
-    b = power.block_with_defaults(TINY)
-    more = power.block_with_defaults(
+    b = design.block_with_defaults(TINY)
+    more = design.block_with_defaults(
         {**TINY, "scenes": TINY["scenes"][:2] + [{**TINY["scenes"][2], "trials": 7,
                                                    "chunk": 3}]})
-    before = power.jobs(b)
-    after = power.jobs(more)
+    before = design.jobs(b)
+    after = design.jobs(more)
     assert set(before) <= set(after)
     for j in before:
         if j[1] != 2:
-            assert power.spec_of(b, *j) == power.spec_of(more, *j)
+            assert design.spec_of(b, *j) == design.spec_of(more, *j)
     for sid in ("paper", "fast"):
         idx = []
         for s, k, c in after:
             if s == sid and k == 2:
-                sp = power.spec_of(more, s, k, c)
+                sp = design.spec_of(more, s, k, c)
                 assert sp["trials"] <= 3
                 idx += range(sp["trial_start"], sp["trial_start"] + sp["trials"])
-        assert idx == list(range(power.trials_of(more, sid, 2)))
+        assert idx == list(range(design.trials_of(more, sid, 2)))
     # the scene's first chunk of 3 trials is the old job of 3 trials, spec for spec
-    assert power.spec_of(b, "paper", 2, 0) == power.spec_of(more, "paper", 2, 0)
+    assert design.spec_of(b, "paper", 2, 0) == design.spec_of(more, "paper", 2, 0)
 
 
 @pytest.fixture(scope="module")
 def tiny_study():
-    b = power.block_with_defaults(TINY)
+    b = design.block_with_defaults(TINY)
     with warnings.catch_warnings():  # capped trials at N = 10 are flagged and kept in the data
         warnings.simplefilter("ignore")
-        sets = [power.run(power.spec_of(b, *j)) for j in power.jobs(b)]
-    return b, sets, power.summarize(sets, b)
+        sets = [runner.run_setting(design.spec_of(b, *j), study="power") for j in design.jobs(b)]
+    return b, sets, stats.summarize(sets, b)
 
 
 def test_summary_pairs_on_shared_trials_and_the_reference_matches_itself(tiny_study):
@@ -125,17 +127,17 @@ def test_summary_pairs_on_shared_trials_and_the_reference_matches_itself(tiny_st
 
 def test_a_scene_runs_its_own_settings_trials_n_and_reference(tiny_study):
     b, sets, res = tiny_study
-    own = [power.spec_of(b, *j) for j in power.jobs(b) if j[1] == 2]
+    own = [design.spec_of(b, *j) for j in design.jobs(b) if j[1] == 2]
     assert sorted(sp["setting"]["id"] for sp in own) == ["fast", "paper"]
     assert all(sp["N"] == 14 and sp["trials"] == 3 for sp in own)
     names = list(res.setting.values)
     assert np.isnan(res["J"].values[names.index("dep_fast"), 2])
     assert res.reference.values[2] == "paper" and int(res.N.values[2]) == 14
     # paper is the reference there: its verdict rests on the other two scenes only
-    assert list(power.compared(res, names.index("paper"))) == [True, True, False]
-    assert list(power.compared(res, names.index("fast"))) == [True, True, True]
+    assert list(stats.compared(res, names.index("paper"))) == [True, True, False]
+    assert list(stats.compared(res, names.index("fast"))) == [True, True, True]
     with pytest.raises(ValueError, match=r"power.scenes\[0\]: setting 'nope'"):
-        power.block_with_defaults({**TINY, "scenes": [{"D_over_d": 2.6, "mu": 0.4,
+        design.block_with_defaults({**TINY, "scenes": [{"D_over_d": 2.6, "mu": 0.4,
                                                        "settings": ["nope"]}]})
 
 
@@ -148,7 +150,7 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
                  "rest_speed": 0.0, "step_impulse_n": 0.1, "step_impulse_t": 0.1,
                  "step_velocity": 1e-3 * (i + 1), "step_sweeps": 10}
            for i, sid in enumerate(b["settings"])}
-    text = power.section(res, acc)
+    text = report.section(res, acc)
     summary = text.split("Columns:")[0]  # the summary table, before the per-scene one
     rows = [ln for ln in summary.splitlines() if ln.startswith("| **") or ln.startswith("| dep")]
     assert rows[0].startswith("| **paper**") and rows[1].startswith("| **fast**")
@@ -161,13 +163,13 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
     assert "fails the deterministic checks: an arch threshold off its static balance" in text
     assert "no new preset" in text
     from pipeclog.figures import style
-    from pipeclog.studies.convergence import (
+    from pipeclog.studies.speed_accuracy import (
         plot,  # the knob panel needs a knob study: power alone here
     )
 
     fig = style.plt.figure()
     axes = [fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)]
-    power.plot_panels(res, acc, axes)
+    figure.plot_panels(res, acc, axes)
     fig.savefig(tmp_path / "f.png")
     fig.savefig("/tmp/tiny_power.png")
     assert plot  # imported: the combined figure's entry point exists
@@ -175,9 +177,9 @@ def test_report_and_figure_from_a_tiny_study(tiny_study, tmp_path):
 
 def test_the_report_also_pairs_every_setting_against_paper(tiny_study, tmp_path):
     b, sets, res = tiny_study
-    assert power.second_view(b) == "paper"
-    assert power.second_view({**b, "reference": "paper"}) is None
-    vs = power.summarize(sets, power.against(b, "paper"))
+    assert design.second_view(b) == "paper"
+    assert design.second_view({**b, "reference": "paper"}) is None
+    vs = stats.summarize(sets, design.against(b, "paper"))
     names = list(vs.setting.values)
     assert list(vs.reference.values) == ["paper"] * 3
     # the reference against paper is minus paper against the reference, on the same pairs
@@ -186,7 +188,7 @@ def test_the_report_also_pairs_every_setting_against_paper(tiny_study, tmp_path)
     # the scene whose own reference was paper reads the same from either side
     fast = names.index("fast")
     assert vs["dJ"].values[fast, 2] == res["dJ"].values[fast, 2]
-    text = power.against_section(vs, None)
+    text = report.against_section(vs, None)
     head = next(ln for ln in text.splitlines() if ln.startswith("| setting"))
     rows = {ln.split("|")[1].strip(): ln for ln in text.splitlines()
             if ln.startswith("| ") and not ln.startswith("| setting")}
@@ -197,12 +199,12 @@ def test_the_report_also_pairs_every_setting_against_paper(tiny_study, tmp_path)
     # verdicts per N are the study's rules on that N's scenes only
     for a in (fast, names.index("dep_fast")):
         for n, mask in ((10, [True, True, False]), (14, [False, False, True])):
-            v = power.verdict(vs, a, mask)
-            if (power.compared(vs, a) & mask).any():
+            v = stats.verdict(vs, a, mask)
+            if (stats.compared(vs, a) & mask).any():
                 assert f"N = {n}: {v}" in rows["**fast**" if a == fast else "dep_fast"]
-    assert "### Against the `paper` preset" in power.section(res, None, vs)
+    assert "### Against the `paper` preset" in report.section(res, None, vs)
     with pytest.raises(ValueError, match="reference 'nope': not one of power.settings"):
-        power.against(b, "nope")
+        design.against(b, "nope")
 
 
 def test_labels_placed_do_not_overlap():
@@ -288,14 +290,14 @@ def test_disk_on_the_plate_stays_at_rest():
 
 
 def test_a_scene_sets_its_trials_and_a_setting_may_cap_them():
-    block = power.block_with_defaults({
+    block = design.block_with_defaults({
         "N": 10, "trials": 100, "chunk": 50,
         "scenes": [{"D_over_d": 2.6, "mu": 0.4}, {"D_over_d": 2.5, "mu": 0.4, "trials": 300},
                    {"D_over_d": 2.7, "mu": 0.3, "trials": 60}],
         "reference": "ref",
         "settings": {"ref": {"solver": "nncg"}, "fine": {"preset": "fine", "trials": 80}},
     })
-    assert [power.trials_of(block, "ref", k) for k in range(3)] == [100, 300, 60]
-    assert [power.trials_of(block, "fine", k) for k in range(3)] == [80, 80, 60]
-    ref_jobs = [j for j in power.jobs(block) if j[0] == "ref" and j[1] == 1]
+    assert [design.trials_of(block, "ref", k) for k in range(3)] == [100, 300, 60]
+    assert [design.trials_of(block, "fine", k) for k in range(3)] == [80, 80, 60]
+    ref_jobs = [j for j in design.jobs(block) if j[0] == "ref" and j[1] == 1]
     assert len(ref_jobs) == 6  # a scene may ask for more trials than the block's default

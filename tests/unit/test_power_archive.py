@@ -1,15 +1,17 @@
-"""The power study's archive (pipeclog.studies.power_archive): finished jobs packed per setting,
-restored exactly as kept, stale ones refused, and the study's statistics unchanged by the trip."""
+"""The power study's archive (pipeclog.studies.power.store): finished jobs packed per setting,
+restored exactly as kept, stale ones refused, and the study's statistics unchanged by the trip;
+the interim report over them (power.interim)."""
 
-import json
 import warnings
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from pipeclog.studies import convergence, power, power_archive
-from pipeclog.studies.power_archive import PowerArchiveError
+from pipeclog.cli.studies import COMMANDS, spec_text
+from pipeclog.studies import runner
+from pipeclog.studies.power import design, interim, stats, store
+from pipeclog.studies.power.store import PowerArchiveError
 
 BLOCK = {
     "N": 10, "trials": 5, "chunk": 3,
@@ -23,33 +25,33 @@ BLOCK = {
 def jobs(tmp_path_factory):
     """The block's four jobs, written where rule power_chunk writes them."""
     root = tmp_path_factory.mktemp("power") / "jobs"
-    b = power.block_with_defaults(BLOCK)
+    b = design.block_with_defaults(BLOCK)
     paths = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for j in power.jobs(b):
-            ds = power.run(power.spec_of(b, *j))
+        for j in design.jobs(b):
+            ds = runner.run_setting(design.spec_of(b, *j), study="power")
             ds.attrs["git_commit"] = "0" * 40  # as a clean checkout would name it
-            paths[power.job_id(*j)] = convergence.write_netcdf(
-                ds, root / f"{power.job_id(*j)}.nc")
+            paths[design.job_id(*j)] = runner.write(
+                ds, root / f"{design.job_id(*j)}.nc")
     return b, paths
 
 
 def test_a_restored_job_is_the_job_as_kept_and_the_study_is_unchanged(jobs, tmp_path):
     b, paths = jobs
-    written = power_archive.pack(paths.values(), tmp_path)
+    written = store.pack(paths.values(), tmp_path)
     assert sorted(p.name for p in written) == ["fast.npz", "ref.npz"]
-    srcs = power_archive.sources(tmp_path)
+    srcs = store.sources(tmp_path)
     assert sorted(srcs) == sorted(paths)
     restored = []
-    for sid, k, c in power.jobs(b):
-        job = power.job_id(sid, k, c)
-        spec = power.spec_of(b, sid, k, c)
-        (npz,) = power_archive.source_of(srcs, job, spec)
-        got = power_archive.restore(npz, job, spec)
+    for sid, k, c in design.jobs(b):
+        job = design.job_id(sid, k, c)
+        spec = design.spec_of(b, sid, k, c)
+        (npz,) = store.source_of(srcs, job, spec)
+        got = store.restore(npz, job, spec)
         want = xr.load_dataset(paths[job])
         assert list(got.trial.values) == list(want.trial.values)
-        for name in convergence.PER_TRIAL:
+        for name in runner.PER_TRIAL:
             np.testing.assert_array_equal(got[name].values,
                                           want[name].values.astype(np.float32).astype(float))
         np.testing.assert_array_equal(got.outcome.values, want.outcome.values)  # exact
@@ -60,8 +62,8 @@ def test_a_restored_job_is_the_job_as_kept_and_the_study_is_unchanged(jobs, tmp_
         assert got.attrs["restored_from"] == f"{sid}.npz"
         assert got.outcome.attrs["units"] == "1" and got.h_p_i.attrs["units"] == "m"
         restored.append(got)
-    a = power.summarize([xr.load_dataset(p) for p in paths.values()], b)
-    r = power.summarize(restored, b)
+    a = stats.summarize([xr.load_dataset(p) for p in paths.values()], b)
+    r = stats.summarize(restored, b)
     for name in ("J", "dJ", "dJ_low", "dJ_high", "discordant", "n_pairs", "mcnemar_p", "cost",
                  "undecided", "max_penetration", "half_width"):
         np.testing.assert_allclose(r[name].values, a[name].values, rtol=1e-6, err_msg=name)
@@ -71,19 +73,19 @@ def test_a_restored_job_is_the_job_as_kept_and_the_study_is_unchanged(jobs, tmp_
 def test_packing_merges_and_a_job_of_another_spec_is_stale(jobs, tmp_path):
     b, paths = jobs
     first, *rest = sorted(paths)
-    power_archive.pack([paths[first]], tmp_path)
-    assert sorted(power_archive.sources(tmp_path)) == [first]
-    power_archive.pack([paths[j] for j in rest], tmp_path)
-    assert sorted(power_archive.sources(tmp_path)) == sorted(paths)  # the first one kept
+    store.pack([paths[first]], tmp_path)
+    assert sorted(store.sources(tmp_path)) == [first]
+    store.pack([paths[j] for j in rest], tmp_path)
+    assert sorted(store.sources(tmp_path)) == sorted(paths)  # the first one kept
     # the preset's settings changed (a new engine default, say): the archived job is stale
-    sid, k, c = next(j for j in power.jobs(b) if power.job_id(*j) == first)
-    spec = power.spec_of(b, sid, k, c)
+    sid, k, c = next(j for j in design.jobs(b) if design.job_id(*j) == first)
+    spec = design.spec_of(b, sid, k, c)
     spec["engine"]["tol"] = spec["engine"]["tol"] / 2
-    assert power_archive.source_of(power_archive.sources(tmp_path), first, spec) == []
+    assert store.source_of(store.sources(tmp_path), first, spec) == []
     with pytest.raises(PowerArchiveError, match="another spec"):
-        power_archive.restore(tmp_path / f"{sid}.npz", first, spec)
+        store.restore(tmp_path / f"{sid}.npz", first, spec)
     changed = {**b, "settings": {**b["settings"], "fast": {"preset": "fast", "tol": 5e-4}}}
-    text = power_archive.status(tmp_path, changed)
+    text = store.status(tmp_path, changed)
     assert "ref: 2 of 2 jobs archived" in text
     assert "fast: 0 of 2 jobs archived, 2 stale" in text and "left: 2 jobs" in text
 
@@ -93,59 +95,62 @@ def test_bad_inputs_are_refused_with_the_reason(jobs, tmp_path):
     job = sorted(paths)[0]
     ds = xr.load_dataset(paths[job])
     ds.attrs["git_commit"] = ds.attrs["git_commit"] + "-dirty"
-    dirty = convergence.write_netcdf(ds, tmp_path / "jobs" / f"{job}.nc")
+    dirty = runner.write(ds, tmp_path / "jobs" / f"{job}.nc")
     with pytest.raises(PowerArchiveError, match="not a committed checkout"):
-        power_archive.pack([dirty], tmp_path / "a")
+        store.pack([dirty], tmp_path / "a")
     assert not (tmp_path / "a").exists()  # nothing written
-    misnamed = convergence.write_netcdf(xr.load_dataset(paths[job]), tmp_path / "x" / "y.nc")
+    misnamed = runner.write(xr.load_dataset(paths[job]), tmp_path / "x" / "y.nc")
     with pytest.raises(PowerArchiveError, match="scene<k>-chunk<c>"):
-        power_archive.pack([misnamed], tmp_path / "a")
-    power_archive.pack([paths[job]], tmp_path / "a")
+        store.pack([misnamed], tmp_path / "a")
+    store.pack([paths[job]], tmp_path / "a")
     npz = next((tmp_path / "a").glob("*.npz"))
-    spec = power.spec_of(b, *next(j for j in power.jobs(b) if power.job_id(*j) == job))
+    spec = design.spec_of(b, *next(j for j in design.jobs(b) if design.job_id(*j) == job))
     with pytest.raises(PowerArchiveError, match="holds no job fast/scene9-chunk0"):
-        power_archive.restore(npz, "fast/scene9-chunk0", spec)
+        store.restore(npz, "fast/scene9-chunk0", spec)
     npz.write_bytes(npz.read_bytes()[:100])
     with pytest.raises(PowerArchiveError, match="corrupt or incomplete"):
-        power_archive.restore(npz, job, spec)
+        store.restore(npz, job, spec)
 
 
 def _first_job(b):
     """(setting, job id, spec) of the block's first job."""
-    sid, k, c = power.jobs(b)[0]
-    return sid, power.job_id(sid, k, c), power.spec_of(b, sid, k, c)
+    sid, k, c = design.jobs(b)[0]
+    return sid, design.job_id(sid, k, c), design.spec_of(b, sid, k, c)
 
 
 def test_the_run_command_restores_from_the_archive(jobs, tmp_path):
     b, paths = jobs
-    power_archive.pack(paths.values(), tmp_path / "a")
+    store.pack(paths.values(), tmp_path / "a")
     sid, job, spec = _first_job(b)
     out = tmp_path / "out.nc"
-    assert power.main(["run", "--spec", json.dumps(spec), "--out", str(out), "--from-archive",
-                       str(tmp_path / "a" / f"{sid}.npz"), "--job", job]) == 0
+    block = tmp_path / "block.json"  # as rule study_block writes it
+    block.write_text(spec_text(b))
+    run = ["run", "--block", str(block), "--job", job, "--from-archive",
+           str(tmp_path / "a" / f"{sid}.npz")]
+    assert COMMANDS["power"]([*run, "--seed", str(spec["seed"]), "--out", str(out)]) == 0
     got = xr.load_dataset(out)
     assert got.attrs["restored_from"] == f"{sid}.npz"
+    assert got.attrs["spec"] == xr.load_dataset(paths[job]).attrs["spec"]
     np.testing.assert_array_equal(got.outcome.values, xr.load_dataset(paths[job]).outcome.values)
-    spec["seed"] += 1  # not the job archived: refused, nothing written
+    # another seed: not the job archived, refused, nothing written
     out2 = tmp_path / "out2.nc"
-    assert power.main(["run", "--spec", json.dumps(spec), "--out", str(out2), "--from-archive",
-                       str(tmp_path / "a" / f"{sid}.npz"), "--job", job]) == 2
+    assert COMMANDS["power"]([*run, "--seed", str(spec["seed"] + 1), "--out", str(out2)]) == 2
     assert not out2.exists()
 
 
 def test_packing_leaves_out_restored_jobs(jobs, tmp_path):
     b, paths = jobs
-    power_archive.pack(paths.values(), tmp_path / "a")
+    store.pack(paths.values(), tmp_path / "a")
     sid, job, spec = _first_job(b)
-    restored = convergence.write_netcdf(
-        power_archive.restore(tmp_path / "a" / f"{sid}.npz", job, spec),
+    restored = runner.write(
+        store.restore(tmp_path / "a" / f"{sid}.npz", job, spec),
         tmp_path / "run" / f"{job}.nc")
     skipped: list = []
-    assert power_archive.pack([restored], tmp_path / "b", skipped=skipped) == []
+    assert store.pack([restored], tmp_path / "b", skipped=skipped) == []
     assert skipped == [str(restored)] and not (tmp_path / "b").exists()
     # packed again with the archive it came from, the entry keeps its original attributes
-    power_archive.pack([restored, paths[job]], tmp_path / "a")
-    entry = next(e for e in power_archive.load_index(tmp_path / "a" / f"{sid}.json")["jobs"]
+    store.pack([restored, paths[job]], tmp_path / "a")
+    entry = next(e for e in store.load_index(tmp_path / "a" / f"{sid}.json")["jobs"]
                  if e["job"] == job)
     assert "restored_from" not in entry["attrs"]
 
@@ -153,9 +158,9 @@ def test_packing_leaves_out_restored_jobs(jobs, tmp_path):
 def test_interim_summarizes_the_archived_jobs_and_names_the_missing(jobs, tmp_path):
     b, paths = jobs
     first = sorted(paths)[:3]  # three of the four jobs: one chunk of one setting missing
-    power_archive.pack([paths[j] for j in first], tmp_path)
+    store.pack([paths[j] for j in first], tmp_path)
     (missing,) = sorted(set(paths) - set(first))
-    text, res = power_archive.interim(tmp_path, b)
+    text, res = interim.interim(tmp_path, b)
     assert f"Missing: {missing.replace('-chunk', ' chunk ')}." in text
     assert "3 of 4 jobs archived" in text
     sid = missing.split("/")[0]
@@ -164,24 +169,24 @@ def test_interim_summarizes_the_archived_jobs_and_names_the_missing(jobs, tmp_pa
     assert int(res["n_pairs"].values[a, 0]) == have
     assert res.attrs["trials_of_asked"] == f"{5 + have} of 10"
     # with every job the interim numbers are the report's
-    power_archive.pack([paths[missing]], tmp_path)
-    _, full = power_archive.interim(tmp_path, b)
-    want = power.summarize([xr.load_dataset(p) for p in paths.values()], b)
+    store.pack([paths[missing]], tmp_path)
+    _, full = interim.interim(tmp_path, b)
+    want = stats.summarize([xr.load_dataset(p) for p in paths.values()], b)
     np.testing.assert_array_equal(full["J"].values, want["J"].values)
     np.testing.assert_array_equal(full["dJ"].values, want["dJ"].values)
     with pytest.raises(PowerArchiveError, match="holds no job"):
-        power_archive.interim(tmp_path / "empty", b)
+        interim.interim(tmp_path / "empty", b)
 
 
 def test_interim_against_another_setting_pairs_the_same_jobs(jobs, tmp_path):
     b, paths = jobs
-    power_archive.pack(paths.values(), tmp_path)
-    text, res = power_archive.interim(tmp_path, b, reference="fast")
+    store.pack(paths.values(), tmp_path)
+    text, res = interim.interim(tmp_path, b, reference="fast")
     assert "paired against `fast`" in text and "Missing: none." in text
-    flipped = power_archive.interim(tmp_path, b)[1]
+    flipped = interim.interim(tmp_path, b)[1]
     a_ref, a_fast = (list(res.setting.values).index(s) for s in ("ref", "fast"))
     # ref against fast is minus fast against ref, on the same pairs
     assert res["dJ"].values[a_ref, 0] == pytest.approx(-flipped["dJ"].values[a_fast, 0])
     assert res["n_pairs"].values[a_ref, 0] == flipped["n_pairs"].values[a_fast, 0]
     with pytest.raises(PowerArchiveError, match="not one of power.settings"):
-        power_archive.interim(tmp_path, b, reference="nope")
+        interim.interim(tmp_path, b, reference="nope")

@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from pipeclog.pipeline import campaign, configs, costs, grid
-from pipeclog.studies import bench
+from pipeclog.studies.bench import projection as bench
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -1,4 +1,5 @@
-"""Estimators of pipeclog.stats.intervals against known answers: binomial coverage, known thresholds."""
+"""Estimators of pipeclog.stats.intervals against known answers: binomial coverage, known
+thresholds."""
 
 import numpy as np
 import pytest

@@ -17,7 +17,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from pipeclog.studies import convergence as conv
+from pipeclog.studies.convergence import design as conv
 
 ROOT = Path(__file__).resolve().parents[2]
 CI = ROOT / "config" / "ci.yaml"
@@ -86,8 +86,9 @@ def test_packed_jobs_are_restored_elsewhere_and_stale_ones_rerun(tmp_path):
     cfg = _power_config(tmp_path, {**POWER_BLOCK, "archive": str(archive)}, "one")
     first = tmp_path / "first"
     snakemake(first, "power_pack", "-c2", configfile=cfg)
-    assert sorted(p.name for p in archive.iterdir()) == ["fast.json", "fast.npz", "ref.json",
-                                                       "ref.npz"]
+    # each setting's archive and the folder's checksums (data/cache.py)
+    assert sorted(p.name for p in archive.iterdir()) == ["SHA256SUMS", "fast.json", "fast.npz",
+                                                       "ref.json", "ref.npz"]
     jobs = first / "results" / "ci" / "power" / "jobs"
     # another directory (a fresh clone): both jobs come from the archive
     second = tmp_path / "second"

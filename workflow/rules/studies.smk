@@ -28,7 +28,8 @@ rule contact_model_table:
     conda:
         "../../envs/environment.yaml"
     shell:
-        "python -m pipeclog.studies.contact --sweeps {input} --out {output} > {log} 2>&1"
+        "python -m pipeclog.cli contact-table --sweeps {input} --out {output}"
+        " > {log} 2>&1"
 
 
 rule contact_model:

@@ -35,6 +35,8 @@ ELSEWHERE = {
     "simulate-chunk": "workflow", "aggregate": "workflow", "provenance": "workflow",
     "archive": "campaign", "decide": "campaign", "publish": "campaign",
     "probe": "outputs", "figure": "outputs", "check": "outputs",
+    "bench": "studies", "convergence": "studies", "power": "studies", "accuracy": "studies",
+    "power-archive": "studies", "contact-table": "studies",
 }
 
 

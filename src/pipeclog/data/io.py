@@ -114,10 +114,21 @@ class VarSpec:
 
 
 @functools.cache
-def registry() -> dict[str, VarSpec]:
-    """name -> VarSpec for every coordinate and variable of variables.yaml."""
-    text = resources.files("pipeclog.data").joinpath("variables.yaml").read_text()
-    table = yaml.safe_load(text)
+def _tables() -> dict:
+    return yaml.safe_load(resources.files("pipeclog.data").joinpath("variables.yaml").read_text())
+
+
+@functools.cache
+def registry(study: str | None = None) -> dict[str, VarSpec]:
+    """name -> VarSpec for every coordinate and variable of variables.yaml; with ``study``,
+    for every variable of that kind of study dataset (section ``studies``: the datasets of
+    pipeclog.studies, which give some of the sweeps' names other dims and meanings)."""
+    table = _tables()
+    if study is not None:
+        entries = table["studies"][study]["variables"]
+        return {name: VarSpec(name=name, dims=tuple(e.get("dims", ())), units=str(e["units"]),
+                              long_name=str(e["long_name"]), dtype=str(e["dtype"]),
+                              group=study) for name, e in entries.items()}
     out = {}
     for section, is_coord in (("coordinates", True), ("variables", False)):
         for name, entry in table[section].items():
@@ -136,12 +147,13 @@ def registry() -> dict[str, VarSpec]:
     return out
 
 
-def spec(name: str) -> VarSpec:
+def spec(name: str, study: str | None = None) -> VarSpec:
     try:
-        return registry()[name]
+        return registry(study)[name]
     except KeyError:
         raise KeyError(
-            f"variable {name!r} is not in pipeclog/data/variables.yaml: add it there (units, "
+            f"variable {name!r} is not in pipeclog/data/variables.yaml"
+            + (f" (studies.{study})" if study else "") + ": add it there (units, "
             "long_name, dims, dtype, group) before writing it"
         ) from None
 
@@ -175,7 +187,18 @@ def data_dictionary() -> str:
         dims = ", ".join(s.dims) if s.dims else "(scalar)"
         group = "coordinate" if s.is_coordinate else s.group
         out.append(f"| `{name}` | {dims} | {s.units} | {s.dtype} | {group} | {meaning} |")
-    return "\n".join(out) + "\n"
+    studies = _tables().get("studies") or {}
+    if studies:
+        out += ["", "## Study datasets", "",
+                "The speed-accuracy studies (`pipeclog.studies`) write datasets of their own,",
+                "per scene and setting, one table per kind of file (section `studies`).", ""]
+    for study, entry in studies.items():
+        out += [f"### {study}", "", str(entry["description"]), "",
+                "| name | dims | units | dtype | meaning |", "|---|---|---|---|---|"]
+        out += [f"| `{name}` | {', '.join(s.dims) if s.dims else '(scalar)'} | {s.units} | "
+                f"{s.dtype} | {s.long_name} |" for name, s in registry(study).items()]
+        out.append("")
+    return "\n".join(out).rstrip("\n") + "\n"
 
 
 def ragged_pairs() -> dict[str, str]:
@@ -183,17 +206,18 @@ def ragged_pairs() -> dict[str, str]:
     return {n: s.sample_dimension for n, s in registry().items() if s.sample_dimension}
 
 
-def annotate(ds: xr.Dataset) -> xr.Dataset:
-    """Set every variable's and coordinate's CF attributes from the registry (in place)."""
+def annotate(ds: xr.Dataset, study: str | None = None) -> xr.Dataset:
+    """Set every variable's and coordinate's CF attributes from the registry (in place);
+    ``study``: from that study table's (section ``studies``)."""
     for name in list(ds.variables):
-        ds[name].attrs.update(spec(str(name)).attrs)
+        ds[name].attrs.update(spec(str(name), study).attrs)
     return ds
 
 
-def _encoding(ds: xr.Dataset, fill_integers: bool) -> dict:
+def _encoding(ds: xr.Dataset, fill_integers: bool, study: str | None = None) -> dict:
     enc = {}
     for name, var in ds.variables.items():
-        s = spec(str(name))
+        s = spec(str(name), study)
         e = {"dtype": np.dtype(s.dtype)}
         padded = fill_integers and "trial" in var.dims and var.ndim > 1
         if s.dtype in NETCDF_FILL and padded and not s.is_coordinate:
@@ -218,21 +242,23 @@ def _temporary(path: Path) -> str:
     return tmp
 
 
-def write_dataset(ds: xr.Dataset, path, fill_integers: bool | None = None) -> Path:
+def write_dataset(ds: xr.Dataset, path, fill_integers: bool | None = None,
+                  study: str | None = None) -> Path:
     """Write ``ds`` atomically to ``path`` (netCDF4): temporary file, fsync, rename.
 
-    Attributes come from the registry. ``fill_integers`` (default: True for files with a
-    ``D_over_d`` dimension, i.e. sweeps) gives integer per-trial variables a ``_FillValue``
-    (the only ones that can have missing values).
+    Attributes come from the registry (``study``: that study table of it). ``fill_integers``
+    (default: True for files with a ``D_over_d`` dimension, i.e. sweeps) gives integer
+    per-trial variables a ``_FillValue`` (the only ones that can have missing values).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    annotate(ds)
+    annotate(ds, study)
     if fill_integers is None:
         fill_integers = "D_over_d" in ds.dims
     tmp = _temporary(path)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=_encoding(ds, fill_integers))
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4",
+                     encoding=_encoding(ds, fill_integers, study))
         with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, path)

@@ -12,7 +12,8 @@ contact arrays unpacked per clog.
 
 Units are those of the dataset (SI, ``variables.yaml``; the data dictionary
 ``src/pipeclog/data/variables.md`` lists them); J, its interval and the counts follow the one
-definition of ``pipeclog.stats.intervals.outcome_counts`` (healthy decided trials). The dataset itself
+definition of ``pipeclog.stats.intervals.outcome_counts`` (healthy decided trials). The
+dataset itself
 is ``sweep.dataset`` (xarray, loaded into memory). A missing, corrupt or foreign file raises
 ``pipeclog.data.io.DatasetError`` naming it.
 """

@@ -30,7 +30,7 @@ variables:
   settled:  {dims: [trial], units: "1", long_name: 1 if the bed came to rest before the deposition cap, dtype: i1, group: core}
   max_penetration: {dims: [trial], units: m, long_name: largest interpenetration of any contact, dtype: f8, group: core}
   max_residual: {dims: [trial], units: "1", long_name: largest final Gauss-Seidel residual of any step, dtype: f8, group: core}
-  max_complementarity: {dims: [trial], units: "1", long_name: "largest complementarity residual of any step's contact law relative to the impulse scale (engine.core.complementarity_residual)", dtype: f8, group: core}
+  max_complementarity: {dims: [trial], units: "1", long_name: "largest complementarity residual of any step's contact law relative to the impulse scale (engine.local.complementarity_residual)", dtype: f8, group: core}
   max_complementarity_discharge: {dims: [trial], units: "1", long_name: "largest complementarity residual of a discharge step relative to the impulse scale", dtype: f8, group: core}
   cap_hits: {dims: [trial], units: "1", long_name: discharge steps whose Gauss-Seidel hit the iteration cap, dtype: i4, group: core}
   iterations_mean: {dims: [trial], units: "1", long_name: mean Gauss-Seidel sweeps per step, dtype: f8, group: core}
@@ -110,3 +110,137 @@ variables:
   frame_contact_fn: {dims: [frame_contact], units: N m-1, long_name: normal force of a contact per unit disk thickness, dtype: f8, group: probe}
   frame_contact_ft: {dims: [frame_contact], units: N m-1, long_name: "signed tangential force along t = (n_y, -n_x) per unit disk thickness", dtype: f8, group: probe}
   frame_contact_lag: {dims: [frame], units: "1", long_name: "steps before the snapshot its contacts come from (0; > 0 only for a final state whose last step lost its contacts to a departing disk)", dtype: i4, group: probe}
+
+# ---- the speed-accuracy studies (pipeclog.studies): datasets of their own, per scene and
+# setting rather than per grid point, which give some of the names above other dims and
+# meanings (an outcome as a float with NaN, J per setting and scene, a scene's mu): one table
+# per kind of file (io.registry(<kind>); written by io.write_dataset(..., study=<kind>)).
+# Dims are the file's own; an entry `*run_x` or `<<: *run_x` is the runs' variable x (the
+# same units and long_name), in the study dataset stacked over setting.
+studies:
+  runs:
+    description: "One setting's trials at every scene of a study (pipeclog.studies.runner): results/<name>/convergence/settings/<setting>.nc, and a power job (one scene, one chunk of trials) results/<name>/power/jobs/<setting>/scene<k>-chunk<c>.nc, also as restored from the power archive."
+    variables:
+      scene:                  &run_scene {dims: [scene], units: "1", long_name: "scene index", dtype: i8}
+      trial:                  &run_trial {dims: [trial], units: "1", long_name: "trial index (same seeds in every setting)", dtype: i8}
+      D_over_d:               &run_D_over_d {dims: [scene], units: "1", long_name: "pipe width over disk diameter", dtype: f8}
+      mu:                     &run_mu {dims: [scene], units: "1", long_name: "friction coefficient", dtype: f8}
+      outcome:                &run_outcome {dims: [scene, trial], units: "1", long_name: "0 flowed, 1 clogged, 2 undecided", dtype: f8}
+      arch_found:             &run_arch_found {dims: [scene, trial], units: "1", long_name: "a spanning arch was found (clogged trials)", dtype: f8}
+      theta_left:             &run_theta_left {dims: [scene, trial], units: "rad", long_name: "arch angle on the left wall side", dtype: f8}
+      theta_right:            &run_theta_right {dims: [scene, trial], units: "rad", long_name: "arch angle on the right wall side", dtype: f8}
+      max_penetration:        &run_max_penetration {dims: [scene, trial], units: "m", long_name: "largest interpenetration of the trial", dtype: f8}
+      max_residual:           &run_max_residual {dims: [scene, trial], units: "1", long_name: "largest Gauss-Seidel residual at a convergence test (Quad norm)", dtype: f8}
+      max_residual_discharge: &run_max_residual_discharge {dims: [scene, trial], units: "1", long_name: "same, discharge only", dtype: f8}
+      cap_hits:               &run_cap_hits {dims: [scene, trial], units: "1", long_name: "discharge steps that hit the sweep cap max_iter", dtype: f8}
+      cap_hits_settle:        &run_cap_hits_settle {dims: [scene, trial], units: "1", long_name: "deposition steps that hit the sweep cap max_iter", dtype: f8}
+      settled:                &run_settled {dims: [scene, trial], units: "1", long_name: "the bed came to rest before the deposition cap", dtype: f8}
+      iterations_mean:        &run_iterations_mean {dims: [scene, trial], units: "1", long_name: "Gauss-Seidel sweeps per step, mean over the trial", dtype: f8}
+      t_end:                  &run_t_end {dims: [scene, trial], units: "s", long_name: "discharge time at the end of the trial", dtype: f8}
+      h_p_i:                  &run_h_p_i {dims: [scene, trial], units: "m", long_name: "bed height at the plate's removal", dtype: f8}
+      phi_b:                  &run_phi_b {dims: [scene, trial], units: "1", long_name: "packing fraction of the bed at the plate's removal", dtype: f8}
+      cpu_seconds:            &run_cpu_seconds {dims: [scene], units: "s", long_name: "CPU time of the scene's batch (one thread: core-seconds)", dtype: f8}
+      wall_seconds:           &run_wall_seconds {dims: [scene], units: "s", long_name: "wall time of the scene's batch", dtype: f8}
+  convergence:
+    description: "The knob screening's study dataset (pipeclog.studies.convergence.stats.summarize): results/<name>/convergence/convergence.nc, the runs of every setting stacked over setting, and per setting and scene or per setting the summaries."
+    variables:
+      setting:                {dims: [setting], units: "1", long_name: "setting id: baseline, reference, <knob>-<value>, extra-<k> or preset-<name>", dtype: object}
+      scene:                  *run_scene
+      trial:                  *run_trial
+      D_over_d:               *run_D_over_d
+      mu:                     *run_mu
+      knob:                   {dims: [setting], units: "1", long_name: "what the setting changes: baseline, reference, extra, preset or a knob's name", dtype: object}
+      value:                  {dims: [setting], units: "1", long_name: "the knob's value as printed (the preset's name for a preset)", dtype: object}
+      label:                  {dims: [setting], units: "1", long_name: "the setting as the tables name it", dtype: object}
+      outcome:                {<<: *run_outcome, dims: [setting, scene, trial]}
+      arch_found:             {<<: *run_arch_found, dims: [setting, scene, trial]}
+      theta_left:             {<<: *run_theta_left, dims: [setting, scene, trial]}
+      theta_right:            {<<: *run_theta_right, dims: [setting, scene, trial]}
+      max_penetration:        {<<: *run_max_penetration, dims: [setting, scene, trial]}
+      max_residual:           {<<: *run_max_residual, dims: [setting, scene, trial]}
+      max_residual_discharge: {<<: *run_max_residual_discharge, dims: [setting, scene, trial]}
+      cap_hits:               {<<: *run_cap_hits, dims: [setting, scene, trial]}
+      cap_hits_settle:        {<<: *run_cap_hits_settle, dims: [setting, scene, trial]}
+      settled:                {<<: *run_settled, dims: [setting, scene, trial]}
+      iterations_mean:        {<<: *run_iterations_mean, dims: [setting, scene, trial]}
+      t_end:                  {<<: *run_t_end, dims: [setting, scene, trial]}
+      h_p_i:                  {<<: *run_h_p_i, dims: [setting, scene, trial]}
+      phi_b:                  {<<: *run_phi_b, dims: [setting, scene, trial]}
+      cpu_seconds:            {<<: *run_cpu_seconds, dims: [setting, scene]}
+      wall_seconds:           {<<: *run_wall_seconds, dims: [setting, scene]}
+      J:                      {dims: [setting, scene], units: "1", long_name: "clogging probability (clogged / decided)", dtype: f8}
+      J_low:                  {dims: [setting, scene], units: "1", long_name: "Wilson 95% lower limit of J", dtype: f8}
+      J_high:                 {dims: [setting, scene], units: "1", long_name: "Wilson 95% upper limit", dtype: f8}
+      n_clogged:              {dims: [setting, scene], units: "1", long_name: "clogged trials", dtype: i8}
+      n_decided:              {dims: [setting, scene], units: "1", long_name: "decided trials", dtype: i8}
+      undecided_share:        {dims: [setting, scene], units: "1", long_name: "share of undecided trials", dtype: f8}
+      theta_mean:             {dims: [setting, scene], units: "deg", long_name: "mean arch angle (theta_left + theta_right)/2, clogged trials", dtype: f8}
+      penetration_max:        {dims: [setting, scene], units: "m", long_name: "largest interpenetration", dtype: f8}
+      residual_max:           {dims: [setting, scene], units: "1", long_name: "largest solver residual (Quad norm)", dtype: f8}
+      core_seconds_per_trial: {dims: [setting, scene], units: "s", long_name: "core-seconds per trial", dtype: f8}
+      dJ_ref:                 {dims: [setting, scene], units: "1", long_name: "J - J_ref", dtype: f8}
+      dJ_ref_low:             {dims: [setting, scene], units: "1", long_name: "Newcombe 95% lower limit of J - J_ref", dtype: f8}
+      dJ_ref_high:            {dims: [setting, scene], units: "1", long_name: "Newcombe 95% upper limit of J - J_ref", dtype: f8}
+      error:                  {dims: [setting], units: "1", long_name: "mean over scenes of |J - J_ref|", dtype: f8}
+      error_low:              {dims: [setting], units: "1", long_name: "bootstrap 95% lower limit of error", dtype: f8}
+      error_high:             {dims: [setting], units: "1", long_name: "bootstrap 95% upper limit of error", dtype: f8}
+      error_floor:            {dims: [setting], units: "1", long_name: "error expected from sampling alone (permutation median)", dtype: f8}
+      error_p:                {dims: [setting], units: "1", long_name: "paired permutation p-value of error", dtype: f8}
+      error_base:             {dims: [setting], units: "1", long_name: "mean over scenes of |J - J_baseline|", dtype: f8}
+      error_base_low:         {dims: [setting], units: "1", long_name: "bootstrap 95% lower limit of error_base", dtype: f8}
+      error_base_high:        {dims: [setting], units: "1", long_name: "bootstrap 95% upper limit of error_base", dtype: f8}
+      error_base_floor:       {dims: [setting], units: "1", long_name: "error_base expected from sampling alone (permutation median)", dtype: f8}
+      error_base_p:           {dims: [setting], units: "1", long_name: "paired permutation p-value of error_base", dtype: f8}
+      flip_ref:               {dims: [setting], units: "1", long_name: "share of paired trials whose outcome differs from the reference's", dtype: f8}
+      flip_ref_indep:         {dims: [setting], units: "1", long_name: "flip_ref expected if the two were independent", dtype: f8}
+      flip_base:              {dims: [setting], units: "1", long_name: "share of paired trials whose outcome differs from the baseline's", dtype: f8}
+      flip_base_indep:        {dims: [setting], units: "1", long_name: "flip_base expected if the two were independent", dtype: f8}
+      scenes_beyond:          {dims: [setting], units: "1", long_name: "scenes whose Newcombe interval of J - J_ref excludes 0", dtype: f8}
+      theta_all:              {dims: [setting], units: "deg", long_name: "mean arch angle over every clogged trial", dtype: f8}
+      theta_all_se:           {dims: [setting], units: "deg", long_name: "standard error of theta_all", dtype: f8}
+      theta_dev_ref:          {dims: [setting], units: "deg", long_name: "mean over scenes of |theta_mean - theta_mean_ref|", dtype: f8}
+      penetration_over_d:     {dims: [setting], units: "1", long_name: "largest interpenetration over d", dtype: f8}
+      residual_median:        {dims: [setting], units: "1", long_name: "median over trials of max_residual", dtype: f8}
+      residual_all_max:       {dims: [setting], units: "1", long_name: "largest max_residual", dtype: f8}
+      cap_hit_share:          {dims: [setting], units: "1", long_name: "share of trials with a discharge step at the sweep cap", dtype: f8}
+      cap_hits_mean:          {dims: [setting], units: "1", long_name: "discharge steps at the sweep cap per trial", dtype: f8}
+      undecided_all:          {dims: [setting], units: "1", long_name: "share of undecided trials, all scenes", dtype: f8}
+      cost:                   {dims: [setting], units: "s", long_name: "core-seconds per trial, all scenes", dtype: f8}
+      iterations_mean_all:    {dims: [setting], units: "1", long_name: "Gauss-Seidel sweeps per step", dtype: f8}
+      pareto:                 {dims: [setting], units: "1", long_name: "on the Pareto front of (cost, error)", dtype: i1}
+      engine_settings:        &engine_settings {dims: [setting], units: "1", long_name: "engine settings of the setting (JSON, step caps included)", dtype: object}
+  power:
+    description: "The power study's dataset (pipeclog.studies.power.stats.summarize): results/<name>/power/power.nc, and power_against_<setting>.nc (the same jobs paired against another setting); per setting and scene, against the scene's reference on the pairs of trials decided in both."
+    variables:
+      setting:         {dims: [setting], units: "1", long_name: "setting id (a key of the power block's settings)", dtype: object}
+      scene:           {dims: [scene], units: "1", long_name: "scene index", dtype: i8}
+      D_over_d:        {dims: [scene], units: "1", long_name: "pipe width over disk diameter", dtype: f8}
+      mu:              {dims: [scene], units: "1", long_name: "friction coefficient", dtype: f8}
+      N:               {dims: [scene], units: "1", long_name: "number of disks at the scene", dtype: i8}
+      reference:       {dims: [scene], units: "1", long_name: "the setting the scene's trials are paired against", dtype: object}
+      n_pairs:         {dims: [setting, scene], units: "1", long_name: "pairs of trials decided in both the setting and the reference", dtype: f8}
+      J:               {dims: [setting, scene], units: "1", long_name: "clogging probability (clogged / decided)", dtype: f8}
+      J_low:           {dims: [setting, scene], units: "1", long_name: "Wilson 95% lower limit of J", dtype: f8}
+      J_high:          {dims: [setting, scene], units: "1", long_name: "Wilson 95% upper limit of J", dtype: f8}
+      J_ref:           {dims: [setting, scene], units: "1", long_name: "the reference's J on the same pairs", dtype: f8}
+      dJ:              {dims: [setting, scene], units: "1", long_name: "J - J_ref on the paired trials", dtype: f8}
+      dJ_low:          {dims: [setting, scene], units: "1", long_name: "Newcombe paired 95% lower limit of dJ", dtype: f8}
+      dJ_high:         {dims: [setting, scene], units: "1", long_name: "Newcombe paired 95% upper limit of dJ", dtype: f8}
+      half_width:      {dims: [setting, scene], units: "1", long_name: "half the width of the dJ interval", dtype: f8}
+      discordant:      {dims: [setting, scene], units: "1", long_name: "share of pairs whose outcomes differ", dtype: f8}
+      discordant_low:  {dims: [setting, scene], units: "1", long_name: "Wilson 95% lower limit of the discordant share", dtype: f8}
+      discordant_high: {dims: [setting, scene], units: "1", long_name: "Wilson 95% upper limit of the discordant share", dtype: f8}
+      mcnemar_p:       {dims: [setting, scene], units: "1", long_name: "exact McNemar p-value of dJ = 0", dtype: f8}
+      trials_needed:   {dims: [setting, scene], units: "1", long_name: "pairs needed for the target half-width at this discordance", dtype: f8}
+      cost:            {dims: [setting, scene], units: "s", long_name: "CPU time per trial, one thread (core-seconds per trial)", dtype: f8}
+      max_penetration: {dims: [setting, scene], units: "m", long_name: "largest interpenetration over the trials", dtype: f8}
+      undecided:       {dims: [setting, scene], units: "1", long_name: "share of the setting's trials left undecided", dtype: f8}
+      theta_shift:     {dims: [setting, scene], units: "degree", long_name: "mean arch angle minus the reference's (clogged trials with an arch)", dtype: f8}
+      phi_b_shift:     {dims: [setting, scene], units: "1", long_name: "mean packing fraction minus the reference's (paired trials)", dtype: f8}
+      ks_phi_b_D:      {dims: [setting, scene], units: "1", long_name: "two-sample KS statistic of phi_b against the reference", dtype: f8}
+      ks_phi_b_p:      {dims: [setting, scene], units: "1", long_name: "KS p-value of phi_b", dtype: f8}
+      ks_h_p_i_D:      {dims: [setting, scene], units: "1", long_name: "two-sample KS statistic of h_p_i against the reference", dtype: f8}
+      ks_h_p_i_p:      {dims: [setting, scene], units: "1", long_name: "KS p-value of h_p_i", dtype: f8}
+      ks_theta_D:      {dims: [setting, scene], units: "1", long_name: "two-sample KS statistic of theta against the reference", dtype: f8}
+      ks_theta_p:      {dims: [setting, scene], units: "1", long_name: "KS p-value of theta", dtype: f8}
+      engine_settings: *engine_settings

@@ -9,7 +9,7 @@ and are filled for clogged trials only (NaN, -1 or a count of 0 otherwise).
 Inputs of one trial: ``disk[n, 5]`` (final x, y (m), alive, t_f (s), y at release (m)) and the
 final contacts ``contacts[m, 6] = (i, j, n_x, n_y, f_n, f_t)`` with j = -1 the left wall
 (x = 0), -2 the right wall (x = D), -3 the base plate, forces per metre of disk thickness
-(N/m), n from antagonist j to candidate i (engine/core.py).
+(N/m), n from antagonist j to candidate i (engine/contacts.py).
 
 Definitions (Zhou et al., Fig. 1(d), Eq. 1, Fig. 5 and the supplement):
 
@@ -52,7 +52,7 @@ from pipeclog.model.settings import QUIET_SPEED
 
 GROUPS = ("core", "arch", "bulk")
 
-LEFT, RIGHT, BASE = -1, -2, -3  # antagonist ids of the obstacles (engine/core.py)
+LEFT, RIGHT, BASE = -1, -2, -3  # antagonist ids of the obstacles (engine/state.py)
 FORCE_EPS = 1e-3  # a contact carries force if f_n > FORCE_EPS * (weight of one disk)
 KIND_DISK, KIND_WALL = 0, 1
 

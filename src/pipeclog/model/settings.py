@@ -21,11 +21,11 @@ LMGC90_QUAD_FLOOR = 1e-18
 QUIET_SPEED = 1e-3  # m/s: largest disk speed at the plate's removal for a healthy trial
 
 ORDERS = {"detection": 0, "reversed": 1, "shuffled": 2, "symmetric": 3}
-# Gauss-Seidel stopping tests (engine/core.py): LMGC90's QuadDV alone, or its whole 'Quad'
+# Gauss-Seidel stopping tests (engine/nlgs.py): LMGC90's QuadDV alone, or its whole 'Quad'
 # test (QuadDV, QuadDVR and |MeanDVoR| each below tol)
 # or the step's complementarity residual below residual_tol (the measure nncg and newton stop on)
 STOP_TESTS = {"quad_dv": 0, "quad": 1, "residual": 2}
-# contact solvers (engine/core.py step): nonlinear Gauss-Seidel with the stopping test above,
+# contact solvers (engine/step.py): nonlinear Gauss-Seidel with the stopping test above,
 # or nonsmooth nonlinear conjugate gradient on its sweeps to residual_tol (engine/nncg.py), or
 # those sweeps handed over to a proximal semismooth Newton method when they stall
 # (engine/newton.py)
@@ -183,6 +183,21 @@ class EngineSettings:
         own = {n: getattr(self, f"deposition_{n}") for n in PHASE_SETTINGS}
         return self.replace(**{n: v for n, v in own.items() if v is not None},
                             **{f"deposition_{n}": None for n in PHASE_SETTINGS})
+
+    def with_caps_scaled_from(self, base: EngineSettings, keep=()) -> EngineSettings:
+        """These settings with ``base``'s step caps stretched to the same simulated durations
+        (a study's setting made from a preset whose dt it changes): the discharge's cap by
+        the discharge's dt, base.max_discharge_steps base.dt / dt (at least 1), the
+        deposition's by the deposition's dt, which is what the settle phase runs at. A cap
+        named in ``keep`` (the setting's own overrides) stays as it is."""
+        s = self
+        if "max_discharge_steps" not in keep:
+            s = s.replace(max_discharge_steps=max(1, round(base.max_discharge_steps * base.dt
+                                                           / s.dt)))
+        if "max_settle_steps" not in keep:
+            s = s.replace(max_settle_steps=round(base.max_settle_steps * base.deposition().dt
+                                                 / s.deposition().dt))
+        return s
 
     def as_dict(self) -> dict:
         out = dataclasses.asdict(self)

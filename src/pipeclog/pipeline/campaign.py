@@ -122,7 +122,8 @@ def status(archive_dir, parts, projected: dict | None = None,
                 old = _stale_hashes(cp, hashes.get(part))
                 held = (f"; its checkpoint is STALE (settings hash {', '.join(sorted(old))}): "
                         "delete its three files" if old else
-                        f"; its checkpoint holds {len(archive.load_index(cp)['chunks'])} finished chunks")
+                        f"; its checkpoint holds {len(archive.load_index(cp)['chunks'])} "
+                        "finished chunks")
             lines.append(f"{part}: not archived" + (f", ~{cost:.2f} core-hours projected"
                                                     if cost is not None else "") + held)
             continue

@@ -247,7 +247,8 @@ def check_config(config: dict) -> dict:
                 )
         grid_keys = {(coordinate_key(x), coordinate_key(m), int(n)) for x, m, n in points(sweep)}
         for e in sweep.get("extra_trials", []):
-            if (coordinate_key(e["D_over_d"]), coordinate_key(e["mu"]), int(e["N"])) not in grid_keys:
+            key = (coordinate_key(e["D_over_d"]), coordinate_key(e["mu"]), int(e["N"]))
+            if key not in grid_keys:
                 raise ConfigError(
                     f"config key {where}.extra_trials: point D_over_d={e['D_over_d']}, "
                     f"mu={e['mu']}, N={e['N']} is not a grid point of the sweep"

@@ -1,5 +1,5 @@
 # Measured cost of a trial, the model behind each simulate job's SLURM runtime
-# (pipeclog.grid.runtime_minutes; profiles/slurm/README.md, "Job runtimes").
+# (pipeclog.pipeline.costs.runtime_minutes; profiles/slurm/README.md, "Job runtimes").
 #
 # seconds_per_trial: median core-seconds of one trial on one core, by engine preset and N,
 # from `pipeclog bench` (full run, not --quick) of 2026-12-13 at commit 531f188 on the

@@ -12,8 +12,8 @@ each point times the trials added. Claims are served cheapest first, whole or no
 a look spends at most an equal share of what is left of ``decide.budget_core_seconds`` over
 the looks left, so that one costly claim cannot take the budget of all the others. The
 added trials are written to ``decide.trials_file`` ({sweep: [{D_over_d, mu, N, trials,
-base}]}); every run of the config reads that file (``pipeclog.pipeline.configs.apply_decided``), so a
-fresh clone reproduces the report.
+base}]}); every run of the config reads that file
+(``pipeclog.pipeline.configs.apply_decided``), so a fresh clone reproduces the report.
 Added trials have the indices after the existing ones and seeds from their index, so a point
 refined later equals one run with all its trials at once.
 

@@ -19,15 +19,12 @@ Per engine setting (the power study's settings, config/speed_accuracy.yaml):
   against our Gauss-Seidel to tol = 1e-10: relative errors of the normal impulses, the
   tangential impulses and the resulting relative velocities, the largest over the steps.
 
-Entry points: ``measure(settings)`` (one setting, a dict of numbers), ``table(rows)``;
-``python -m pipeclog.studies.accuracy --block JSON --out file.json``.
+Entry points: ``measure(settings)`` (one setting, a dict of numbers), ``document(settings)``
+(every setting's: results/<name>/power/accuracy.json, ``pipeclog accuracy``), ``table(rows)``.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 import warnings
 
 import numpy as np
@@ -202,7 +199,7 @@ def arch_error(row: dict) -> float:
     return float(max(abs(v) for k, v in row.items() if k.startswith("arch_")))
 
 
-def _arch_text(row: dict) -> str:
+def arch_text(row: dict) -> str:
     e = arch_error(row)
     if np.isfinite(e):
         return f"{e:.1e}"
@@ -217,33 +214,20 @@ def table(rows: dict) -> str:
              "|---|---|---|---|---|---|---|---|"]
     for sid, r in rows.items():
         lines.append(
-            f"| {sid} | {_arch_text(r)} | {r['free_fall']:.1e} | {r['rest_speed']:.1e} | "
+            f"| {sid} | {arch_text(r)} | {r['free_fall']:.1e} | {r['rest_speed']:.1e} | "
             f"{r['step_impulse_n']:.1e} | {r['step_impulse_t']:.1e} | "
             f"{r['step_velocity']:.1e} | {r['step_sweeps']} |")
     return "\n".join(lines) + "\n"
 
 
-def main(argv=None) -> int:
-    from pipeclog.studies import power
-
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.studies.accuracy",
-                                 description=__doc__.split("\n")[0])
-    ap.add_argument("--block", required=True, help="JSON of the config's power block")
-    ap.add_argument("--out", required=True, help="JSON file to write (numbers per setting)")
-    a = ap.parse_args(argv)
-    block = power.block_with_defaults(json.loads(a.block))
+def document(settings: dict[str, EngineSettings], **provenance) -> dict:
+    """Every measure of every setting ({id: EngineSettings}), with the columns' meanings and
+    provenance attributes (``provenance``: what made the settings, e.g. the power block)."""
     rows = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for sid in block["settings"]:
-            rows[sid] = measure(power.engine_of(block, sid))
-    doc = {"provenance": io.provenance_attrs("pipeclog accuracy: error measures without "
-                                             "sampling", block=block),
-           "columns": COLUMNS, "settings": rows, "g": G_STANDARD}
-    text = json.dumps(doc, indent=1, sort_keys=True, default=float, allow_nan=True)
-    io.write_text(text + "\n", a.out)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+        for sid, s in settings.items():
+            rows[sid] = measure(s)
+    return {"provenance": io.provenance_attrs("pipeclog accuracy: error measures without "
+                                              "sampling", **provenance),
+            "columns": COLUMNS, "settings": rows, "g": G_STANDARD}

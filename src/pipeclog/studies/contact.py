@@ -11,13 +11,10 @@ flowed) in both variants. dJ = J_a - J_b over the pairs with Newcombe's paired 9
 (stats.newcombe_paired_difference); the discordant share is the fraction of pairs whose
 outcomes differ (Wilson 95%).
 
-    python -m pipeclog.studies.contact --sweeps A.nc B.nc ... --out contact_model.md
+    pipeclog contact-table --sweeps A.nc B.nc ... --out contact_model.md
 """
 
 from __future__ import annotations
-
-import argparse
-import sys
 
 import numpy as np
 
@@ -138,7 +135,7 @@ def table(datasets, names) -> str:
         f"J(D/d) at mu = {', '.join(f'{m:g}' for m in mus)}, N = {N}, "
         f"d = {float(warm.d) * 1e3:g} mm, every variant from the same initial columns (the "
         "same seeds); J = clogged / (clogged + flowed) over the healthy trials, Wilson 95% "
-        "intervals, decided trials in parentheses. Made by `python -m pipeclog.studies.contact` "
+        "intervals, decided trials in parentheses. Made by `pipeclog contact-table` "
         "from the sweeps " + ", ".join(f"`{n}`" for n in names)
         + f" (source: `{warm.attrs.get('source', '?')}`).",
         "",
@@ -187,27 +184,3 @@ def table(datasets, names) -> str:
                     f"{t_clog_median(base, mu, both):.4f} / "
                     f"{t_clog_median(strict, mu, both):.4f} |"]
     return "\n".join(out) + "\n"
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeclog.studies.contact", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sweeps", nargs="+", required=True,
-                    help="sweep datasets: a rigid warm start, optionally a rigid cold start, "
-                    "soft variants (any order)")
-    ap.add_argument("--out", required=True, help="Markdown file to write")
-    a = ap.parse_args(argv)
-    try:
-        datasets = [io.open_dataset(p, kind="sweep") for p in a.sweeps]
-        names = [str(ds.attrs.get("sweep", "?")) for ds in datasets]
-        text = table(datasets, names)
-    except (io.DatasetError, ValueError) as err:
-        print(f"contact_study: {err}", file=sys.stderr)
-        return 1
-    io.write_text(text, a.out)
-    print(f"wrote {a.out}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

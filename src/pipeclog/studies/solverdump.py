@@ -1,7 +1,7 @@
 """A step's local contact problem, taken out of a trial: to solve it with another solver
 (Siconos, tests/siconos) and compare.
 
-The problem of one step (engine/core.py): with the free velocities V_free of the bodies and
+The problem of one step (engine/step.py): with the free velocities V_free of the bodies and
 the contacts found at the predicted configuration, find the impulses r (N s, per contact
 (r_n, r_t)) with
 
@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeclog import engine
-from pipeclog.engine import core, trial
+from pipeclog.engine import contacts, local, nlgs, state, step, trial
 from pipeclog.model.protocol import DEFAULT_SEED, PipePoint, phase_params, prepare
 from pipeclog.model.settings import EngineSettings
 
@@ -67,7 +67,7 @@ def local_problem(m, ci, cj, C, R_warm, vx, vy, w, rad, im, iI, h):
 
 def residual(W, q, mu, r, gh=0.0):
     """The relative natural-map residual of impulses r[2m] (the measure of
-    engine.core.complementarity_residual, from W and q):
+    engine.local.complementarity_residual, from W and q):
     sqrt(sum |e_k|^2 / sum (|r_k|^2 + (rho_k gh)^2)), e_k = r_k - P_K(r_k - rho_k u~_k),
     rho_k = 1 / W_nn,k, gh = g h (m/s: a problem's ``gh``); 0 or 1 where the scale is 0."""
     r = np.asarray(r, float).reshape(-1, 2)
@@ -108,7 +108,7 @@ def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_t
     (from zero if ``cold``): (R, sweeps, err, Newton steps)."""
     R = np.zeros_like(st.R) if cold else st.R.copy()
     vx, vy, w = st.vx.copy(), st.vy.copy(), st.w.copy()
-    q = p._replace(solver=core.SOLVER_NLGS if solver is None else solver)
+    q = p._replace(solver=step.SOLVER_NLGS if solver is None else solver)
     if max_iter is not None:
         q = q._replace(max_iter=max_iter)
     if check_every is not None:
@@ -117,7 +117,7 @@ def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_t
         q = q._replace(stop_test=stop_test)
     if tol is not None:
         q = q._replace(residual_tol=tol) if uses_residual(q) else q._replace(tol=tol)
-    it, _, err, steps, _ = core.solve_contacts(
+    it, _, err, steps, _ = step.solve_contacts(
         st.m, st.ci, st.cj, st.C, R, np.empty(st.m, np.int64), vx, vy, w, rad, im, iI,
         st.order, st.nalive, q, st.rng)
     return R, it, err, steps
@@ -126,7 +126,7 @@ def _solve(st, rad, im, iI, p, tol=None, max_iter=None, check_every=None, stop_t
 def uses_residual(p) -> bool:
     """Whether kernel parameters ``p`` stop the solve on the complementarity residual (at
     residual_tol) rather than on Gauss-Seidel's 'Quad' norm (at tol)."""
-    return p.solver != core.SOLVER_NLGS or p.stop_test == core.STOP_RESIDUAL
+    return p.solver != step.SOLVER_NLGS or p.stop_test == nlgs.STOP_RESIDUAL
 
 
 def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | None = None,
@@ -160,7 +160,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
     cap = engine.contact_capacity(n)
     W = (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty((cap, 6)),
          np.zeros((cap, 2)), np.empty(cap, np.int64), np.zeros(n, np.int64),
-         np.empty((n, core.WARM_SLOTS), np.int64), np.empty((n, core.WARM_SLOTS, 2)))
+         np.empty((n, state.WARM_SLOTS), np.int64), np.empty((n, state.WARM_SLOTS, 2)))
     ws_cnt, ws_r = W[5], W[7]
     order = np.argsort(y)
     rng = np.uint64(seeds[0])
@@ -172,18 +172,18 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
         nonlocal rng, total_it, serial, W
         p = pd if phase == "deposition" else pdis
         while True:  # as trial.advance: more room for a step that finds more contacts
-            m, _, overflow = core.predict(S, W, order, nalive, has_base, p)
+            m, _, overflow = step.predict(S, W, order, nalive, has_base, p)
             if not overflow:
                 break
-            W = core.grow_contacts(W, m)
+            W = state.grow_contacts(W, m)
         ci, cj, C, R, perm, ws_cnt, ws_j, ws_r = W
         keep = phase in phases and (phase != "discharge" or index >= discharge_after)
         st = _Step(index, phase, m, W, S, order, nalive, rng) if keep else None
-        it, _, err, _, rng = core.solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
+        it, _, err, _, rng = step.solve_contacts(m, ci, cj, C, R, perm, vx, vy, w, rad, im,
                                                  iI, order, nalive, p, rng)
         rng = np.uint64(rng)
-        compl = core.complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt, p.g)
-        core.remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
+        compl = local.complementarity_residual(m, ci, cj, C, R, vx, vy, w, rad, p.dt, p.g)
+        contacts.remember(m, ci, cj, R, order, nalive, ws_cnt, ws_j, ws_r)
         th, h = p.theta, p.dt
         live = order[:nalive]
         x[live] += h * ((1.0 - th) * S[10][live] + th * vx[live])
@@ -249,7 +249,7 @@ def hard_steps(point: PipePoint, trial_index: int, settings: EngineSettings | No
                         err_tight_cold=err3, tight_tol=tight_tol)
         if nncg_tol is not None:
             R4, it4, err4, _ = _solve(st, rad, im, iI, p, tol=nncg_tol, max_iter=nncg_max_iter,
-                                   check_every=10, solver=core.SOLVER_NNCG)
+                                   check_every=10, solver=step.SOLVER_NNCG)
             prob.update(r_nncg=R4.reshape(-1), sweeps_nncg=it4, err_nncg=err4,
                         nncg_tol=nncg_tol)
         if keep_states:
