@@ -84,22 +84,26 @@ rule all:
         CHECKS,
         CONVERGENCE,
         CONTACT,
+        VERIFY,
 
 
 rule simulations:
     localrule: True
     input:
         grid.sweep_paths(config),
+        VERIFY,
 
 
 rule figures:
     localrule: True
     input:
         FIGURES,
+        VERIFY,
 
 
 rule paper_checks:
     localrule: True
     input:
         CHECKS,
+        VERIFY,
 

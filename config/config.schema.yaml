@@ -98,6 +98,12 @@ properties:
         type: string
         pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
         description: "folder of the archives, relative to the repository root (e.g. paper_checks/paper/campaign)"
+      verify_per_part:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 3
+        description: "grid points per archive (part) whose first archived trial every run simulates again and compares with the archive exactly (rule verify_archive, pipeclog.pipeline.verify; about 0.5 CPU s a trial, 10 at N = 500); a mismatch fails the run (1-1000, default 3)"
       parts:
         type: object
         minProperties: 1

@@ -7,12 +7,40 @@
 # config, on any machine, restores the archived chunks instead of simulating them (rule
 # simulate), so the figures and checks of the whole campaign come from its parts' archives.
 # `snakemake --cores 2 campaign_status --configfile ...` says which parts are archived.
+# Every run that restores archived chunks also re-simulates a fixed sample of their trials
+# and compares them with the archive exactly (rule verify_archive, pipeclog.pipeline.verify):
+# results/<name>/paper_checks/archive_check.md; a mismatch fails the run, naming the trial.
 
 _CAMPAIGN = config.get("campaign") or {}
 _PARTS = _CAMPAIGN.get("parts", {})
 _ARCHIVE_DIR = _CAMPAIGN.get("archive", "")
 _CAMPAIGN_DIRTY = "--allow-dirty" if str(config.get("allow_dirty", False)).lower() in (
     "true", "1", "yes") else ""
+
+
+# the verification's report, for the targets that read restored chunks (Snakefile)
+VERIFY = [f"{RESULTS}/paper_checks/archive_check.md"] if _ARCHIVED else []
+
+
+rule verify_archive:
+    input:
+        [ancient(p) for p in sorted(set(_ARCHIVED.values()))],
+    output:
+        f"{RESULTS}/paper_checks/archive_check.md",
+    log:
+        f"{RESULTS}/logs/campaign/verify.log",
+    params:
+        archive=_ARCHIVE_DIR,
+        per_part=_CAMPAIGN.get("verify_per_part", 3),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    conda:
+        "../../envs/environment.yaml"
+    shell:
+        "NUMBA_NUM_THREADS=1 python -m pipeclog.cli archive verify --archive {params.archive:q}"
+        " --per-part {params.per_part} --out {output} > {log} 2>&1"
 
 
 rule campaign_pack:

@@ -55,7 +55,7 @@ rule aggregate:
         sweep="results/{cfg}/sweeps/{sweep}.nc",
         table=report(
             "results/{cfg}/tables/{sweep}.tsv",
-            caption="report/sweep_table.rst",
+            caption="../report/sweep_table.rst",
             category="Sweeps",
             labels={"sweep": "{sweep}"},
         ),

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from pipeclog.data import archive, io
 from pipeclog.data.cache import CacheError
-from pipeclog.pipeline import campaign, configs, decide, publish
+from pipeclog.pipeline import campaign, configs, decide, publish, verify
 
 
 def archive_main(argv=None) -> int:
@@ -43,8 +43,28 @@ def archive_main(argv=None) -> int:
     r.add_argument("--chunks", required=True,
                    help="the run's chunk folder, results/<name>/chunks; chunks already "
                    "there are left as they are")
+    v = sub.add_parser("verify", help="simulate a fixed sample of the archived trials again "
+                       "and compare them with the archive exactly (pipeclog.pipeline.verify)")
+    v.add_argument("--archive", required=True, help="the archive folder")
+    v.add_argument("--per-part", type=int, default=3,
+                   help="grid points re-simulated per archive (part), one trial each (>= 1)")
+    v.add_argument("--out", help="write the verification's table here (markdown)")
     a = ap.parse_args(argv)
     try:
+        if a.cmd == "verify":
+            if a.per_part < 1:
+                ap.error(f"--per-part {a.per_part}: allowed >= 1")
+            if not Path(a.archive).is_dir():
+                raise CacheError(f"--archive {a.archive}: no such folder")
+            result = verify.verify(a.archive, a.per_part)
+            text = verify.report_text(result, a.archive)
+            if a.out:
+                verify.write_report(result, a.archive, a.out)
+            print(text.splitlines()[2])
+            if result["mismatches"]:
+                print(text.split("\n\nMismatch", 1)[1].join(["Mismatch", ""]), file=sys.stderr)
+                return 1
+            return 0
         if a.cmd == "restore":
             if not Path(a.archive).is_dir():
                 raise CacheError(f"--archive {a.archive}: no such folder")
