@@ -375,10 +375,15 @@ def test_campaign_part_archived_then_restored(tmp_path):
     assert len(table) == 2 and table[1].startswith("s\t0.01\t2.5\t0.4\t10\t3\t")
     shutil.copytree(first / "arch", second / "arch")  # the archive, committed and checked out
     snakemake(second, "simulations", "-c2", configfile=path)
+    # the archived chunk restored by the one restore job, the other simulated
     logs = {p.name: p.read_text() for p in (second / "results" / "camp" / "logs" / "simulate")
             .rglob("*.log")}
-    assert len(logs) == 2
-    assert sum("restored from" in text for text in logs.values()) == 1
+    assert len(logs) == 1
+    restore_log = second / "results" / "camp" / "logs" / "campaign" / "restore.log"
+    assert "1 chunks restored from arch" in restore_log.read_text()
+    # and a sample of it simulated again matches the archive (rule verify_archive)
+    check = (second / "results" / "camp" / "paper_checks" / "archive_check.md").read_text()
+    assert "1 of 1 archived trials" in check
     # the restored chunk is newer than its archive: a second run must not pack it again
     kept = {p.name: p.read_bytes() for p in (second / "arch").iterdir()}
     assert "Nothing to be done" in snakemake(second, "simulations", "-n", configfile=path).stdout

@@ -18,13 +18,19 @@ _CAMPAIGN_DIRTY = "--allow-dirty" if str(config.get("allow_dirty", False)).lower
     "true", "1", "yes") else ""
 
 
+def _archive_sums():
+    from pipeclog.data import cache as _cache
+
+    return _cache.read_sums(_ARCHIVE_DIR)
+
+
 # the verification's report, for the targets that read restored chunks (Snakefile)
 VERIFY = [f"{RESULTS}/paper_checks/archive_check.md"] if _ARCHIVED else []
 
 
+# no input (as rule restore_archive: the archives are a source, and rule campaign_pack makes
+# them): the archive's SHA256SUMS as a param, so that a changed archive is verified again
 rule verify_archive:
-    input:
-        [ancient(p) for p in sorted(set(_ARCHIVED.values()))],
     output:
         f"{RESULTS}/paper_checks/archive_check.md",
     log:
@@ -32,6 +38,7 @@ rule verify_archive:
     params:
         archive=_ARCHIVE_DIR,
         per_part=_CAMPAIGN.get("verify_per_part", 3),
+        sums=lambda w: _archive_sums(),
     threads: 1
     resources:
         mem_mb=2000,

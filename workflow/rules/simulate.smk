@@ -7,14 +7,45 @@
 
 from pipeclog.data import archive as _archive
 
-# chunks the campaign archive holds (config campaign.archive; pipeclog.data.archive): restored from
-# it, not simulated. ancient(): an archive written after its chunks does not make them stale.
+# chunks the campaign archive holds (config campaign.archive; pipeclog.data.archive), checked
+# against its SHA256SUMS: the ones this run asks for are restored from it in one job (rule
+# restore_archive), not simulated. A chunk of other settings has another path (its settings
+# hash), is not in the archive, and is simulated.
 _ARCHIVED = _archive.chunk_sources(config["campaign"]["archive"]) if "campaign" in config else {}
+_RESTORED = [
+    p
+    for name in config["sweeps"]
+    for p in grid.chunk_paths(config, name)
+    if _archive.chunk_key(p) in _ARCHIVED
+]
+
+
+if _RESTORED:
+
+    # no input: the archives are a source, not a product of this run (rule campaign_pack
+    # makes them from these very chunks); a chunk missing reruns it, which writes the missing
+    rule restore_archive:
+        output:
+            _RESTORED,
+        log:
+            f"{RESULTS}/logs/campaign/restore.log",
+        params:
+            archive=config["campaign"]["archive"],
+            chunks=f"{RESULTS}/chunks",
+        threads: 1
+        resources:
+            mem_mb=2000,
+            runtime=30,
+        conda:
+            "../../envs/environment.yaml"
+        shell:
+            "python -m pipeclog.cli archive restore --archive {params.archive:q}"
+            " --chunks {params.chunks} > {log} 2>&1"
+
+    ruleorder: restore_archive > simulate
 
 
 rule simulate:
-    input:
-        archive=lambda w: [ancient(p) for p in _archive.source_of(_ARCHIVED, w)],
     output:
         chunk="results/{cfg}/chunks/{sweep}/{hash}/d{d}_Dd{D_over_d}_mu{mu}_N{N}_t{start}-{stop}.nc",
     log:
@@ -28,9 +59,6 @@ rule simulate:
         seed=config["seed"],
         mu_w=lambda w: grid.mu_w_option(config["sweeps"][w.sweep]),
         sizes=lambda w: grid.size_option(config["sweeps"][w.sweep]),
-        restore=lambda w: " ".join(
-            f"--from-archive {p}" for p in _archive.source_of(_ARCHIVED, w)
-        ),
     threads: config["jobs"]["threads"]
     resources:
         mem_mb=config["jobs"]["mem_mb"],
@@ -45,7 +73,7 @@ rule simulate:
         " --trials {wildcards.start}:{wildcards.stop}"
         " --accuracy {params.accuracy} --engine {params.engine:q}"
         " --observables {params.observables} --seed {params.seed} --threads {threads}"
-        " {params.restore} --output {output.chunk} > {log} 2>&1"
+        " --output {output.chunk} > {log} 2>&1"
 
 
 rule aggregate:

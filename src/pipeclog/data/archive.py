@@ -6,9 +6,11 @@ A *part* of a campaign (config key ``campaign.parts``) is a set of grid points o
 sweeps. When its chunks are finished, ``pack`` writes one archive for it,
 ``<campaign.archive>/<part>.npz``, with an index ``<part>.json`` (the chunk paths it holds, its
 provenance) and a table ``<part>.tsv`` (J per point with its counts, interval and cost). On any
-machine, a chunk the index lists is restored from the archive (``restore``, called by
-``pipeclog simulate-chunk --from-archive``) instead of being simulated: the Snakemake rule
-``simulate`` takes the archive as its input when one holds the chunk. A part stopped before
+machine, the chunks the index lists are restored from the archive instead of being simulated:
+the Snakemake rule ``restore_archive`` writes every chunk of the run that an archive holds in
+one job (``restore_all``, about 0.05 s a chunk), and ``simulate`` makes only the others
+(``pipeclog simulate-chunk --from-archive`` restores a single chunk, checked against the
+options it would run with). A part stopped before
 its end can leave a *checkpoint*: its finished chunks packed as ``<part>.checkpoint.npz``
 (``pack`` on any chunk files); they are restored like any archived chunk, so the part's next
 run simulates only the rest, and its archive, once written, holds them all (the checkpoint's
@@ -56,7 +58,7 @@ COORDS = ("d", "D_over_d", "mu", "N")
 COST = ("wall_seconds", "core_seconds", "cpu_seconds")
 
 
-def _key(chunk_path: str) -> str:
+def chunk_key(chunk_path: str) -> str:
     """The archive key of a chunk: its path from ``chunks/`` on (the run name stays out, so
     an archive serves any checkout of the config)."""
     parts = Path(chunk_path).parts
@@ -92,7 +94,7 @@ def pack(paths, output, part: str = "", bulk_at: dict | None = None,
             arrays[f"{i}/{n}"] = cache.packed(ds[n].values)
         arrays[f"{i}/trial"] = ds["trial"].values
         entries.append({
-            "key": _key(path),
+            "key": chunk_key(path),
             "coords": {k: ds[k].values.item() for k in COORDS},
             "cost": {k: float(ds[k]) for k in COST if k in ds},
             "attrs": cache.plain_attrs(ds.attrs),
@@ -154,18 +156,11 @@ def chunk_sources(archive_dir) -> dict[str, str]:
     return {key: npz for key, (npz, _) in cache.sources(archive_dir, "chunk").items()}
 
 
-def source_of(sources: dict, w) -> list[str]:
-    """[the archive] holding the chunk of the Snakemake rule ``simulate``'s wildcards ``w``
-    (``sources`` from chunk_sources), or []."""
-    key = f"{w.sweep}/{w.hash}/d{w.d}_Dd{w.D_over_d}_mu{w.mu}_N{w.N}_t{w.start}-{w.stop}.nc"
-    return [sources[key]] if key in sources else []
-
-
 def restore(archive, chunk_path) -> xr.Dataset:
     """The chunk dataset at ``chunk_path`` as the archive keeps it."""
     archive = Path(archive)
     index = load_index(archive.with_suffix(".json"))
-    key = _key(chunk_path)
+    key = chunk_key(chunk_path)
     pos = next((i for i, e in enumerate(index["chunks"]) if e["key"] == key), None)
     if pos is None:
         raise ArchiveError(f"{archive}: holds no chunk {key}")
