@@ -11,17 +11,13 @@
 # and compares them with the archive exactly (rule verify_archive, pipeclog.pipeline.verify):
 # results/<name>/paper_checks/archive_check.md; a mismatch fails the run, naming the trial.
 
+from pipeclog.data import cache as _cache
+
 _CAMPAIGN = config.get("campaign") or {}
 _PARTS = _CAMPAIGN.get("parts", {})
 _ARCHIVE_DIR = _CAMPAIGN.get("archive", "")
 _CAMPAIGN_DIRTY = "--allow-dirty" if str(config.get("allow_dirty", False)).lower() in (
     "true", "1", "yes") else ""
-
-
-def _archive_sums():
-    from pipeclog.data import cache as _cache
-
-    return _cache.read_sums(_ARCHIVE_DIR)
 
 
 # the verification's report, for the targets that read restored chunks (Snakefile)
@@ -38,7 +34,7 @@ rule verify_archive:
     params:
         archive=_ARCHIVE_DIR,
         per_part=_CAMPAIGN.get("verify_per_part", 3),
-        sums=lambda w: _archive_sums(),
+        sums=lambda w: _cache.read_sums(_ARCHIVE_DIR),
     threads: 1
     resources:
         mem_mb=2000,

@@ -5,6 +5,8 @@
 # there). The rules only call the package.
 
 
+from pathlib import Path
+
 from pipeclog.data import archive as _archive
 
 # chunks the campaign archive holds (config campaign.archive; pipeclog.data.archive), checked
@@ -31,7 +33,8 @@ if _RESTORED:
             f"{RESULTS}/logs/campaign/restore.log",
         params:
             archive=config["campaign"]["archive"],
-            chunks=f"{RESULTS}/chunks",
+            # results/<name>/chunks, the folder of every output (<sweep>/<hash>/<file>)
+            chunks=lambda w, output: str(Path(output[0]).parents[2]),
         threads: 1
         resources:
             mem_mb=2000,
