@@ -30,7 +30,7 @@ import os
 import re
 import sys
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 from pipeclog.pipeline import campaign, configs, costs, grid
 
@@ -46,14 +46,22 @@ if not workflow.overwrite_configfiles:
     configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
-configs.require_sweeps(config, workflow.overwrite_configfiles)  # with a hint on layering
-validate(config, "config/config.schema.yaml")
-# the run name (results/<name>/) and publish folders from the config files given; merges
-# decide.trials_file (relative to the working directory)
-configs.prepare(config, configfiles=workflow.overwrite_configfiles)
+try:
+    # a bad config stops here in one line naming the key, the value and what is allowed (the
+    # words of `pipeclog config validate`), before any job: the schema (an unknown key at any
+    # level is named), then the sweeps (with a hint on layering), then the checks beyond the
+    # schema; prepare also settles the run name (results/<name>/) and merges the decide loop's
+    # trials file (relative to the working directory)
+    _schema = configs.load_schema()
+    if set(config) <= set(_schema["properties"]):  # else the unknown key is named first
+        configs.require_sweeps(config, workflow.overwrite_configfiles)
+    configs.validate_schema(config, _schema)
+    configs.prepare(config, configfiles=workflow.overwrite_configfiles)
+    # `snakemake --report` reads a finished run; before one, say so instead of a missing file
+    configs.require_finished_for_report(config, sys.argv, workflow.overwrite_configfiles)
+except configs.ConfigError as err:
+    sys.exit(f"pipeclog: {err}")
 RESULTS = grid.results_dir(config)
-# `snakemake --report` reads a finished run; before one, say so instead of a missing file
-configs.require_finished_for_report(config, sys.argv, workflow.overwrite_configfiles)
 
 
 report: "workflow/report/workflow.rst"

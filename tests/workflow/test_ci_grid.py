@@ -188,17 +188,19 @@ def test_lint_clean(tmp_path):
 
 
 BAD = [
-    ("unknown key", lambda c: c["sweeps"]["n_scan"].update(mu_wall=[0.2]), "mu_wall"),
+    ("unknown top-level key", lambda c: c.update(sweps=c.pop("sweeps")),
+     "('sweps' was unexpected)"),
+    ("unknown key", lambda c: c["sweeps"]["n_scan"].update(mu_wall=[0.2]), "('mu_wall' was unexpected)"),
     ("mu_w out of range", lambda c: c["sweeps"]["n_scan"].update(mu_w=-0.1), "mu_w"),
-    ("wrong type", lambda c: c["sweeps"]["n_scan"].update(N=["ten"]), "'N'"),
-    ("out of range", lambda c: c["sweeps"]["n_scan"].update(mu=[-1.0]), "'mu'"),
-    ("duplicate point", lambda c: c["sweeps"]["n_scan"].update(N=[10, 10]), "'N'"),
+    ("wrong type", lambda c: c["sweeps"]["n_scan"].update(N=["ten"]), "config key sweeps.n_scan.N.0"),
+    ("out of range", lambda c: c["sweeps"]["n_scan"].update(mu=[-1.0]), "config key sweeps.n_scan.mu.0"),
+    ("duplicate point", lambda c: c["sweeps"]["n_scan"].update(N=[10, 10]), "config key sweeps.n_scan.N:"),
     (
         "same seed key",
         lambda c: c["sweeps"]["n_scan"].update(D_over_d=[2.5, 2.5000000001]),
         "config key sweeps.n_scan.D_over_d: value 2.5000000001 duplicates 2.5",
     ),
-    ("empty sweep", lambda c: c["sweeps"]["n_scan"].update(D_over_d=[]), "'D_over_d'"),
+    ("empty sweep", lambda c: c["sweeps"]["n_scan"].update(D_over_d=[]), "config key sweeps.n_scan.D_over_d:"),
 ]
 
 
@@ -213,6 +215,8 @@ def test_bad_config_stops_before_any_job(tmp_path, case, change, key):
     out = snakemake(work, "simulations", "-c1", configfile=path, check=False)
     assert out.returncode != 0
     assert key in out.stdout + out.stderr, out.stdout + out.stderr
+    # one line naming it, as `pipeclog config validate` gives it: no schema dump, no traceback
+    assert len((out.stdout + out.stderr).strip().splitlines()) == 1, out.stdout + out.stderr
     assert not (work / "results").exists()
 
 
