@@ -187,20 +187,22 @@ def test_lint_clean(tmp_path):
     assert out.returncode == 0 and "Congratulations" in out.stdout + out.stderr, out.stdout
 
 
+SN = "config key sweeps.n_scan"  # the key every bad value below is named by
 BAD = [
     ("unknown top-level key", lambda c: c.update(sweps=c.pop("sweeps")),
      "('sweps' was unexpected)"),
-    ("unknown key", lambda c: c["sweeps"]["n_scan"].update(mu_wall=[0.2]), "('mu_wall' was unexpected)"),
+    ("unknown key", lambda c: c["sweeps"]["n_scan"].update(mu_wall=[0.2]),
+     "('mu_wall' was unexpected)"),
     ("mu_w out of range", lambda c: c["sweeps"]["n_scan"].update(mu_w=-0.1), "mu_w"),
-    ("wrong type", lambda c: c["sweeps"]["n_scan"].update(N=["ten"]), "config key sweeps.n_scan.N.0"),
-    ("out of range", lambda c: c["sweeps"]["n_scan"].update(mu=[-1.0]), "config key sweeps.n_scan.mu.0"),
-    ("duplicate point", lambda c: c["sweeps"]["n_scan"].update(N=[10, 10]), "config key sweeps.n_scan.N:"),
+    ("wrong type", lambda c: c["sweeps"]["n_scan"].update(N=["ten"]), f"{SN}.N.0"),
+    ("out of range", lambda c: c["sweeps"]["n_scan"].update(mu=[-1.0]), f"{SN}.mu.0"),
+    ("duplicate point", lambda c: c["sweeps"]["n_scan"].update(N=[10, 10]), f"{SN}.N:"),
     (
         "same seed key",
         lambda c: c["sweeps"]["n_scan"].update(D_over_d=[2.5, 2.5000000001]),
-        "config key sweeps.n_scan.D_over_d: value 2.5000000001 duplicates 2.5",
+        f"{SN}.D_over_d: value 2.5000000001 duplicates 2.5",
     ),
-    ("empty sweep", lambda c: c["sweeps"]["n_scan"].update(D_over_d=[]), "config key sweeps.n_scan.D_over_d:"),
+    ("empty sweep", lambda c: c["sweeps"]["n_scan"].update(D_over_d=[]), f"{SN}.D_over_d:"),
 ]
 
 
