@@ -1,4 +1,5 @@
-"""`pipeclog ...`: the command line (cli.main), and the entries the Snakemake rules call."""
+"""`pipeclog ...`: the command line (cli.commands dispatches to cli.workflow, cli.campaign,
+cli.outputs and cli.studies), and the entries the Snakemake rules call."""
 
 from pipeclog.cli.commands import main
 
