@@ -62,7 +62,7 @@ def archive_main(argv=None) -> int:
                 verify.write_report(result, a.archive, a.out)
             print(text.splitlines()[2])
             if result["mismatches"]:
-                print(text.split("\n\nMismatch", 1)[1].join(["Mismatch", ""]), file=sys.stderr)
+                print(text[text.index("\nMismatch") + 1:], end="", file=sys.stderr)
                 return 1
             return 0
         if a.cmd == "restore":
