@@ -12,7 +12,7 @@ import yaml
 from pipeclog.pipeline import campaign, configs, costs, grid
 from pipeclog.studies.bench import projection as bench
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 
 def job(N, start, stop, sweep="n_scan"):

@@ -11,7 +11,7 @@ from synthetic_sweeps import make_sweep, paper_like_J, write_paper_like
 from pipeclog import checks
 from pipeclog.cli.outputs import check_main
 
-PUBLISHED = Path(__file__).resolve().parents[2] / "paper_checks" / "published.yaml"
+PUBLISHED = Path(__file__).resolve().parents[3] / "paper_checks" / "published.yaml"
 N_BOOT = 200  # replicates in these tests (the real report uses published.yaml's default)
 ISSUE_CLAIMS = {  # the claims issue 5 asks for, by id
     "transition_mu04", "transition_independent_of_N", "eq8_mu0.1", "eq8_mu0.25", "eq8_mu0.3",

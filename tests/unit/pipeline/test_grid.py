@@ -12,7 +12,7 @@ import yaml
 from pipeclog.model.settings import EngineSettings
 from pipeclog.pipeline import campaign, configs, costs, grid
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 CONFIGS = ROOT / "config"
 
 # Table II of the supplement (DEM parameters), pipe widths D in mm
@@ -320,4 +320,4 @@ def test_runtime_estimate_grows_with_N():
     config = configs.load_config(CONFIGS / "paper.yaml")
     small = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=25))
     large = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=500))
-    assert small == 5 and large > 4 * small  # the measured model: tests/unit/test_runtime_model.py
+    assert small == 5 and large > 4 * small  # the measured model: tests/unit/pipeline/test_runtime_model.py

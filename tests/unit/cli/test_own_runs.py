@@ -20,7 +20,7 @@ from pipeclog.data import io
 from pipeclog.pipeline import configs, grid, publish
 from pipeclog.stats import intervals as stats
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 CI = ROOT / "config" / "ci.yaml"
 
 
