@@ -320,4 +320,5 @@ def test_runtime_estimate_grows_with_N():
     config = configs.load_config(CONFIGS / "paper.yaml")
     small = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=25))
     large = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=500))
-    assert small == 5 and large > 4 * small  # the measured model: tests/unit/pipeline/test_runtime_model.py
+    # the measured model: tests/unit/pipeline/test_runtime_model.py
+    assert small == 5 and large > 4 * small
