@@ -1,12 +1,16 @@
 # pipeclog: the simulations of Zhou et al., "Clogging-flowing transition of granular media in
 # a 2D vertical pipe", as a reproducible workflow (config/README.md explains the configs).
 #
-#   snakemake -c2 figures                                   every figure, default config
-#   snakemake -c2 publish                                   copy them to figures/, paper_checks/
-#   snakemake -c2 --configfile config/paper.yaml simulations    the full campaign (Table II)
-#   snakemake -c2 --configfile config/ci.yaml all              tiny grid, every rule
-#   snakemake -c2 figures --configfile config/config.yaml mine.yaml   your changes on top
-#   snakemake --report report.html                         HTML report (after a run)
+#   snakemake -c2 figures        every paper figure and the checks' report at the paper's own
+#                                statistics (Table II; config/config.yaml), from the campaign's
+#                                archive, a sample of it re-simulated and the outputs compared
+#                                with the committed showcase
+#   snakemake -c2 publish        copy them into the showcase, figures/ and paper_checks/
+#   snakemake -c2 figures --config from_scratch=true        every trial simulated instead
+#   snakemake -c2 figures --configfile config/quick.yaml    every figure from scratch, fewer trials
+#   snakemake -c2 figures --configfile mine.yaml            your own sweeps, their figures only
+#   snakemake -c2 all --configfile config/ci.yaml           tiny grid, every rule
+#   snakemake figures --report report.html                  HTML report of a finished run
 #
 # A --configfile replaces config/config.yaml; several are merged in order (later keys win);
 # name the target before --configfile, which takes every word after it as a file.
@@ -28,11 +32,13 @@
 
 import os
 import re
+import subprocess
 import sys
 
+from snakemake.logging import logger
 from snakemake.utils import min_version
 
-from pipeclog.pipeline import campaign, configs, costs, grid
+from pipeclog.pipeline import campaign, configs, costs, grid, plan
 
 min_version("8.0")
 
@@ -83,6 +89,25 @@ include: "workflow/rules/studies.smk"
 include: "workflow/rules/publish.smk"
 
 
+onstart:
+    # before the first job: what the run will do and what it will cost (the cost model), then
+    # the kernels compiled once (or loaded from the cache, ~1 s), so that the simulate jobs
+    # that start together never compile the same kernels at once
+    _jobs = list(workflow.dag.needrun_jobs())
+    _cores = workflow._cores if workflow.local_exec else None
+    for _line in plan.dag_lines(_jobs, config, _ARCHIVED, _cores,
+                                 measured=plan.measured_costs(_CAMPAIGN.get("archive"))):
+        logger.info(_line)
+    if any(j.rule.name in ("simulate", "probe", "verify_archive") for j in _jobs):
+        logger.info("pipeclog: loading the engine's kernels (compiled once per engine version)")
+        # the rules' python (PATH), with this checkout's package, as the rules run it
+        _env = {**os.environ, "NUMBA_NUM_THREADS": "1",
+                "PYTHONPATH": os.pathsep.join(filter(None, [SRC, os.environ.get("PYTHONPATH")]))}
+        if subprocess.run(["python", "-m", "pipeclog.cli", "warm", "--kinds", _WARM_KINDS],
+                          env=_env).returncode:
+            logger.warning("pipeclog: pipeclog warm failed; each job compiles what it needs")
+
+
 rule all:
     default_target: True
     localrule: True
@@ -106,7 +131,9 @@ rule figures:
     localrule: True
     input:
         FIGURES,
+        FIGURE_CHECKS,
         VERIFY,
+        SHOWCASE_CHECK,
 
 
 rule paper_checks:

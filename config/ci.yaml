@@ -15,7 +15,7 @@ sweeps:
     trials: {10: 4, 20: 3}
     chunk: 3
     observables: [core]
-    accuracy: {default: fast, 20: paper}  # a preset per N, as config/paper.yaml's n_scan
+    accuracy: {default: fast, 20: paper}  # a preset per N, as config/config.yaml's n_scan
   mu_scan:
     d: 0.01
     D_over_d: [2.5, 2.8]

@@ -24,7 +24,7 @@ properties:
       figures:
         type: string
         pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
-        description: "folder for the figures (e.g. figures, figures/paper)"
+        description: "folder for the figures (e.g. figures)"
       checks:
         type: string
         pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
@@ -35,6 +35,11 @@ properties:
         description: "publish only the outputs with these names (file stems, e.g. contact_model); absent: every paper figure and the checks"
   allow_dirty:
     description: "publish even when the run's datasets record a commit with uncommitted changes (set with --config allow_dirty=true; the manifest then names the -dirty commit)"
+    type: [boolean, string]
+    enum: [true, false, "true", "false", "True", "False", "1", "0", "yes", "no"]
+    default: false
+  from_scratch:
+    description: "simulate every chunk afresh instead of restoring the campaign's archived ones (set with --config from_scratch=true; the default config's whole campaign measured 18.7 CPU hours)"
     type: [boolean, string]
     enum: [true, false, "true", "false", "True", "False", "1", "0", "yes", "no"]
     default: false
@@ -97,7 +102,7 @@ properties:
       archive:
         type: string
         pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"
-        description: "folder of the archives, relative to the repository root (e.g. paper_checks/paper/campaign)"
+        description: "folder of the archives, relative to the repository root (e.g. paper_checks/campaign)"
       verify_per_part:
         type: integer
         minimum: 1

@@ -327,7 +327,7 @@ claims:
     verdict: {rule: sign, direction: positive, min_effect: 0.05}
     disagreement: &second_peak_disagreement At the paper's settings and Table II's 500
       trials a point (`paper` preset; the campaign's parts mu_c and mu_d,
-      paper_checks/paper/campaign/mu_c.tsv and mu_d.tsv) J(2.0) - J(2.1) is 0.048 - 0.138 =
+      paper_checks/campaign/mu_c.tsv and mu_d.tsv) J(2.0) - J(2.1) is 0.048 - 0.138 =
       -0.09 at mu = 0.6, 0.68 - 0.47 = +0.21 at mu = 0.75 and 0.85 - 0.75 = +0.10 at mu = 0.9,
       that is a peak at D/d = 2 from mu = 0.75 on and none at 0.6, where the paper's Fig. 2(b) has
       one from mu = 0.6. With the default config's `fast` settings (dt = 1e-3 s, Gauss-Seidel
@@ -392,8 +392,8 @@ claims:
 
   # decision: "clogging is mediated by a three-particle arch" for 2 < D/d < 3: the share of
   # clogs with an identified arch whose arch has three disks, within 0.05 of 1. Kept. n_scan
-  # counts at N <= 200 only: config/paper.yaml runs its N = 500 points at the fast preset,
-  # which leaves J unchanged but not the arches (config/paper.yaml, "Engine settings").
+  # counts at N <= 200 only: config/config.yaml runs its N = 500 points at the fast preset,
+  # which leaves J unchanged but not the arches (config/config.yaml, "Engine settings").
   - id: three_disk_arches
     claim: Every clog for 2 < D/d < 3 is mediated by a three-disk arch.
     source: Results (discussion of Fig. 3); Fig. 3(c)

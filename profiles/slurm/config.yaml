@@ -2,7 +2,7 @@
 # (pip install -r envs/requirements-slurm.txt). Run from the repository root, on a login node,
 # with the project's environment activated (the jobs inherit it: sbatch --export=ALL):
 #
-#   snakemake simulations --profile profiles/slurm --configfile config/paper.yaml
+#   snakemake simulations --profile profiles/slurm --configfile config/config.yaml
 #
 # (the target first: --configfile, --default-resources, ... take several values)
 #
@@ -46,7 +46,7 @@
 # Job sizes. One `simulate` job runs `chunk` trials of one grid point (config key
 # sweeps.<sweep>.chunk, default 50). A job should last minutes, not seconds: thousands of
 # short jobs hurt the scheduler and drown in queueing and start-up (~5-10 s per job for
-# Snakemake and numba). With config/paper.yaml (chunk 250, ~0.13 core-s per N = 50 trial,
+# Snakemake and numba). With config/config.yaml (chunk 250, ~0.13 core-s per N = 50 trial,
 # ~10 at N = 500) an N = 50 chunk takes ~35 s, N = 500 ~40 min. Two ways
 # to make jobs longer, neither changes any result (seeds depend on the trial index only):
 #   1. (recommended) a larger chunk for the sweep, in a copy of the config, e.g.

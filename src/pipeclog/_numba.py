@@ -69,3 +69,25 @@ jit = numba.njit(**FLAGS)
 jit_inline = numba.njit(inline="always", **FLAGS)
 pjit = numba.njit(parallel=True, **FLAGS)
 prange = numba.prange
+
+
+def cache_is_cold() -> bool:
+    """True when the kernel cache of this engine version holds no compiled kernel yet."""
+    folder = Path(numba.config.CACHE_DIR or "")
+    return not (folder.is_dir() and any(folder.rglob("*.nbi")))
+
+
+def say_if_compiling(stream=None) -> bool:
+    """Print, on ``stream`` (stderr), that the kernels compile now and once, when the cache
+    is cold; True if it was."""
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1" or not cache_is_cold():
+        return False
+    print(f"pipeclog: compiling the engine's kernels, once for this engine version (about "
+          f"{COMPILE_MINUTES} of CPU time; later runs load them from {numba.config.CACHE_DIR} "
+          "in about a second)", file=stream or sys.stderr, flush=True)
+    return True
+
+
+# the cold compile of every kind of trial a shipped config runs (`pipeclog warm`), measured
+# in BENCHMARKS.md ("Compiling the kernels")
+COMPILE_MINUTES = "1.5 minutes"

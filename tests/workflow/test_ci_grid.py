@@ -177,7 +177,7 @@ def test_targeted_reruns(run, tmp_path):
     assert jobs.get("simulate") == n12 and jobs.get("aggregate") == 1, jobs
 
 
-@pytest.mark.parametrize("name", ["config.yaml", "paper.yaml"])
+@pytest.mark.parametrize("name", ["config.yaml", "quick.yaml", "polydisperse.yaml"])
 def test_dry_run_shipped_configs(tmp_path, name):
     snakemake(tmp_path, "all", "-n", "--quiet", configfile=ROOT / "config" / name)
 
@@ -380,7 +380,11 @@ def test_campaign_part_archived_then_restored(tmp_path):
     table = (first / "arch" / "p1.tsv").read_text().splitlines()
     assert len(table) == 2 and table[1].startswith("s\t0.01\t2.5\t0.4\t10\t3\t")
     shutil.copytree(first / "arch", second / "arch")  # the archive, committed and checked out
-    snakemake(second, "simulations", "-c2", configfile=path)
+    out = snakemake(second, "simulations", "-c2", configfile=path)
+    # priced before the first job: the one chunk to simulate, the rest restored
+    text = out.stdout + out.stderr
+    assert re.search(r"pipeclog: \d+ jobs to run \(.*1 simulate", text), text
+    assert "pipeclog: 1 simulate jobs, projected at" in text, text
     # the archived chunk restored by the one restore job, the other simulated
     logs = {p.name: p.read_text() for p in (second / "results" / "camp" / "logs" / "simulate")
             .rglob("*.log")}
@@ -401,6 +405,26 @@ def test_campaign_part_archived_then_restored(tmp_path):
     for name in ("J", "n_clogged", "n_flowed", "n_unhealthy", "outcome"):
         np.testing.assert_array_equal(a[name].values, b[name].values)
     np.testing.assert_allclose(a.theta_left.values, b.theta_left.values, rtol=1e-6)
+    # from scratch: nothing restored, both chunks simulated
+    scratch = snakemake(second, "simulations", "-n", "--quiet", "rules", "--config",
+                        "from_scratch=true", "--forceall", configfile=path).stdout
+    assert re.search(r"^simulate\s+2$", scratch, re.M) and "restore_archive" not in scratch
+    # the engine settings changed (a tighter tolerance: another settings hash): the archived
+    # chunk is stale, simulated afresh, and the run says so with its price
+    stale_cfg = yaml.safe_load(path.read_text())
+    stale_cfg["sweeps"]["s"]["tol"] = 1e-5
+    stale_path = tmp_path / "stale.yaml"
+    stale_path.write_text(yaml.safe_dump(stale_cfg))
+    stale = tmp_path / "stale"
+    stale.mkdir()
+    shutil.copytree(first / "arch", stale / "arch")
+    priced = subprocess.run([sys.executable, "-m", "pipeclog.cli", "config", "validate",
+                             str(stale_path), "--target", "simulations"], cwd=stale,
+                            capture_output=True, text=True, check=True).stdout
+    assert "0 restored from the campaign's archive, 2 to simulate" in priced, priced
+    assert "sweep s: 1 archived chunk no longer matches the settings hash" in priced, priced
+    ran = snakemake(stale, "simulations", "-c2", configfile=stale_path)
+    assert "sweep s: 1 archived chunk no longer matches" in ran.stdout + ran.stderr
     # every archived chunk restored at once (pipeclog.data.archive restore): the run then plans
     # only the other part's simulation, and its sweep is the one restored job by job
     batch = tmp_path / "batch"

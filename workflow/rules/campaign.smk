@@ -1,6 +1,6 @@
 # A long campaign in parts (config key `campaign`; pipeclog.data.archive). Each part has a target,
 #
-#   snakemake --cores 2 campaign_<part> --configfile config/paper.yaml
+#   snakemake --cores 2 campaign_<part> --configfile config/config.yaml
 #
 # that simulates the part's chunks and archives them in <campaign.archive>/<part>.npz, with
 # its index (.json) and J per point (.tsv): commit those three files. Any later run of the

@@ -11,6 +11,10 @@
 # the log (results/<name>/logs/paper_checks/report.log) lists each failing claim.
 
 CHECKS = [f"{RESULTS}/paper_checks/report.md", f"{RESULTS}/paper_checks/report.json"]
+# `snakemake figures` makes the report too when the config has a sweep a claim reads (every
+# shipped config but the studies'); a config of your own sweeps only gets its figures
+_CLAIM_SWEEPS = plan.claim_sweeps(os.path.join(workflow.basedir, config["claims"]))
+FIGURE_CHECKS = CHECKS if _CLAIM_SWEEPS & set(config["sweeps"]) else []
 _STRICT = str(config.get("strict", False)).lower() in ("true", "1", "yes")
 _DECIDE = config.get("decide", {})
 # the config files this run was given (the report names them), relative where possible

@@ -10,7 +10,10 @@ from pipeclog.pipeline.publish import showcase_paths as _showcase
 
 _PUB = config.get("publish", {})
 _PUB_CONFIGS = " ".join(configs.config_names(workflow.overwrite_configfiles))
-_PUB_MAIN = _showcase(FIGURES + CHECKS + CONTACT, _PUB)
+_PUB_MAIN = _showcase(FIGURES + CHECKS + CONTACT + TABLES, _PUB)
+# what `snakemake figures` makes of the showcase, compared with the committed copy
+_PUB_FIGURES = _showcase(FIGURES + FIGURE_CHECKS + TABLES, _PUB)
+SHOWCASE_CHECK = [f"{RESULTS}/paper_checks/showcase_check.md"] if _PUB_FIGURES else []
 _PUB_CONV = _showcase(CONVERGENCE, _PUB)
 _PUB_DIRTY = str(config.get("allow_dirty", False)).lower() in ("true", "1", "yes")
 _PUB_SHELL = (
@@ -39,6 +42,24 @@ rule publish:
         "../../envs/environment.yaml"
     shell:
         _PUB_SHELL
+
+
+rule showcase_check:
+    localrule: True
+    input:
+        list(_PUB_FIGURES),
+    output:
+        SHOWCASE_CHECK,
+    log:
+        f"{RESULTS}/logs/publish/showcase_check.log",
+    params:
+        pairs=" ".join(f"{a} {b}" for a, b in _PUB_FIGURES.items()),
+        name=config["name"],
+    conda:
+        "../../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.cli publish --name {params.name} --pairs {params.pairs}"
+        " --compare {output} 2>&1 | tee {log}"
 
 
 rule publish_convergence:

@@ -5,15 +5,29 @@
 # there). The rules only call the package.
 
 
+import json
 from pathlib import Path
 
 from pipeclog.data import archive as _archive
+from pipeclog.pipeline import warm as _warm
+
+# the kinds of simulation the sweeps run: `pipeclog warm` compiles their kernels before the
+# first job (the Snakefile's onstart)
+_WARM_KINDS = json.dumps(_warm.kinds(config))
+# the J tables, one per sweep (rule aggregate; `snakemake publish` copies them)
+TABLES = [f"{RESULTS}/tables/{name}.tsv" for name in config["sweeps"]]
 
 # chunks the campaign archive holds (config campaign.archive; pipeclog.data.archive), checked
 # against its SHA256SUMS: the ones this run asks for are restored from it in one job (rule
 # restore_archive), not simulated. A chunk of other settings has another path (its settings
-# hash), is not in the archive, and is simulated.
-_ARCHIVED = _archive.chunk_sources(config["campaign"]["archive"]) if "campaign" in config else {}
+# hash), is not in the archive, and is simulated. `--config from_scratch=true` simulates every
+# chunk instead (the default config's campaign: 18.7 CPU hours measured).
+FROM_SCRATCH = str(config.get("from_scratch", False)).lower() in ("true", "1", "yes")
+_ARCHIVED = (
+    _archive.chunk_sources(config["campaign"]["archive"])
+    if "campaign" in config and not FROM_SCRATCH
+    else {}
+)
 _RESTORED = [
     p
     for name in config["sweeps"]

@@ -4,7 +4,7 @@
 aggregated sweep datasets ``results/<name>/sweeps/{sweep}.nc`` and returns one entry per claim id:
 published, measured, low, high (95% interval), verdict in {"pass", "fail", "not enough data"},
 the reason, and the per-point numbers behind it. ``write_report`` writes report.md and
-report.json. Command line: ``pipeclog check --sweeps results/default/sweeps --out
+report.json. Command line: ``pipeclog check --sweeps results/paper/sweeps --out
 paper_checks [--strict]`` (--strict: exit status 1 when any claim fails).
 
 Dataset layout read (see variables.yaml): per-trial variables over (D_over_d, mu, N, trial),

@@ -5,6 +5,7 @@ sweeps, measure each claim with its statistic kind and decide the verdict from i
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +14,9 @@ import yaml
 from pipeclog.checks.data import NED, NotEnoughData
 from pipeclog.checks.statistics import STATISTICS
 from pipeclog.stats import intervals as stats
+
+# the timestamp a netCDF history line starts with (CF: "<time>: <command>")
+_STAMP = re.compile(r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ: ", re.M)
 
 
 # --------------------------------------------------------------------------------- verdicts
@@ -142,11 +146,14 @@ def run_checks(claims_path, sweep_paths, level=0.95, decided=None):
         meta["decided"] = {"file": _relative(decided),
                            **{k: v for k, v in doc.items() if k != "trials"}}
     added = added_trials(doc)
-    keys = ("title", "source", "config", "config_hash", "settings_hash", "engine_settings",
-            "history")
+    keys = ("title", "source", "config", "config_hash", "settings_hash", "engine_settings")
     for name, ds in sweeps.items():
         meta["sweeps"][name] = {"path": _relative(files[name]),
                                 **{k: str(ds.attrs[k]) for k in keys if k in ds.attrs}}
+        if "history" in ds.attrs:
+            # the command that made the dataset, without the time it ran: the report of the
+            # same datasets is then the same file, whenever it is made
+            meta["sweeps"][name]["command"] = _STAMP.sub("", str(ds.attrs["history"]))
     results = {c["id"]: check_claim(c, sweeps, defaults) for c in claims}
     for r in results.values():
         keys = {(p["sweep"], p["D_over_d"], round(p["mu"], 6), p["N"])

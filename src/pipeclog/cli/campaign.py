@@ -133,10 +133,21 @@ def publish_main(argv=None) -> int:
                     help="source and destination, alternating")
     ap.add_argument("--allow-dirty", action="store_true",
                     help="publish datasets made from a tree with uncommitted changes")
+    ap.add_argument("--compare", metavar="REPORT", default=None,
+                    help="copy nothing: compare each source with its destination (the "
+                    "committed showcase; pipeclog.pipeline.showcase), write the comparison to "
+                    "REPORT (Markdown) and print its summary")
     args = ap.parse_args(argv)
     if len(args.pairs) % 2:
         ap.error("--pairs: an even number of paths (source destination ...)")
     pairs = list(zip(args.pairs[::2], args.pairs[1::2], strict=True))
+    if args.compare:
+        from pipeclog.pipeline import showcase
+
+        result = showcase.compare(pairs)
+        Path(args.compare).write_text(showcase.report_text(result, args.name))
+        print(f"pipeclog: this run against the committed showcase: {showcase.summary(result)}")
+        return 0
     try:
         for m in publish.publish(pairs, args.name, args.configs, args.datasets, args.allow_dirty):
             print(f"wrote {m}")

@@ -4,11 +4,13 @@
     pipeclog scene      one hand-built scene (JSON)
     pipeclog bench      reference workloads: cost per trial, per step, per contact update
     pipeclog decide     more trials where a paper claim is undecided, then the report again
-    pipeclog config validate FILE...   check config files (layered in order) as snakemake would
+    pipeclog config validate FILE... [--target T]   check config files (layered in order) as
+                        snakemake would, and price the target's jobs
+    pipeclog warm       compile the engine's kernels once (the workflow does it first)
     pipeclog variables  the data dictionary: every dataset variable with its units
     pipeclog provenance FILE           how a dataset was made, and the command that remakes it
     pipeclog simulate-chunk / aggregate / probe / figure / check   the workflow's steps
-    pipeclog archive    the campaign archive: pack, status, restore
+    pipeclog archive    the campaign archive: pack, status, restore, verify
     pipeclog publish    copy a finished run's figures and report to the showcase
     pipeclog --version
 """
@@ -121,6 +123,9 @@ def cmd_simulate(argv):
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _add_engine_options(ap)
     a = ap.parse_args(argv)
+    from pipeclog._numba import say_if_compiling
+
+    say_if_compiling()  # a cold kernel cache: say that it compiles, once
     try:
         point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w, dispersity=a.dispersity,
                           size_distribution=a.size_distribution)
@@ -147,10 +152,8 @@ def cmd_simulate(argv):
         outcomes.append(res.outcome)
         healthy.append(healthy_trials(res))
         core_seconds += res.wall_seconds * min(threads, len(trials[k: k + step]))
-        done = min(k + step, len(trials))
-        print(f"\r{done}/{len(trials)} trials  {time.perf_counter() - t0:.1f} s",
-              end="", file=sys.stderr, flush=True)
-    print(file=sys.stderr)
+        progress(min(k + step, len(trials)), len(trials), t0)
+    progress(None, len(trials), t0)
     wall = time.perf_counter() - t0
     o = np.concatenate(outcomes)
     c = {k: v.item() for k, v in outcome_counts(o, np.concatenate(healthy)).items()}
@@ -170,6 +173,22 @@ def cmd_simulate(argv):
         f"clogged {clogged}, flowed {flowed}, undecided {undecided}, unhealthy "
         f"{unhealthy} of {len(o)} trials (J leaves the last two out); "
         f"{wall / len(o):.3f} s per trial ({threads} cores)"])
+
+
+def progress(done, total: int, t0: float, stream=None, what: str = "trials") -> None:
+    """One progress line, rewritten in place (trials done, rate, time left) on a terminal;
+    nothing when the stream is piped or redirected. ``done`` None ends the line."""
+    stream = stream or sys.stderr
+    if not stream.isatty():
+        return
+    if done is None:
+        print(file=stream, flush=True)
+        return
+    elapsed = time.perf_counter() - t0
+    rate = done / elapsed if elapsed > 0 else 0.0
+    left = (total - done) / rate if rate > 0 else float("nan")
+    print(f"\r{done}/{total} {what}, {rate:.2f} a second, {left:.0f} s left   ", end="",
+          file=stream, flush=True)
 
 
 def _emit(out: dict, as_json: bool, lines) -> int:
@@ -198,6 +217,9 @@ def cmd_scene(argv):
     ap.add_argument("--list", action="store_true",
                     help="list the shipped scenes with what each shows, and exit")
     a = ap.parse_args(argv)
+    from pipeclog._numba import say_if_compiling
+
+    say_if_compiling()  # a cold kernel cache: say that it compiles, once
     if a.list:
         import textwrap
 
@@ -234,18 +256,82 @@ def cmd_config(argv):
         "validated against config/config.schema.yaml and the grid's checks.")
     ap.add_argument("action", choices=["validate"], help="what to do")
     ap.add_argument("files", nargs="+", metavar="FILE", help="config files (YAML), in order")
+    ap.add_argument("--target", default="figures",
+                    help="the workflow target to price (figures, paper_checks, simulations, "
+                    "all; default figures): its chunk files on disk, restored from the "
+                    "campaign's archive, and to simulate, with their projected core-time")
+    ap.add_argument("--cores", type=int, default=2,
+                    help="cores the wall-time projection assumes (default 2)")
+    ap.add_argument("--from-scratch", action="store_true",
+                    help="price the run with --config from_scratch=true: every chunk "
+                    "simulated, none restored from the archive")
     a = ap.parse_args(argv)
     try:
         config = validate_files(a.files)
     except (ConfigError, OSError) as err:
         print(f"pipeclog config validate: {err}", file=sys.stderr)
         return 1
-    from pipeclog.pipeline.grid import chunk_paths, results_dir
+    from pipeclog.data.archive import chunk_sources
+    from pipeclog.pipeline import plan
+    from pipeclog.pipeline.grid import results_dir
 
-    jobs = sum(len(chunk_paths(config, s)) for s in config["sweeps"])
+    pub = config.get("publish") or {}
+    where = ", ".join(f"{pub[k]}/" for k in ("figures", "checks") if k in pub)
     print(f"{' + '.join(a.files)}: valid; run name {config['name']!r} (outputs under "
-          f"{results_dir(config)}/), {len(config['sweeps'])} sweeps, {jobs} simulate jobs; "
-          + (f"publishes to {config['publish']}" if config.get("publish") else "publishes nothing"))
+          f"{results_dir(config)}/), {len(config['sweeps'])} "
+          f"{'sweep' if len(config['sweeps']) == 1 else 'sweeps'}; "
+          + (f"publishes to {where}" + (f" (only {', '.join(pub['files'])})"
+                                        if pub.get("files") else "")
+             if where else "publishes nothing"))
+    scratch = a.from_scratch or str(config.get("from_scratch", False)).lower() in (
+        "true", "1", "yes")
+    archived = (chunk_sources(config["campaign"]["archive"])
+                if config.get("campaign") and not scratch else {})
+    claims = plan.claim_sweeps(config.get("claims", "paper_checks/published.yaml"))
+    from pipeclog import figures
+
+    sweeps = plan.target_sweeps(config, a.target, figures.sweeps_read(config), claims)
+    measured = plan.measured_costs((config.get("campaign") or {}).get("archive"))
+    for line in plan.describe(plan.plan(config, sweeps, archived, measured=measured),
+                              a.cores, a.target):
+        print(line)
+    return 0
+
+
+def cmd_warm(argv):
+    import json
+
+    from pipeclog import _numba
+    from pipeclog.pipeline import warm
+
+    ap = argparse.ArgumentParser(
+        prog="pipeclog warm",
+        description="Compile the engine's kernels into the on-disk cache (or load them when "
+        "they are there): one 10-disk trial of each kind of simulation given. The workflow "
+        "runs it once before its simulate jobs fan out, so that they never compile at once.")
+    ap.add_argument("--kinds", default=None, metavar="JSON",
+                    help="a JSON list of kinds, each {model: rigid|soft, sizes: {dispersity, "
+                    "size_distribution} or {}, observables: [core, arch, bulk]} (default: "
+                    "rigid contacts, equal disks, every observable)")
+    ap.add_argument("--out", default=None, help="write the timings here too (a text file)")
+    a = ap.parse_args(argv)
+    try:
+        kinds = json.loads(a.kinds) if a.kinds else [
+            {"model": "rigid", "sizes": {}, "observables": ["core", "arch", "bulk"]}]
+    except json.JSONDecodeError as err:
+        print(f"pipeclog warm: --kinds is not JSON ({err})", file=sys.stderr)
+        return 2
+    cold = _numba.say_if_compiling()
+    lines = []
+    seconds = warm.warm_kinds(kinds, log=lambda s: (lines.append(s), print(s)))
+    summary = (f"{'compiled' if cold else 'loaded'} the kernels of {len(kinds)} "
+               f"{'kind' if len(kinds) == 1 else 'kinds'} in {seconds:.1f} s "
+               f"(cache {_numba.numba.config.CACHE_DIR})")
+    print(summary)
+    if a.out:
+        from pathlib import Path
+
+        Path(a.out).write_text("\n".join([*lines, summary, ""]))
     return 0
 
 
@@ -272,7 +358,7 @@ def cmd_variables(argv):
 
 
 COMMANDS = {"simulate": cmd_simulate, "scene": cmd_scene, "config": cmd_config,
-            "variables": cmd_variables}
+            "variables": cmd_variables, "warm": cmd_warm}
 
 
 def main(argv=None):

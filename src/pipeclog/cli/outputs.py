@@ -30,6 +30,9 @@ def probe_main(argv=None) -> int:
                     help=f"the config's seed (default {DEFAULT_SEED})")
     ap.add_argument("--out", required=True, help="the probe dataset to write (.nc)")
     args = ap.parse_args(argv)
+    from pipeclog._numba import say_if_compiling
+
+    say_if_compiling()  # a cold kernel cache: say that it compiles, once
     probes.write_probe(args.probe, args.out, json.loads(args.block), seed=args.seed)
     print(f"wrote {args.out}")
     return 0
@@ -51,7 +54,7 @@ def figure_main(argv=None) -> int:
 
 def check_main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="pipeclog check", description=report.DESCRIPTION)
-    ap.add_argument("--sweeps", nargs="+", default=["results/default/sweeps"],
+    ap.add_argument("--sweeps", nargs="+", default=["results/paper/sweeps"],
                     help="sweep datasets (.nc) or folders of them")
     ap.add_argument("--claims", default="paper_checks/published.yaml")
     ap.add_argument("--out", default="paper_checks", help="folder for report.md, report.json")

@@ -264,7 +264,7 @@ def cmd_bench(argv) -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (noisier)")
     ap.add_argument("--accuracy", default="paper", help="engine preset: fast, paper, fine")
     ap.add_argument("--from-run", metavar="RESULTS",
-                    help="also price config/paper.yaml point by point from a finished workflow "
+                    help="also price config/config.yaml point by point from a finished workflow "
                          "run: the Snakemake benchmark files of its simulate jobs under "
                          "RESULTS/benchmarks/simulate (e.g. results/default)")
     ap.add_argument("--run-config", metavar="FILE",
@@ -276,6 +276,9 @@ def cmd_bench(argv) -> int:
                          "set jobs.cost_file: FILE in the config (run it on a compute node; "
                          "--accuracy fast measures the fast preset too when a config uses it)")
     a = ap.parse_args(argv)
+    from pipeclog._numba import say_if_compiling
+
+    say_if_compiling()  # a cold kernel cache: say that it compiles, once
     if a.from_run is not None and not (Path(a.from_run) / "benchmarks" / "simulate").is_dir():
         ap.error(f"--from-run {a.from_run}: no {Path(a.from_run) / 'benchmarks' / 'simulate'} "
                  "(run the workflow first)")

@@ -2,7 +2,7 @@
 contact arrays unpacked per clog.
 
     import pipeclog
-    sweep = pipeclog.load_sweep("results/default/sweeps/n_scan.nc")
+    sweep = pipeclog.load_sweep("results/paper/sweeps/n_scan.nc")
     sweep.J                      # xarray Dataset over (D_over_d, mu, N): J, J_low, J_high, counts
     sweep.points()               # pandas DataFrame, one row per grid point with trials
     sweep.curve(mu=0.4, N=50)    # the J(D/d) curve of one (mu, N), rows in D/d order
@@ -81,9 +81,14 @@ class Sweep:
         ds = self.dataset
         counts = {s: c for c, s in io.ragged_pairs().items() if c in ds}
         if sample_dimension not in counts:
+            group = _GROUP_OF.get(sample_dimension)
+            recorded = str(ds.attrs.get("observables", "core"))
             raise ValueError(
-                f"{self.name}: no ragged group {sample_dimension!r} (it has {sorted(counts)}; "
-                "the sweep records it only with the matching observable group)"
+                f"{self.name}: no {sample_dimension!r} samples: the sweep recorded the "
+                f"observables {recorded!r}"
+                + (f"; add {group!r} to its sweep's observables in the config (observables: "
+                   f"[core, {group}]) and run the sweep again" if group else
+                   f" (ragged groups it has: {sorted(counts)})")
             )
         count = ds[counts[sample_dimension]]
         flat = ds[f"{sample_dimension}_instance"].values.astype(np.int64)
@@ -107,6 +112,10 @@ class Sweep:
             int(t): g.drop(columns=["D_over_d", "mu", "N", "trial"]).reset_index(drop=True)
             for t, g in df[at].groupby("trial")
         }
+
+
+# the observable group (a sweep's `observables` key) that records each ragged sample
+_GROUP_OF = {"arch_contact": "arch", "bulk_contact": "bulk"}
 
 
 def load_sweep(path) -> Sweep:

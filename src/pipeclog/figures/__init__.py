@@ -12,7 +12,7 @@ Captions (for the Snakemake report) are the files ``captions/<id>.rst`` next to 
 ``SWEEP_FIGURE`` (id ``sweep``) is the J(D/d) figure every sweep of a config gets, whatever
 its name (``results/<name>/figures/sweep_<sweep>.png``).
 
-Draw one figure: ``pipeclog figure fig2a --inputs results/default/sweeps/n_scan.nc
+Draw one figure: ``pipeclog figure fig2a --inputs results/paper/sweeps/n_scan.nc
 --out figures/fig2a.png figures/fig2a.pdf``, or from Python ``render("fig2a", [...], [...])``.
 """
 
@@ -76,7 +76,7 @@ FIGURES = {
                study="config/contact_model.yaml"),
         Figure("polydisperse", "beyond:plot_polydisperse",
                ("sweeps/wide_mono", "sweeps/wide_poly10", "sweeps/wide_poly20"),
-               study="config/config.yaml (sweeps wide_*)"),
+               study="config/polydisperse.yaml"),
     )
 }
 
@@ -101,8 +101,9 @@ def sweeps_of(fid: str) -> list[str]:
 
 def configured(config: dict) -> list[str]:
     """Ids of the figures whose sweeps the config defines (all of them for the shipped
-    configs). A sweep a figure reads that lacks an observable group the figure needs is a
-    config error, raised here before any job runs."""
+    configs); the snapshot figures, which read probes, for a config with one of the paper's
+    sweeps or a ``probes`` block. A sweep a figure reads that lacks an observable group the
+    figure needs is a config error, raised here before any job runs."""
     sweeps = config.get("sweeps", {})
     for name, groups in NEEDS.items():
         if name in sweeps:
@@ -113,7 +114,25 @@ def configured(config: dict) -> list[str]:
                     f"sweeps.{name}.observables={sorted(have)}: the figures need "
                     f"{list(groups)} (add {lack})"
                 )
-    return [fid for fid in FIGURES if all(s in sweeps for s in sweeps_of(fid))]
+    return [fid for fid in FIGURES if _drawn(fid, config)]
+
+
+# the paper's sweeps: a config with any of them draws the snapshot figures (Figs. 3, S3, the
+# movie: their probes need no sweep) too; a config of other sweeps only, none of them
+PAPER_SWEEPS = ("n_scan", "mu_scan", "n40_d10", "n40_d12")
+
+
+def sweeps_read(config: dict) -> set[str]:
+    """The sweeps of ``config`` that its configured figures read."""
+    return {s for fid in configured(config) for s in sweeps_of(fid)} & set(config.get("sweeps", {}))
+
+
+def _drawn(fid: str, config: dict) -> bool:
+    sweeps = config.get("sweeps", {})
+    needs = sweeps_of(fid)
+    if needs:
+        return all(s in sweeps for s in needs)
+    return "probes" in config or any(s in sweeps for s in PAPER_SWEEPS)
 
 
 def left_out(config: dict) -> dict[str, list[str]]:

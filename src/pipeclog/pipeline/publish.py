@@ -10,8 +10,8 @@ run, the config files and the commit recorded by the datasets it comes from, and
 publishing one run keeps the rows of the others' files. Publishing refuses datasets made
 from a dirty tree unless ``--allow-dirty``.
 
-    pipeclog publish --name default --configs config/config.yaml \\
-        --datasets results/default/sweeps/*.nc --pairs SRC DEST [SRC DEST ...]
+    pipeclog publish --name paper --configs config/config.yaml \\
+        --datasets results/paper/sweeps/*.nc --pairs SRC DEST [SRC DEST ...]
 """
 
 from __future__ import annotations
@@ -26,21 +26,25 @@ MANIFEST = "PUBLISHED.md"
 
 def showcase_paths(outputs, publish: dict) -> dict[str, str]:
     """{run output: showcase path} for the outputs a config publishes: files under a
-    ``paper_checks/`` folder go to ``publish["checks"]``, paper figures (not the per-sweep
+    ``paper_checks/`` folder go to ``publish["checks"]``, the J tables (``tables/``) to its
+    ``tables/`` folder, paper figures (not the per-sweep
     ``sweep_*`` ones) under ``figures/`` to ``publish["figures"]``, only those named in
     ``publish["files"]`` (file stems) if it is given; nothing for a config without
     ``publish``."""
     out = {}
     for p in outputs:
         parts, name = Path(p).parts, Path(p).name
+        sub = ""
         if "paper_checks" in parts[:-1]:
             kind = "checks"
+        elif "tables" in parts[:-1]:
+            kind, sub = "checks", "tables/"
         elif "figures" in parts[:-1] and not name.startswith("sweep_"):
             kind = "figures"
         else:
             continue
         if kind in publish and ("files" not in publish or Path(p).stem in publish["files"]):
-            out[str(p)] = f"{publish[kind]}/{name}"
+            out[str(p)] = f"{publish[kind]}/{sub}{name}"
     return out
 
 

@@ -80,7 +80,8 @@ def test_load_sweep(sweep_file):
     assert len(s.trials()) == 6
     contacts = s.samples("arch_contact")
     assert len(contacts) == int(np.nansum(s.dataset.arch_contact_count.values))
-    with pytest.raises(ValueError, match="no ragged group 'bulk_contact'"):
+    with pytest.raises(ValueError, match=r"no 'bulk_contact' samples.*add 'bulk' to its sweep's "
+                                         r"observables"):
         s.samples("bulk_contact")
     with pytest.raises(io.DatasetError, match="no such file"):
         pipeclog.load_sweep(sweep_file.with_name("missing.nc"))
@@ -167,7 +168,7 @@ def test_layered_file_never_inherits_publish(tmp_path):
     config = configs.validate_files([ROOT / "config" / "config.yaml", mine], decided=False)
     assert config["name"] == "mine" and "publish" not in config
     config = configs.validate_files([ROOT / "config" / "config.yaml"], decided=False)
-    assert config["name"] == "default" and config["publish"]["figures"] == "figures"
+    assert config["name"] == "paper" and config["publish"]["figures"] == "figures"
 
 
 def test_publish_refuses_dirty_or_missing(tmp_path, sweep_file):

@@ -349,6 +349,9 @@ def test_configured_figures_and_missing_groups():
     assert set(figures.configured({"sweeps": sweeps})) == paper | {"polydisperse"}
     only_n = figures.configured({"sweeps": {"n_scan": {}}})
     assert "fig2a" in only_n and "fig3b" in only_n and "fig2b" not in only_n
+    # a config of one's own sweeps draws none of the paper's figures, snapshots included
+    assert figures.configured({"sweeps": {"mine": {}}}) == []
+    assert "clog_movie" in figures.configured({"sweeps": {"mine": {}}, "probes": {}})
     sweeps["mu_scan"] = {"observables": ["core", "arch"]}
     with pytest.raises(ValueError, match=r"sweeps.mu_scan.observables.*add \['bulk'\]"):
         figures.configured({"sweeps": sweeps})

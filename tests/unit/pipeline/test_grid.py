@@ -50,23 +50,31 @@ def check(config):
     return configs.check_config(configs.validate_schema(config, configs.load_schema()))
 
 
-@pytest.mark.parametrize("name", ["config", "paper", "ci"])
+@pytest.mark.parametrize("name", ["config", "quick", "ci"])
 def test_shipped_configs_load(name):
     config = configs.load_config(CONFIGS / f"{name}.yaml")
-    # the figures' sweeps; the default config adds the onset_* refinement sweeps of the checks
-    # and the wide_* sweeps beyond the paper (polydisperse disks, 1.5 <= D/d <= 5)
+    # the figures' sweeps; the paper's config adds the onset_* refinement sweeps of the checks
     assert SWEEPS <= set(config["sweeps"])
-    assert all(n in SWEEPS or n.startswith(("onset_", "wide_")) for n in config["sweeps"])
-    wide = {n: s for n, s in config["sweeps"].items() if n.startswith("wide_")}
-    if name == "config":
-        assert sorted(s.get("dispersity", 0.0) for s in wide.values()) == [0.0, 0.1, 0.2]
-        assert all(min(s["D_over_d"]) <= 1.5 and max(s["D_over_d"]) >= 5 for s in wide.values())
+    assert all(n in SWEEPS or n.startswith("onset_") for n in config["sweeps"])
     for sweep in config["sweeps"]:
         assert grid.chunk_paths(config, sweep)
 
 
+def test_polydisperse_config_spans_the_wide_range():
+    # beyond the paper: equal disks and two dispersities over 1.5 <= D/d <= 5, else equal
+    config = configs.load_config(CONFIGS / "polydisperse.yaml")
+    wide = config["sweeps"]
+    assert sorted(s.get("dispersity", 0.0) for s in wide.values()) == [0.0, 0.1, 0.2]
+    assert all(min(s["D_over_d"]) <= 1.5 and max(s["D_over_d"]) >= 5 for s in wide.values())
+    keys = {k for s in wide.values() for k in s} - {"description", "dispersity", "size_distribution"}
+    for k in keys:
+        assert len({repr(s.get(k)) for s in wide.values()}) == 1, k
+    for sweep in wide:
+        assert grid.chunk_paths(config, sweep)
+
+
 def test_paper_config_is_table2():
-    cfg = configs.load_config(CONFIGS / "paper.yaml")["sweeps"]
+    cfg = configs.load_config(CONFIGS / "config.yaml")["sweeps"]
     d10 = sorted(round(D / 10, 6) for D in TABLE2_D10)
     d12 = sorted(round(D / 12, 6) for D in TABLE2_D12)
     for name in ("n_scan", "mu_scan", "n40_d10"):
@@ -83,13 +91,13 @@ def test_paper_config_is_table2():
             want = 256 if name.startswith("onset_") else (300 if N == 500 else 500)
             assert grid.trials_for(sweep, N) == want
             # the paper preset, but where the power study found the fast one J-equivalent and
-            # only J is read (config/paper.yaml, "Engine settings")
+            # only J is read (config/config.yaml, "Engine settings")
             fast = (name, N) == ("n_scan", 500)
             assert grid.accuracy_at(sweep, N) == ("fast" if fast else "paper"), (name, N)
 
 
 def test_paper_campaign_parts_cover_every_point_once():
-    config = configs.load_config(CONFIGS / "paper.yaml")
+    config = configs.load_config(CONFIGS / "config.yaml")
     config["name"] = "paper"
     in_parts = [p for part in config["campaign"]["parts"]
                 for p in campaign.part_chunks(config, part)]
@@ -294,7 +302,7 @@ def test_accuracy_per_N_gives_each_N_its_presets_chunks_and_price():
 def test_paths_match_the_rules_and_wildcards():
     smk = (ROOT / "workflow" / "rules" / "simulate.smk").read_text()
     assert grid.CHUNK in smk and grid.SWEEP in smk
-    config = configs.load_config(CONFIGS / "paper.yaml")
+    config = configs.load_config(CONFIGS / "config.yaml")
     pattern = grid.CHUNK + ".nc"
     for key, regex in grid.WILDCARDS.items():
         pattern = pattern.replace("{" + key + "}", f"(?P<{key}>{regex})")
@@ -317,7 +325,7 @@ def test_load_config_reads_yaml(tmp_path):
 def test_runtime_estimate_grows_with_N():
     from types import SimpleNamespace
 
-    config = configs.load_config(CONFIGS / "paper.yaml")
+    config = configs.load_config(CONFIGS / "config.yaml")
     small = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=25))
     large = costs.runtime_minutes(config, SimpleNamespace(start=0, stop=50, N=500))
     # the measured model: tests/unit/pipeline/test_runtime_model.py

@@ -21,7 +21,7 @@ def job(N, start, stop, sweep="n_scan"):
 
 
 def paper_config(**jobs):
-    cfg = configs.load_config(ROOT / "config" / "paper.yaml")
+    cfg = configs.load_config(ROOT / "config" / "config.yaml")
     cfg["jobs"].update(jobs)
     return cfg
 
@@ -40,7 +40,7 @@ def test_an_n500_chunk_asks_for_the_measured_cost_times_the_safety_factor():
     minutes = costs.runtime_minutes(cfg, job(500, 0, 250))
     assert minutes == math.ceil(3 * (model["job_overhead_seconds"] + 250 * per_trial) / 60)
     assert 2 * 60 < minutes < 3 * 60  # 2.3 h: 46 min measured, times 3; not the old 21 h
-    # the former rule: an assumed 1.0 s per N = 50 trial (paper.yaml), scaled as (N/50)^2
+    # the former rule: an assumed 1.0 s per N = 50 trial (config.yaml), scaled as (N/50)^2
     old = 3 * 250 * 1.0 * (500 / 50) ** 2 / 60
     assert old > 20 * 60 and minutes < old / 8
 

@@ -10,7 +10,8 @@ solve inside a sweep: core time / solves; the solver skips contacts whose inputs
 change, so ns per visit = core time / (sweeps x contacts) is given too), the deposition's
 share of the work, the solver alone on one step of the static column against its floor (the
 same solves with none of the solver's bookkeeping), the speedup of a batch from one core to
-all, peak memory, and the projected cost of config/paper.yaml and config/config.yaml from
-measured per-N costs of the preset each of their sweeps uses, plus the measured start-up of
-each simulation job (imports, loading the compiled kernels, writing the chunk file).
+all, peak memory, and the projected cost of config/config.yaml (the paper's) and
+config/quick.yaml from measured per-N costs of the preset each of their sweeps uses, plus
+the measured start-up of each simulation job (imports, loading the compiled kernels,
+writing the chunk file).
 """

@@ -1,7 +1,7 @@
 """`pipeclog bench`'s measurements, as one dict: the workloads (bench.workloads), the
-solvers side by side, per-N costs of every preset config/paper.yaml and config/config.yaml
-use, and their projections (bench.projection). Seconds are core-seconds (one core) unless
-named wall; memory in MB (peak resident set).
+solvers side by side, per-N costs of every preset config/config.yaml (the paper's) and
+config/quick.yaml use, and their projections (bench.projection). Seconds are core-seconds
+(one core) unless named wall; memory in MB (peak resident set).
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def _measure(quick, accuracy, from_run, run_config):
     # N = 500 workloads plus short samples
     costs = {accuracy: per_N_costs(s, quick, {50: w50["seconds_per_trial"],
                                               500: w500["seconds_per_trial"]})}
-    paper_cfg, default_cfg = REPO / "config" / "paper.yaml", REPO / "config" / "config.yaml"
+    paper_cfg, default_cfg = REPO / "config" / "config.yaml", REPO / "config" / "quick.yaml"
     for name in presets_of(paper_cfg) | presets_of(default_cfg):
         if name not in costs:
             costs[name] = per_N_costs(preset(name), quick)

@@ -74,7 +74,7 @@ def report(out: dict) -> str:
           f"N={k}: {v:.3f}" for k, v in sorted(cost.items())))
     add(f"a simulation job costs {out['job_overhead_seconds']:.1f} core-s besides its trials "
         "(interpreter, imports, kernel cache, chunk file)")
-    add(f"config/paper.yaml: {out['paper_core_hours']:.1f} core-hours projected "
+    add(f"config/config.yaml: {out['paper_core_hours']:.1f} core-hours projected "
         f"({out['paper_trial_core_hours']:.1f} of trials, {out['paper_jobs']} jobs; " + ", ".join(
             f"{v:.1f} with {k} for every sweep"
             for k, v in sorted(out["paper_core_hours_by_preset"].items())) + ")")
@@ -82,12 +82,12 @@ def report(out: dict) -> str:
     if fr:
         add(f"from the run in {fr['results']} ({fr['jobs']} simulate jobs of {fr['config']}, "
             f"{fr['points']} points, {fr['measured_core_minutes']:.1f} core-minutes measured): "
-            f"config/paper.yaml {fr['paper_core_hours']:.1f} core-hours (" + ", ".join(
+            f"config/config.yaml {fr['paper_core_hours']:.1f} core-hours (" + ", ".join(
                 f"{v:.1f} with {k} for every sweep"
                 for k, v in sorted(fr["paper_core_hours_by_preset"].items()))
             + f"), {100 * fr['paper_trials_priced_from_run']:.0f}% of its trials priced point "
             "by point")
-    add(f"config/config.yaml: {out['default_minutes']:.1f} min of simulation jobs on this "
+    add(f"config/quick.yaml: {out['default_minutes']:.1f} min of simulation jobs on this "
         f"machine ({out['default_core_minutes']:.1f} core-minutes: "
         f"{out['default_trial_core_minutes']:.1f} of trials, {out['default_jobs']} jobs; "
         "aggregation and plotting come on top)")
