@@ -1,17 +1,24 @@
 """`pipeclog ...`: the command line. The same functions the Snakemake rules call.
 
+A point, a scene, the engine:
     pipeclog simulate   trials at one point: J with its Wilson 95% interval
     pipeclog scene      one hand-built scene (JSON)
+    pipeclog warm       compile the engine's kernels once (the workflow does it first)
     pipeclog bench      reference workloads: cost per trial, per step, per contact update
-    pipeclog decide     more trials where a paper claim is undecided, then the report again
+Configs and datasets:
     pipeclog config validate FILE... [--target T]   check config files (layered in order) as
                         snakemake would, and price the target's jobs
-    pipeclog warm       compile the engine's kernels once (the workflow does it first)
     pipeclog variables  the data dictionary: every dataset variable with its units
-    pipeclog provenance FILE           how a dataset was made, and the command that remakes it
-    pipeclog simulate-chunk / aggregate / probe / figure / check   the workflow's steps
+    pipeclog provenance FILE   how a dataset was made, and the command that remakes it
+The workflow's steps (what the Snakemake rules run):
+    pipeclog simulate-chunk / aggregate   trials of a sweep into a chunk; chunks into a sweep
+    pipeclog probe / figure / check       a probe run; one figure; the checks' report
+    pipeclog decide     more trials where a paper claim is undecided, then the report again
     pipeclog archive    the campaign archive: pack, status, restore, verify
     pipeclog publish    copy a finished run's figures and report to the showcase
+The studies beyond the paper's figures:
+    pipeclog convergence / accuracy / power / power-archive   speed against accuracy
+    pipeclog contact-table   the soft contact model's table
     pipeclog --version
 """
 
@@ -98,7 +105,7 @@ def cmd_simulate(argv):
         prog="pipeclog simulate",
         description="Run trials of the paper's protocol at one point and print the clogging "
         "probability J = clogged / (clogged + flowed) over the healthy trials, with its "
-        "Wilson 95%% interval; undecided and unhealthy trials are counted and left out.")
+        "Wilson 95% interval; undecided and unhealthy trials are counted and left out.")
     ap.add_argument("--d", type=float, default=0.01, help="disk diameter in m (default 0.01)")
     ap.add_argument("--D-over-d", type=float, required=True,
                     help="pipe width over disk diameter D/d, dimensionless, > 1")
@@ -107,7 +114,8 @@ def cmd_simulate(argv):
                     "unless --mu-w)")
     ap.add_argument("--mu-w", type=float,
                     help="disk-wall friction, dimensionless, >= 0 (default: --mu)")
-    ap.add_argument("--N", type=int, required=True, help="number of disks, a count >= 1")
+    ap.add_argument("--N", type=int, required=True,
+                    help="number of disks, an integer from 1 to 1,000,000")
     ap.add_argument("--dispersity", type=float, default=0.0,
                     help="relative standard deviation of the disk diameters, their mean being "
                     "--d (dimensionless, 0 to 0.25; default 0: equal disks, the paper's)")
@@ -172,7 +180,7 @@ def cmd_simulate(argv):
         f"J = {J:.3f}  (95% Wilson [{lo:.3f}, {hi:.3f}])",
         f"clogged {clogged}, flowed {flowed}, undecided {undecided}, unhealthy "
         f"{unhealthy} of {len(o)} trials (J leaves the last two out); "
-        f"{wall / len(o):.3f} s per trial ({threads} cores)"])
+        f"{wall / len(o):.3f} s per trial ({threads} {'core' if threads == 1 else 'cores'})"])
 
 
 def progress(done, total: int, t0: float, stream=None, what: str = "trials") -> None:

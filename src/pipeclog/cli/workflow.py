@@ -114,7 +114,7 @@ def simulate_parser():
         "--N",
         required=True,
         type=_number("--N", 1, 10**6, integer=True),
-        help="number of disks (integer >= 1)",
+        help="number of disks, an integer from 1 to 1,000,000",
     )
     p.add_argument(
         "--dispersity",
@@ -267,7 +267,7 @@ def aggregate_parser():
     p = argparse.ArgumentParser(
         prog="pipeclog aggregate",
         description="Combine a sweep's chunk files into one netCDF dataset indexed by "
-        "(D_over_d, mu, N, trial), with J and its Wilson 95%% interval over "
+        "(D_over_d, mu, N, trial), with J and its Wilson 95% interval over "
         "(D_over_d, mu, N). Coordinates: d in m; D_over_d, mu, N dimensionless.",
     )
     p.add_argument("chunks", nargs="+", help="chunk netCDF files (from simulate-chunk)")

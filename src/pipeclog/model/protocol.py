@@ -43,6 +43,7 @@ DEFAULT_SEED = 20250101
 DEFAULT_GAP = 0.1  # prescribed vertical gap between rows, in units of d
 SIZE_DISTRIBUTIONS = ("uniform", "gaussian")
 MAX_DISPERSITY = 0.25  # 1: relative standard deviation of the diameters, at most
+MAX_N = 1_000_000  # disks in one trial, at most (the config schema's bound)
 # the largest diameter a distribution can draw, over d, at relative standard deviation w
 _SPREAD = {"uniform": np.sqrt(3.0), "gaussian": 2.0}
 
@@ -69,8 +70,9 @@ class PipePoint:
             check_number("mu_w", self.mu_w, 0.0, 100.0, "1")
         check_number("density", self.density, 0.0, 1e6, "kg/m^3", open_low=True)
         check_number("gap", self.gap, 0.0, 10.0, "1")
-        if isinstance(self.N, bool) or not isinstance(self.N, int | np.integer) or self.N < 1:
-            raise ValueError(f"N={self.N!r}: must be an integer >= 1")
+        if (isinstance(self.N, bool) or not isinstance(self.N, int | np.integer)
+                or not 1 <= self.N <= MAX_N):
+            raise ValueError(f"N={self.N!r}: must be an integer, allowed 1 to {MAX_N:,}")
         check_number("dispersity", self.dispersity, 0.0, MAX_DISPERSITY, "1")
         if self.size_distribution not in SIZE_DISTRIBUTIONS:
             raise ValueError(f"size_distribution={self.size_distribution!r}: one of "
@@ -100,6 +102,7 @@ def check_number(name, value, lo, hi, unit, open_low=False):
         raise ValueError(f"{name}={value!r}: must be a number")
     if (value <= lo if open_low else value < lo) or value > hi:
         lb = "(" if open_low else "["
+        unit = "(dimensionless)" if unit == "1" else unit
         raise ValueError(f"{name}={value!r} is out of range: allowed {lb}{lo}, {hi}] {unit}")
 
 

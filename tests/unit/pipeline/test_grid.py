@@ -66,7 +66,8 @@ def test_polydisperse_config_spans_the_wide_range():
     wide = config["sweeps"]
     assert sorted(s.get("dispersity", 0.0) for s in wide.values()) == [0.0, 0.1, 0.2]
     assert all(min(s["D_over_d"]) <= 1.5 and max(s["D_over_d"]) >= 5 for s in wide.values())
-    keys = {k for s in wide.values() for k in s} - {"description", "dispersity", "size_distribution"}
+    keys = {k for s in wide.values() for k in s}
+    keys -= {"description", "dispersity", "size_distribution"}
     for k in keys:
         assert len({repr(s.get(k)) for s in wide.values()}) == 1, k
     for sweep in wide:
