@@ -27,8 +27,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [25, 40, 50, 75, 100, 200, 500]
-    trials: {default: 64, 100: 48, 200: 24, 500: 4}
-    chunk: 64
+    trials: {default: 48, 75: 32, 100: 32, 200: 16, 500: 4}
+    chunk: 48
     observables: [core]
     accuracy: fast
   mu_scan:
@@ -37,8 +37,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.1, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9]
     N: [50]
-    trials: 64
-    chunk: 64
+    trials: 48
+    chunk: 48
     observables: [core, arch, bulk]
     accuracy: fast
   n40_d10:
@@ -47,8 +47,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.7, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [40]
-    trials: 160
-    chunk: 160
+    trials: 128
+    chunk: 128
     observables: [core, arch, bulk]
     accuracy: fast
   n40_d12:
@@ -57,8 +57,8 @@ sweeps:
     D_over_d: [2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.55, 2.6, 2.65, 2.73, 2.75, 2.8, 2.85, 2.9, 2.95, 3.0]
     mu: [0.4]
     N: [40]
-    trials: 128
-    chunk: 128
+    trials: 96
+    chunk: 96
     observables: [core]
     accuracy: fast
 # Speed/accuracy study (workflow/rules/convergence.smk, `snakemake -c2 convergence`): each knob

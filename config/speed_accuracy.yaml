@@ -1,21 +1,21 @@
 # The speed/accuracy study with power (issue "Speed against accuracy, with the power to tell
-# settings apart"): the knob screening of config.yaml's `convergence:` block, plus the presets
+# settings apart"): the knob screening of quick.yaml's `convergence:` block, plus the presets
 # and per-phase candidates against a converged reference, paired on 1280-1792 trials a scene,
 # and an N = 500 scene for the presets.
-# Layered on config.yaml (its sweeps and knob screening stay):
-#   snakemake --cores 2 power --configfile config/config.yaml config/speed_accuracy.yaml
-#   snakemake --cores 2 convergence --configfile config/config.yaml config/speed_accuracy.yaml
-#   snakemake --cores 2 publish_convergence --configfile config/config.yaml config/speed_accuracy.yaml
+# Layered on quick.yaml (its sweeps and knob screening stay):
+#   snakemake --cores 2 power --configfile config/quick.yaml config/speed_accuracy.yaml
+#   snakemake --cores 2 convergence --configfile config/quick.yaml config/speed_accuracy.yaml
+#   snakemake --cores 2 publish_convergence --configfile config/quick.yaml config/speed_accuracy.yaml
 # (`convergence` is the knob screening with this study's results first: the table
 # paper_checks/speed_accuracy.md and the figure figures/speed_accuracy.png)
 # Cost: the measured figures are in paper_checks/speed_accuracy.md (cost column); about
 # 47,000 core-s in all (13 core-hours: at N = 50 the reference 5,200, converged 4,300, fine
 # 7,100, newton 3,000, paper 1,900; at N = 500 paper 17,400, dep_fast 3,800, fast 2,800),
 # more than a session: run it in parts and keep each part's jobs in the archive below
-#   snakemake --cores 2 power_pack --configfile config/config.yaml config/speed_accuracy.yaml
+#   snakemake --cores 2 power_pack --configfile config/quick.yaml config/speed_accuracy.yaml
 #   (every job; after part of a run: pipeclog power-archive pack
 #   --archive paper_checks/power results/speed_accuracy/power/jobs/*/*.nc)
-#   snakemake --cores 1 power_status --configfile config/config.yaml config/speed_accuracy.yaml
+#   snakemake --cores 1 power_status --configfile config/quick.yaml config/speed_accuracy.yaml
 name: speed_accuracy
 publish:
   figures: figures

@@ -1,7 +1,8 @@
 # Publish: the committed showcase, copied from this run (pipeclog.pipeline.publish), with a manifest
-# (PUBLISHED.md: files, SHA-256, config, the datasets' commits). Only a config whose last
-# file sets `publish` (config/config.yaml: figures/, paper_checks/; paper.yaml:
-# figures/paper/, paper_checks/paper/) publishes; the rules above never write there.
+# (PUBLISHED.md: files, SHA-256, config, the datasets' commits), then the docs' generated
+# numbers rewritten from them (pipeclog.pipeline.docblocks). Only a config whose last file
+# sets `publish` (config/config.yaml: figures/, paper_checks/; the studies' configs: their
+# own files) publishes; the rules above never write there.
 #
 #   snakemake -c2 publish               paper figures and the checks' report
 #   snakemake -c2 publish_convergence   the speed/accuracy study's figure and table

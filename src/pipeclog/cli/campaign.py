@@ -154,6 +154,10 @@ def publish_main(argv=None) -> int:
     except ValueError as err:
         print(err, file=sys.stderr)
         return 2
+    from pipeclog.pipeline import docblocks
+
+    for block in docblocks.update(Path(".")):  # the docs' numbers, from what was published
+        print(f"rewrote {block}")
     return 0
 
 

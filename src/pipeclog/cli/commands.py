@@ -16,6 +16,8 @@ The workflow's steps (what the Snakemake rules run):
     pipeclog decide     more trials where a paper claim is undecided, then the report again
     pipeclog archive    the campaign archive: pack, status, restore, verify
     pipeclog publish    copy a finished run's figures and report to the showcase
+    pipeclog docs       rewrite the docs' generated numbers from the committed outputs
+    pipeclog timing     keep a command's measured time (GNU time -v) for the docs
 The studies beyond the paper's figures:
     pipeclog convergence / accuracy / power / power-archive   speed against accuracy
     pipeclog contact-table   the soft contact model's table
@@ -46,6 +48,7 @@ ELSEWHERE = {
     "probe": "outputs", "figure": "outputs", "check": "outputs",
     "bench": "studies", "convergence": "studies", "power": "studies", "accuracy": "studies",
     "power-archive": "studies", "contact-table": "studies",
+    "docs": "docs", "timing": "docs",
 }
 
 

@@ -266,7 +266,7 @@ def cmd_bench(argv) -> int:
     ap.add_argument("--from-run", metavar="RESULTS",
                     help="also price config/config.yaml point by point from a finished workflow "
                          "run: the Snakemake benchmark files of its simulate jobs under "
-                         "RESULTS/benchmarks/simulate (e.g. results/default)")
+                         "RESULTS/benchmarks/simulate (e.g. results/paper)")
     ap.add_argument("--run-config", metavar="FILE",
                     help="the config of that run (default config/config.yaml): gives each "
                          "sweep's preset")

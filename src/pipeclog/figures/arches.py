@@ -77,7 +77,7 @@ def _theta_pdf(ax, ds, dim, wanted, fixed, label, eq1_at):
     if not drawn:
         style.note(ax, "n = 0 clogs with an arch")
     ax.plot([], [], **REF, label="Eq. 1")
-    style.legend(ax)
+    style.legend_outside(ax)
 
 
 def plot_fig4b(ds, out):
@@ -112,8 +112,9 @@ def plot_fig4c(ds, out):
     ax.plot(x, np.degrees(theory.theta_eq1(x)), **REF, label="Eq. 1")
     ax.set_xlabel(LABEL["D_over_d"])
     ax.set_ylabel(LABEL["theta_mean"])
-    ax.set_title(style.params(N=fixed["N"], mu=fixed["mu"]) + f", {sum(n)} arch sides")
+    ax.set_title(style.params(N=fixed["N"], mu=fixed["mu"]))
     style.legend(ax)
+    style.caption(fig, "standard error of the mean", n, "arch angles (two per arch)")
     return style.save(fig, out)
 
 
@@ -173,22 +174,24 @@ def plot_fig5a(ds, out):
     ax.set_ylabel(LABEL["ft"])
     ax.set_xlim(0, xx[1])
     ax.set_ylim(0, None)
-    style.legend(ax, fontsize=5.5)
+    style.legend_outside(ax, fontsize=5.5)
     return style.save(fig, out)
 
 
 def _nf(ax, ds, along, fixed):
+    """N_f (disk-disk, disk-wall) at the clogs with an arch; captions the figure."""
     found = lambda sub: np.asarray(sub["arch_found"].values) >= 0  # noqa: E731
-    drawn = 0
+    counts = []
     for var, c, m, lab in (("N_f_pp", "C0", "o", "disk-disk"), ("N_f_pw", "C3", "s", "disk-wall")):
         x, mean, err, n = data.mean_curve(ds, var, along=along, where=found, **fixed)
         if len(x):
             ax.errorbar(x, mean, yerr=err, color=c, marker=m, label=lab)
-            drawn += 1
-    if not drawn:
+            counts = counts or list(n)
+    if not counts:
         style.note(ax, "n = 0 clogs")
     ax.set_ylabel(LABEL["N_f"])
     ax.set_xlabel(LABEL[along])
+    style.caption(ax.figure, "standard error of the mean", counts, "clogs with an arch")
 
 
 def plot_fig5b(ds, out):
@@ -198,7 +201,7 @@ def plot_fig5b(ds, out):
     fixed = dict(mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
     _nf(ax, ds, "D_over_d", fixed)
     ax.axvline(theory.D_OVER_D_DROP, **REF, label=r"$D/d=2.73$")
-    ax.set_title(style.params(N=fixed["N"], mu=fixed["mu"]) + " (s.e. of the mean)")
+    ax.set_title(style.params(N=fixed["N"], mu=fixed["mu"]))
     style.legend(ax)
     return style.save(fig, out)
 
@@ -225,7 +228,7 @@ def plot_figS4b(ds, out):
     x = _at_Dd(ds)
     fixed = dict(D_over_d=x, N=only(ds, "N", 50))
     _nf(ax, ds, "mu", fixed)
-    ax.set_title(style.params(D_over_d=x, N=fixed["N"]) + " (s.e. of the mean)")
+    ax.set_title(style.params(D_over_d=x, N=fixed["N"]))
     style.legend(ax)
     return style.save(fig, out)
 
@@ -278,7 +281,7 @@ def _family(ds, out, dim, quantity):
         style.note(ax[0, 0], "n = 0 clogs")
     if quantity == "mobilized":
         ax[0, 0].axvline(1.0, **REF, label=r"$f_t=\mu f_n$")
-    style.legend(ax[0, 0])
+    style.legend_outside(ax[0, 0])
     ax[0, 0].set_title(title)
     return style.save(fig, out)
 

@@ -53,9 +53,11 @@ def plot_polydisperse(mono, poly_a, poly_b, out):
     grid = fig.add_gridspec(2, 3, height_ratios=[1.25, 1.0], hspace=0.45, wspace=0.12)
     ax = fig.add_subplot(grid[0, :])
     ax.axvspan(2.0, 3.0, color="0.93", zorder=0, label="the paper's range")
+    counts = []
     for k, (ds, c) in enumerate(zip(sets, style.colors(3, "viridis"), strict=True)):
         x, J, lo, hi = data.j_curve(ds, mu=mu, N=N)
         _errorbar(ax, x, J, lo, hi, color=c, marker=style.MARKERS[k], ms=3, label=_name(ds))
+        counts.extend(data.j_counts(ds, mu=mu, N=N))
     ax.axvline(float(theory.D_over_d_eq8(mu)), **REF, label=f"Eq. 8 at $\\mu = {mu:g}$")
     ax.axvline(theory.D_OVER_D_TOP, color="k", ls=":", lw=0.8,
                label="no three-disk arch beyond")
@@ -63,7 +65,8 @@ def plot_polydisperse(mono, poly_a, poly_b, out):
     ax.set_ylabel(LABEL["J"])
     ax.set_ylim(-0.03, 1.03)
     ax.set_title("(a) " + style.params(N=N, mu=mu), fontsize=7)
-    style.legend(ax, loc="upper right")
+    style.legend_outside(ax)
+    style.caption(fig, "(a) Wilson 95% intervals", counts, "decided trials")
     shades = style.colors(len(SIZES), "cividis")
     for k, ds in enumerate(sets):
         bx = fig.add_subplot(grid[1, k])

@@ -85,6 +85,16 @@ def j_curve(ds, along="D_over_d", **sel):
     return x[ok], J[ok], lo[ok], hi[ok]
 
 
+def j_counts(ds, along="D_over_d", **sel) -> np.ndarray:
+    """The decided healthy trials (clogged + flowed) behind each point of ``j_curve``."""
+    sub = at(ds, **sel)
+    if sub is None or "J" not in ds:
+        return np.zeros(0, int)
+    J = np.asarray(sub["J"].values, float).reshape(-1)
+    n = (np.asarray(sub["n_clogged"].values) + np.asarray(sub["n_flowed"].values)).reshape(-1)
+    return n[np.isfinite(J)].astype(int)
+
+
 def trial_values(ds, var, where=None, **sel) -> np.ndarray:
     """Finite per-trial values of ``var`` at one point; ``where(sub)`` a boolean trial mask."""
     sub = at(ds, **sel)

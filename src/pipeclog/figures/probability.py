@@ -39,17 +39,22 @@ def _J_axes(ax, drop=True):
         ax.axvline(theory.D_OVER_D_DROP, **REF, label=r"$D/d=2.73$")
 
 
-def _J_family(ax, ds, family, fixed, label, cmap):
+WILSON = "Wilson 95% intervals"
+
+
+def _J_family(ax, ds, family, fixed, label, cmap) -> list[int]:
+    """One J(D/d) curve per value of ``family``; returns the decided trials of every point."""
     values = data.coord(ds, family)
-    drawn = 0
+    counts = []
     for k, (v, c) in enumerate(zip(values, style.colors(len(values), cmap), strict=True)):
         x, J, lo, hi = data.j_curve(ds, **{family: v}, **fixed)
         if len(x) == 0:
             continue
         _errorbar(ax, x, J, lo, hi, color=c, marker=style.MARKERS[k % 10], ms=3, label=label(v))
-        drawn += 1
-    if not drawn:
+        counts.extend(data.j_counts(ds, **{family: v}, **fixed))
+    if not counts:
         style.note(ax, "no decided trials")
+    return counts
 
 
 def _by_disk_size(ds_d10, ds_d12):
@@ -64,13 +69,14 @@ def _by_disk_size(ds_d10, ds_d12):
 def plot_fig1e(ds_d10, ds_d12, out):
     """J vs D/d at N = 40, mu = 0.4 for d = 10 and 12 mm (Wilson 95% intervals)."""
     fig, ax, sizes = _by_disk_size(ds_d10, ds_d12)
-    drawn = 0
+    counts = []
     for ds, c, m, d_mm in sizes:
-        x, J, lo, hi = data.j_curve(ds, mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
+        sel = dict(mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
+        x, J, lo, hi = data.j_curve(ds, **sel)
         if len(x):
             _errorbar(ax, x, J, lo, hi, color=c, marker=m, label=f"$d = {d_mm:g}$ mm")
-            drawn += 1
-    if not drawn:
+            counts.extend(data.j_counts(ds, **sel))
+    if not counts:
         style.note(ax, "no decided trials")
     mu = only(ds_d10, "mu", 0.4)
     if mu is not None:
@@ -84,13 +90,14 @@ def plot_fig1e(ds_d10, ds_d12, out):
     _J_axes(ax, drop=False)
     ax.set_title(_point_title(ds_d10))
     style.legend(ax)
+    style.caption(fig, WILSON, counts)
     return style.save(fig, out)
 
 
 def plot_fig1f(ds_d10, ds_d12, out):
     """Bulk packing fraction phi_b vs D/d (mean and standard deviation over trials)."""
     fig, ax, sizes = _by_disk_size(ds_d10, ds_d12)
-    drawn = 0
+    counts = []
     for ds, c, m, d_mm in sizes:
         sel = dict(mu=only(ds, "mu", 0.4), N=only(ds, "N", 40))
         xs, mean, sd = [], [], []
@@ -100,15 +107,16 @@ def plot_fig1f(ds_d10, ds_d12, out):
                 xs.append(x)
                 mean.append(v.mean())
                 sd.append(v.std(ddof=1) if len(v) > 1 else 0.0)
+                counts.append(len(v))
         if xs:
             ax.errorbar(xs, mean, yerr=sd, color=c, marker=m, label=f"$d = {d_mm:g}$ mm")
-            drawn += 1
-    if not drawn:
+    if not counts:
         style.note(ax, "no trials")
     ax.set_xlabel(LABEL["D_over_d"])
     ax.set_ylabel(LABEL["phi_b"])
-    ax.set_title(_point_title(ds_d10) + " (error bars: s.d. over trials)")
+    ax.set_title(_point_title(ds_d10))
     style.legend(ax)
+    style.caption(fig, "standard deviation over the trials (mean plotted)", counts, "trials")
     return style.save(fig, out)
 
 
@@ -116,10 +124,11 @@ def _J_figure(ds, out, family, fixed, label, cmap):
     """One J(D/d) curve per value of ``family`` at the ``fixed`` coordinates, with D/d = 2.73."""
     fig, ax = style.figure()
     ax = ax[0, 0]
-    _J_family(ax, ds, family, fixed, label, cmap)
+    counts = _J_family(ax, ds, family, fixed, label, cmap)
     _J_axes(ax)
     ax.set_title(style.params(**fixed))
-    style.legend(ax, ncol=2)
+    style.legend_outside(ax)
+    style.caption(fig, WILSON, counts)
     return style.save(fig, out)
 
 
@@ -182,7 +191,7 @@ def plot_fig2c(ds_mu, out):
         Z = np.asarray(sub["J"].transpose("D_over_d", "mu").values, float)
     _phase(ax, fig, Dd, mu, Z, LABEL["J"])
     ax.set_title(style.params(N=N))
-    style.legend(ax, loc="upper right")
+    style.legend_below(ax)
     return style.save(fig, out)
 
 
@@ -194,19 +203,20 @@ def _mu_curve(k, m, c) -> dict:
 def _mean_family(ax, ds, var, scale, where=None, drop=False):
     N = only(ds, "N", 50)
     mus = data.coord(ds, "mu")
-    drawn = 0
+    counts = []
     for k, (m, c) in enumerate(zip(mus, style.colors(len(mus), "plasma"), strict=True)):
         x, mean, err, n = data.mean_curve(ds, var, where=where, scale=scale, mu=m, N=N)
         if len(x):
             ax.errorbar(x, mean, yerr=err, **_mu_curve(k, m, c))
-            drawn += 1
-    if not drawn:
+            counts.extend(n)
+    if not counts:
         style.note(ax, "no trials")
     if drop:
         ax.axvline(theory.D_OVER_D_DROP, **REF, label=r"$D/d=2.73$")
     ax.set_xlabel(LABEL["D_over_d"])
-    ax.set_title(style.params(N=N) + " (error bars: s.e. of the mean)")
-    style.legend(ax, ncol=2)
+    ax.set_title(style.params(N=N))
+    style.legend_outside(ax)
+    style.caption(ax.figure, "standard error of the mean", counts, "trials")
 
 
 def plot_figS1a(ds_mu, out):
@@ -236,13 +246,13 @@ def plot_figS1c(ds_mu, out):
     ax = ax[0, 0]
     N = only(ds_mu, "N", 50)
     mus = data.coord(ds_mu, "mu")
-    drawn = 0
+    counts = []
     for k, (m, c) in enumerate(zip(mus, style.colors(len(mus), "plasma"), strict=True)):
         x, P, lo, hi, n = data.fraction_curve(ds_mu, "t_f", _free(ds_mu), mu=m, N=N)
         if len(x):
             _errorbar(ax, x, P, lo, hi, **_mu_curve(k, m, c))
-            drawn += 1
-    if not drawn:
+            counts.extend(n)
+    if not counts:
         style.note(ax, "n = 0 clogs with an arch")
     ax.axvline(theory.D_OVER_D_DROP, **REF, label=r"$D/d=2.73$")
     ax.set_xlabel(LABEL["D_over_d"])
@@ -250,7 +260,8 @@ def plot_figS1c(ds_mu, out):
     ax.set_ylim(-0.03, 1.03)
     tau = data.free_flow_threshold(ds_mu)
     ax.set_title(style.params(N=N) + rf", $2\sqrt{{2d/g}} = {tau * 1e3:.0f}$ ms")
-    style.legend(ax, ncol=2)
+    style.legend_outside(ax)
+    style.caption(fig, WILSON, counts, "clogs with an arch")
     return style.save(fig, out)
 
 
@@ -269,6 +280,7 @@ def plot_figS2(ds_mu, out):
     ax.set_ylim(min(lo, 2.0), max(hi, theory.D_OVER_D_TOP + 0.03))
     ax.axhline(theory.D_OVER_D_DROP, color="C0", ls="--", lw=0.8, label=r"$y = 2.73$")
     ax.axhline(theory.D_OVER_D_TOP, color="C3", ls="--", lw=0.8, label=r"$y = 3$")
-    ax.set_title(style.params(N=N) + " (blank: no clog with an arch)")
-    style.legend(ax, loc="lower right")
+    ax.set_title(style.params(N=N))
+    style.legend_below(ax, ncol=3)
+    style.footnote(fig, "Blank cells: no clog with an arch.")
     return style.save(fig, out)

@@ -70,7 +70,12 @@ LABEL = {
 
 
 def colors(n: int, cmap: str = "viridis"):
-    """n distinguishable colours along a perceptual colour map (end trimmed for contrast)."""
+    """n distinguishable colours: along a perceptual colour map (end trimmed for contrast)
+    for up to four curves; for more, matplotlib's ten-colour qualitative cycle, whose
+    neighbours differ in hue (eight samples of one colour map are hard to tell apart)."""
+    if n > 4:
+        cycle = plt.get_cmap("tab10").colors
+        return [cycle[k % len(cycle)] for k in range(n)]
     cm = plt.get_cmap(cmap)
     return [cm(v) for v in np.linspace(0.0, 0.85, n)]
 
@@ -103,6 +108,7 @@ def outputs(out) -> list[Path]:
 def save(fig, out) -> list[Path]:
     """Save to every path of ``out`` (format from the suffix) without timestamps; close."""
     paths = outputs(out)
+    _place_footnotes(fig)
     for p in paths:
         p.parent.mkdir(parents=True, exist_ok=True)
         fmt = p.suffix.lstrip(".").lower()
@@ -126,6 +132,47 @@ def legend(ax, **kw):
     """A legend if the panel has labelled artists (an empty panel gets none)."""
     if ax.get_legend_handles_labels()[0]:
         ax.legend(**kw)
+
+
+def legend_outside(ax, **kw):
+    """The legend to the right of the panel, off the data (the saved figure widens)."""
+    legend(ax, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, **kw)
+
+
+def legend_below(ax, **kw):
+    """The legend under the panel's x label, off the data (for a panel the data fill)."""
+    legend(ax, loc="upper center", bbox_to_anchor=(0.5, -0.2), borderaxespad=0.0, **kw)
+
+
+def count_range(counts) -> str:
+    """'500' when every point holds 500, '256 to 1,000' otherwise; '0' for none."""
+    counts = [int(c) for c in counts]
+    if not counts:
+        return "0"
+    lo, hi = min(counts), max(counts)
+    return f"{lo:,}" if lo == hi else f"{lo:,} to {hi:,}"
+
+
+def caption(fig, bars: str, counts, what: str = "decided trials", extra: str = ""):
+    """A line under the figure saying what its error bars are and how many samples a point
+    holds (``counts``: one number a plotted point), so that the image carries it."""
+    text = f"Error bars: {bars}; {count_range(counts)} {what} a point."
+    footnote(fig, text + (" " + extra if extra else ""))
+
+
+def footnote(fig, text: str):
+    """A line of small grey text under everything the figure holds (placed when saved)."""
+    fig._pipeclog_footnotes = [*getattr(fig, "_pipeclog_footnotes", []), text]
+
+
+def _place_footnotes(fig):
+    notes = getattr(fig, "_pipeclog_footnotes", [])
+    if not notes:
+        return
+    box = fig.get_tightbbox(fig.canvas.get_renderer())  # inches
+    w, h = fig.get_size_inches()
+    fig.text(box.x0 / w, (box.y0 - 0.04) / h, "\n".join(notes), ha="left", va="top",
+             fontsize=5.5, color="0.3")
 
 
 def plain_log_ticks(ax):

@@ -2,16 +2,15 @@
 sweep, with Wilson 95% intervals (``results/<name>/figures/sweep_<sweep>.png``).
 
 J is the clogged share of the decided healthy trials (``pipeclog.stats.intervals``); a curve with no
-decided trial is left out and named in the panel. The sweep's own description (the
-``description`` key of its config block) is the title.
+decided trial is left out and named in the panel. The title is the coordinates the sweep
+holds fixed (else the sweep's name); a line under the figure says what the error bars are and
+how many trials a point holds.
 """
 
 from __future__ import annotations
 
-import json
-
 from pipeclog.figures import data, style
-from pipeclog.figures.probability import _errorbar, _J_axes
+from pipeclog.figures.probability import WILSON, _errorbar, _J_axes
 
 
 def plot_sweep(ds, out):
@@ -21,7 +20,7 @@ def plot_sweep(ds, out):
     mus, Ns = data.coord(ds, "mu"), data.coord(ds, "N")
     pairs = [(mu, N) for mu in mus for N in Ns]
     colors = style.colors(len(pairs), "viridis")
-    empty = []
+    empty, counts = [], []
     for k, ((mu, N), c) in enumerate(zip(pairs, colors, strict=True)):
         x, J, lo, hi = data.j_curve(ds, mu=mu, N=N)
         label = _label(N=N if len(Ns) > 1 else None, mu=mu if len(mus) > 1 else None, ds=ds)
@@ -30,18 +29,18 @@ def plot_sweep(ds, out):
             continue
         _errorbar(ax, x, J, lo, hi, color=c, marker=style.MARKERS[k % 10], ms=3,
                   label=label or None)
+        counts.extend(data.j_counts(ds, mu=mu, N=N))
     if empty:
         style.note(ax, "no decided trials: " + "; ".join(empty))
     _J_axes(ax, drop=False)
-    sweep = json.loads(ds.attrs.get("sweep_config", "{}"))
-    title = sweep.get("description") or ds.attrs.get("sweep", "sweep")
     fixed = _label(N=Ns[0] if len(Ns) == 1 else None, mu=mus[0] if len(mus) == 1 else None,
                    ds=ds)
     if "mu_w" in ds.attrs:
         fixed = ", ".join(t for t in (fixed, rf"$\mu_w = {float(ds.attrs['mu_w']):g}$") if t)
-    ax.set_title(f"{title}" + (f"\n{fixed}" if fixed else ""), fontsize=6.5)
+    ax.set_title(fixed or f"sweep {ds.attrs.get('sweep', '')}".strip())
     if len(pairs) > 1:
-        style.legend(ax)
+        style.legend_outside(ax)
+    style.caption(fig, WILSON, counts)
     return style.save(fig, out)
 
 

@@ -109,8 +109,8 @@ def test_provenance_prints_a_command_that_pastes(sweep_file, capsys):
 
 
 def test_regenerate_command_names_the_config():
-    cmd = configs.regenerate_command(None, "results/default/sweeps/n_scan.nc")
-    assert shlex.split(cmd)[-3:] == ["results/default/sweeps/n_scan.nc", "--configfile",
+    cmd = configs.regenerate_command(None, "results/paper/sweeps/n_scan.nc")
+    assert shlex.split(cmd)[-3:] == ["results/paper/sweeps/n_scan.nc", "--configfile",
                                      "config/config.yaml"]
 
 

@@ -8,6 +8,7 @@ come from probes.assemble. Nothing may simulate while plotting.
 """
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -378,3 +379,74 @@ def test_arch_size_shares_count_the_clogs_by_arch_size(inputs):
         if len(s):
             np.testing.assert_allclose(share[i], [np.mean(s == 2), np.mean(s == 3),
                                                   np.mean(s == 4), np.mean(s >= 5)])
+
+
+# figures with error bars: what the line under each says, and how many samples a point holds
+CAPTIONED = {"fig1e": "Wilson 95%", "fig2a": "Wilson 95%", "fig2b": "Wilson 95%",
+             "fig1f": "standard deviation", "fig4c": "standard error", "fig5b": "standard error",
+             "figS1a": "standard error", "figS1c": "Wilson 95%", "figS4b": "standard error"}
+
+
+def _drawn(fid, inputs, tmp_path, monkeypatch):
+    """The matplotlib figure ``fid`` draws, caught as it is saved (footnotes placed)."""
+    from pipeclog.figures import style
+
+    style.plt.close("all")  # the figures the earlier calls kept open
+    caught, save = [], style.save
+
+    def keep(fig, out):
+        style._place_footnotes(fig)
+        fig._pipeclog_footnotes = []
+        caught.append(fig)
+        fig.canvas.draw()
+        return style.outputs(out)
+
+    monkeypatch.setattr(style, "save", keep)
+    paths = [inputs / p.removeprefix("results/") for p in figures.input_paths(fid)]
+    figures.render(fid, paths, [tmp_path / f"{fid}.png"])
+    monkeypatch.setattr(style, "save", save)
+    return caught[0]
+
+
+@pytest.mark.parametrize("fid", sorted(CAPTIONED))
+def test_error_bars_and_samples_named_on_the_figure(fid, inputs, tmp_path, monkeypatch):
+    fig = _drawn(fid, inputs, tmp_path, monkeypatch)
+    notes = [t.get_text() for t in fig.texts if t.get_text().startswith("Error bars:")]
+    assert len(notes) == 1, [t.get_text() for t in fig.texts]
+    assert CAPTIONED[fid] in notes[0]
+    assert re.search(r"; \d[\d,]*( to \d[\d,]*)? [a-z].* a point\.", notes[0]), notes[0]
+    titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
+    for title in titles:  # one title, physical parameters only
+        assert "\n" not in title and "error" not in title and "arch sides" not in title
+
+
+def test_trials_a_point_counted_from_the_data(inputs, tmp_path, monkeypatch):
+    """fig2b's line names the decided trials of its plotted points, as the dataset has them."""
+    fig = _drawn("fig2b", inputs, tmp_path, monkeypatch)
+    ds = xr.open_dataset(inputs / "sweeps/mu_scan.nc")
+    n = (ds["n_clogged"] + ds["n_flowed"]).values
+    n = n[np.isfinite(ds["J"].values)]
+    from pipeclog.figures.style import count_range
+
+    note = next(t.get_text() for t in fig.texts if t.get_text().startswith("Error bars:"))
+    assert f"; {count_range(n)} decided trials a point." in note
+
+
+@pytest.mark.parametrize("fid", ["fig2a", "fig2b", "fig2c", "figS1c", "figS4a"])
+def test_legend_off_the_data(fid, inputs, tmp_path, monkeypatch):
+    """The legend lies outside the axes, so no curve or cell is hidden under it."""
+    fig = _drawn(fid, inputs, tmp_path, monkeypatch)
+    ax = next(a for a in fig.axes if a.get_legend() is not None)
+    r = fig.canvas.get_renderer()
+    box, frame = ax.get_legend().get_window_extent(r), ax.get_window_extent(r)
+    assert box.x0 >= frame.x1 - 1 or box.y1 <= frame.y0 + 1, (box, frame)
+
+
+def test_eight_curves_get_colours_far_apart():
+    from matplotlib.colors import to_rgb
+
+    from pipeclog.figures.style import colors
+
+    rgb = np.array([to_rgb(c) for c in colors(8, "plasma")])
+    gaps = [np.abs(rgb[i] - rgb[j]).sum() for i in range(8) for j in range(i + 1, 8)]
+    assert min(gaps) > 0.3  # eight samples of plasma come within 0.12 of each other

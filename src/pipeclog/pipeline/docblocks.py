@@ -1,0 +1,188 @@
+"""The numbers the docs quote, written from the outputs that hold them, never typed.
+
+A doc (README.md, docs/*.md) marks each generated number or table:
+
+    <!-- generated: verdicts -->
+    ...table written from paper_checks/report.json...
+    <!-- end generated -->
+
+or inline, ``<!-- generated: timing main_command -->4 min 53 s<!-- end generated -->``.
+``update`` rewrites every marked block from the committed outputs (``snakemake publish``
+runs it after copying, ``pipeclog docs`` by hand); ``update(..., check=True)`` writes nothing
+and returns the blocks that differ, which the test suite requires to be none.
+
+Blocks (name and arguments after ``generated:``):
+
+    verdicts              the checks' table: claim, published, measured [interval], verdict
+    verdict-counts        '27 pass, 2 fail' (inline)
+    claim ID              one claim's measured value and interval (inline)
+    campaign              the archive's parts: chunks, trials, CPU hours
+    campaign-total        '184,136 trials in 1,201 chunks, 18.7 CPU hours' (inline)
+    timings               every timing record of paper_checks/timings/
+    timing NAME           one record's wall time (inline)
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+from pipeclog.pipeline import timings
+
+DOCS = ("README.md", "docs/*.md", "BENCHMARKS.md")
+BLOCK = re.compile(r"(<!-- generated: ([^>]*?) -->)(.*?)(<!-- end generated -->)", re.S)
+REPORT = Path("paper_checks") / "report.json"
+CAMPAIGN = Path("paper_checks") / "campaign"
+
+
+class DocError(ValueError):
+    pass
+
+
+def _report(root: Path) -> dict:
+    return json.loads((root / REPORT).read_text())["claims"]
+
+
+def _num(x) -> str:
+    return f"{x:.4g}" if isinstance(x, float) else str(x)
+
+
+def _verdict_counts(root: Path) -> str:
+    claims = _report(root)
+    counts = {}
+    for r in claims.values():
+        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
+    order = ["pass", "fail", "not enough data"]
+    words = [f"{counts[v]} {v}" for v in order if counts.get(v)]
+    words += [f"{n} {v}" for v, n in sorted(counts.items()) if v not in order]
+    return ", ".join(words)
+
+
+def _verdicts(root: Path) -> str:
+    rows = ["| claim | published | measured [interval] | verdict | figure |",
+            "| --- | --- | --- | --- | --- |"]
+    for cid, r in _report(root).items():
+        measured = (f"{_num(r['measured'])} [{_num(r['low'])}, {_num(r['high'])}]"
+                    if r.get("measured") is not None else "—")
+        text = r["claim"].replace("|", "\\|")
+        rows.append(f"| `{cid}`: {text} | {_num(r['published'])} | {measured} | "
+                    f"**{r['verdict']}** | {r.get('figure') or '—'} |")
+    return "\n".join(rows)
+
+
+def _claim(root: Path, cid: str) -> str:
+    claims = _report(root)
+    if cid not in claims:
+        raise DocError(f"block 'claim {cid}': no such claim in {REPORT}; "
+                       f"allowed: {', '.join(claims)}")
+    r = claims[cid]
+    return f"{_num(r['measured'])} [{_num(r['low'])}, {_num(r['high'])}]"
+
+
+def _parts(root: Path) -> list[tuple[str, int, int, float]]:
+    """(part, chunks, trials, CPU hours) of every archived part (checkpoints left out)."""
+    out = []
+    for p in sorted((root / CAMPAIGN).glob("*.json")):
+        if p.name.endswith(".checkpoint.json"):
+            continue
+        index = json.loads(p.read_text())
+        trials = 0
+        for e in index["chunks"]:
+            start, stop = Path(e["key"]).stem.rsplit("_t", 1)[1].split("-")
+            trials += int(stop) - int(start)
+        cpu = sum(e["cost"].get("cpu_seconds", 0.0) for e in index["chunks"]) / 3600
+        out.append((index["part"], len(index["chunks"]), trials, cpu))
+    return out
+
+
+def _campaign_total(root: Path) -> str:
+    parts = _parts(root)
+    chunks, trials = sum(p[1] for p in parts), sum(p[2] for p in parts)
+    cpu = sum(p[3] for p in parts)
+    return f"{trials:,} trials in {chunks:,} chunks, {cpu:.1f} CPU hours"
+
+
+def _campaign(root: Path) -> str:
+    parts = _parts(root)
+    rows = ["| part | chunks | trials | CPU hours |", "| --- | --- | --- | --- |"]
+    for part, chunks, trials, cpu in parts:
+        rows.append(f"| `{part}` | {chunks:,} | {trials:,} | {cpu:.2f} |")
+    rows.append(f"| all {len(parts)} parts | **{sum(p[1] for p in parts):,}** | "
+                f"**{sum(p[2] for p in parts):,}** | **{sum(p[3] for p in parts):.1f}** |")
+    return "\n".join(rows)
+
+
+def _timings(root: Path) -> str:
+    rows = ["| what | wall time | user CPU | peak memory | commit, date | command |",
+            "| --- | --- | --- | --- | --- | --- |"]
+    for rec in timings.load(root / timings.FOLDER).values():
+        rows.append(f"| {rec['what']} | {timings.minutes(rec['wall_s'])} | "
+                    f"{timings.minutes(rec['user_s'])} | {rec['max_rss_kb'] / 1024:.0f} MiB | "
+                    f"{rec['commit'][:7]}, {rec['date']} | `{rec['command']}` |")
+    records = timings.load(root / timings.FOLDER)
+    machines = sorted({r["machine"] for r in records.values()})
+    return "\n".join(rows) + ("\n\nMeasured with GNU `time -v` on " + "; ".join(machines)
+                              + "." if machines else "")
+
+
+def _timing(root: Path, name: str) -> str:
+    records = timings.load(root / timings.FOLDER)
+    if name not in records:
+        raise DocError(f"block 'timing {name}': no record {timings.FOLDER}/{name}.json; "
+                       f"allowed: {', '.join(records) or 'none recorded'}")
+    return timings.minutes(records[name]["wall_s"])
+
+
+# name -> (renderer(root, *args), inline)
+RENDERERS = {
+    "verdicts": (_verdicts, False),
+    "verdict-counts": (_verdict_counts, True),
+    "claim": (_claim, True),
+    "campaign": (_campaign, False),
+    "campaign-total": (_campaign_total, True),
+    "timings": (_timings, False),
+    "timing": (_timing, True),
+}
+
+
+def render(spec: str, root: Path) -> str:
+    """The text of the block ``spec`` ('timing main_command'), as it sits between markers."""
+    name, *args = spec.split()
+    if name not in RENDERERS:
+        raise DocError(f"unknown generated block {name!r}; allowed: {', '.join(RENDERERS)}")
+    fn, inline = RENDERERS[name]
+    text = fn(Path(root), *args)
+    return text if inline else f"\n{text}\n"
+
+
+def docs(root: Path) -> list[Path]:
+    root = Path(root)
+    return sorted({p for pattern in DOCS for p in root.glob(pattern) if p.is_file()})
+
+
+def update(root: Path = Path("."), check: bool = False, files=None) -> list[str]:
+    """Rewrite every generated block of the docs under ``root`` (or of ``files``); with
+    ``check`` write nothing. Returns 'file: block' for each block whose text differed."""
+    root = Path(root)
+    stale = []
+    for path in files if files is not None else docs(root):
+        path = Path(path)
+        text = path.read_text()
+        if text.count("<!-- generated:") != len(BLOCK.findall(text)):
+            raise DocError(f"{path}: a '<!-- generated: NAME -->' marker without its "
+                           "'<!-- end generated -->'")
+
+        def fill(m, path=path):
+            new = render(m.group(2), root)
+            if new != m.group(3):
+                stale.append(f"{path.relative_to(root) if path.is_relative_to(root) else path}"
+                             f": {m.group(2)}")
+            return m.group(1) + new + m.group(4)
+
+        out = BLOCK.sub(fill, text)
+        if not check and out != text:
+            tmp = path.with_name(path.name + ".tmp")
+            tmp.write_text(out)
+            tmp.replace(path)
+    return stale
