@@ -156,8 +156,13 @@ def publish_main(argv=None) -> int:
         return 2
     from pipeclog.pipeline import docblocks
 
-    for block in docblocks.update(Path(".")):  # the docs' numbers, from what was published
-        print(f"rewrote {block}")
+    try:  # the docs' numbers, from what was published
+        for block in docblocks.update(Path(".")):
+            print(f"rewrote {block}")
+    except docblocks.DocError as err:
+        print(f"pipeclog publish: published, but the docs' generated numbers were not "
+              f"rewritten: {err}", file=sys.stderr)
+        return 1
     return 0
 
 
