@@ -117,6 +117,7 @@ rule all:
         CHECKS,
         CONVERGENCE,
         CONTACT,
+        MEMORY,
         VERIFY,
 
 
@@ -132,6 +133,7 @@ rule figures:
     input:
         FIGURES,
         FIGURE_CHECKS,
+        MEMORY,
         VERIFY,
         SHOWCASE_CHECK,
 

@@ -36,3 +36,32 @@ rule contact_model:
     localrule: True
     input:
         CONTACT,
+
+
+# Is clogging memoryless? (pipeclog.studies.memory): the avalanches of n_scan's and mu_scan's
+# trials as survival times; part of `figures` for any config with both sweeps
+MEMORY = (
+    [f"{RESULTS}/figures/memory.png", f"{RESULTS}/figures/memory.pdf",
+     f"{RESULTS}/paper_checks/memory.md", f"{RESULTS}/paper_checks/memory.json"]
+    if all(s in config["sweeps"] for s in ("n_scan", "mu_scan"))
+    else []
+)
+
+
+rule memory:
+    input:
+        n_scan=f"{RESULTS}/sweeps/n_scan.nc",
+        mu_scan=f"{RESULTS}/sweeps/mu_scan.nc",
+    output:
+        MEMORY,
+    log:
+        f"{RESULTS}/logs/studies/memory.log",
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=20,
+    conda:
+        "../../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.cli memory --n-scan {input.n_scan} --mu-scan {input.mu_scan}"
+        " --figure {output[0]} {output[1]} --report {output[2]} --json {output[3]} > {log} 2>&1"

@@ -160,9 +160,10 @@ def publish_main(argv=None) -> int:
         for block in docblocks.update(Path(".")):
             print(f"rewrote {block}")
     except docblocks.DocError as err:
+        # the files are published (a failed job would have them deleted); the test suite
+        # fails on the stale docs until `pipeclog docs` can write them
         print(f"pipeclog publish: published, but the docs' generated numbers were not "
               f"rewritten: {err}", file=sys.stderr)
-        return 1
     return 0
 
 

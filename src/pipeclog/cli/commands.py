@@ -21,6 +21,7 @@ The workflow's steps (what the Snakemake rules run):
 The studies beyond the paper's figures:
     pipeclog convergence / accuracy / power / power-archive   speed against accuracy
     pipeclog contact-table   the soft contact model's table
+    pipeclog memory     is clogging memoryless? the avalanches' survival, from the sweeps
     pipeclog --version
 """
 
@@ -47,7 +48,7 @@ ELSEWHERE = {
     "archive": "campaign", "decide": "campaign", "publish": "campaign",
     "probe": "outputs", "figure": "outputs", "check": "outputs",
     "bench": "studies", "convergence": "studies", "power": "studies", "accuracy": "studies",
-    "power-archive": "studies", "contact-table": "studies",
+    "power-archive": "studies", "contact-table": "studies", "memory": "studies",
     "docs": "docs", "timing": "docs",
 }
 

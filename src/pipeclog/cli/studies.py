@@ -255,6 +255,31 @@ def cmd_contact_table(argv) -> int:
     return 0
 
 
+def cmd_memory(argv) -> int:
+    from pipeclog.studies.memory import figure, report
+
+    ap = argparse.ArgumentParser(prog="pipeclog memory", description=report.__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n-scan", required=True, help="the n_scan sweep dataset (.nc)")
+    ap.add_argument("--mu-scan", required=True, help="the mu_scan sweep dataset (.nc)")
+    ap.add_argument("--report", required=True, help="Markdown report to write")
+    ap.add_argument("--json", required=True, help="JSON of every number, to write")
+    ap.add_argument("--figure", nargs="+", required=True, help="figure files (.png, .pdf)")
+    a = ap.parse_args(argv)
+    try:
+        n_scan = io.open_dataset(a.n_scan, kind="sweep")
+        mu_scan = io.open_dataset(a.mu_scan, kind="sweep")
+        result = report.analyse(n_scan, mu_scan)
+    except (io.DatasetError, ValueError, KeyError) as err:
+        print(f"pipeclog memory: {err}", file=sys.stderr)
+        return 1
+    report.write(result, a.report, a.json)
+    for p in figure.plot(n_scan, mu_scan, result, a.figure):
+        print(f"wrote {p}")
+    print(f"wrote {a.report}, {a.json}")
+    return 0
+
+
 def cmd_bench(argv) -> int:
     from pipeclog.studies import bench
 
@@ -303,6 +328,7 @@ COMMANDS = {
     "accuracy": cmd_accuracy,
     "power-archive": cmd_power_archive,
     "contact-table": cmd_contact_table,
+    "memory": cmd_memory,
 }
 
 

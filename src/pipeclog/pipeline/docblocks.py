@@ -20,6 +20,8 @@ Blocks (name and arguments after ``generated:``):
     campaign-total        '184,136 trials in 1,201 chunks, 18.7 CPU hours' (inline)
     timings               every timing record of paper_checks/timings/
     timing NAME           one record's wall time (inline)
+    memory-regimes        is clogging memoryless, regime by regime (paper_checks/memory.json)
+    memory-fits           the D/d whose J(N) the memoryless law fits (inline)
 """
 
 from __future__ import annotations
@@ -134,6 +136,30 @@ def _timing(root: Path, name: str) -> str:
     return timings.minutes(records[name]["wall_s"])
 
 
+MEMORY = Path("paper_checks") / "memory.json"
+
+
+def _memory(root: Path) -> dict:
+    return json.loads((root / MEMORY).read_text())
+
+
+def _memory_regimes(root: Path) -> str:
+    rows = ["| regime (mu = 0.4) | D/d | points | hazard falls with the disks gone | "
+            "hazard rises | median trend b |", "| --- | --- | --- | --- | --- | --- |"]
+    for name, r in _memory(root)["regimes"].items():
+        b = r["b_median"]
+        rows.append(f"| {name} | {r['range'][0]:g} to {r['range'][1]:g} | {r['points']} | "
+                    f"{r['falling']} | {r['rising']} | {'—' if b is None else f'{b:.2f}'} |")
+    return "\n".join(rows)
+
+
+def _memory_fits(root: Path) -> str:
+    rows = [r for r in _memory(root)["J_of_N"] if "fit" in r]
+    ok = [r for r in rows if r["verdict"] == "memoryless"]
+    names = ", ".join(f"{r['D_over_d']:g}" for r in ok)
+    return f"{len(ok)} of the {len(rows)} D/d with clogs and without saturation ({names})"
+
+
 # name -> (renderer(root, *args), inline)
 RENDERERS = {
     "verdicts": (_verdicts, False),
@@ -143,6 +169,8 @@ RENDERERS = {
     "campaign-total": (_campaign_total, True),
     "timings": (_timings, False),
     "timing": (_timing, True),
+    "memory-regimes": (_memory_regimes, False),
+    "memory-fits": (_memory_fits, True),
 }
 
 
@@ -152,7 +180,12 @@ def render(spec: str, root: Path) -> str:
     if name not in RENDERERS:
         raise DocError(f"unknown generated block {name!r}; allowed: {', '.join(RENDERERS)}")
     fn, inline = RENDERERS[name]
-    text = fn(Path(root), *args)
+    try:
+        text = fn(Path(root), *args)
+    except (OSError, KeyError, ValueError) as err:
+        if isinstance(err, DocError):
+            raise
+        raise DocError(f"block '{spec}': its output cannot be read ({err})") from err
     return text if inline else f"\n{text}\n"
 
 

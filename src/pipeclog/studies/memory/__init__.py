@@ -1,0 +1,1 @@
+"""Is clogging memoryless? The avalanches of the campaign's trials as survival times."""
