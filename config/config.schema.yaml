@@ -192,8 +192,7 @@ properties:
   probes:
     type: object
     additionalProperties: true
-    default: {}
-    description: single-trial snapshot runs for the figures (defined by the figures issue)
+    description: "single-trial snapshot runs for the figures (Figs. 3, S3, the movie; pipeclog.model.probes). No default: a config with this key, or with one of the paper's sweeps, draws the snapshot figures; a config of its own sweeps only does not"
   convergence:
     type: object
     additionalProperties: false

@@ -292,6 +292,20 @@ def test_missing_sweep_is_reported(tmp_path):
     assert "results/ci/figures/fig2a.png" in text and "fig2b.png" not in text
 
 
+def test_own_sweep_runs_only_itself(tmp_path):
+    """A config of one sweep of the user's: its simulations, its table and its figure, and
+    none of the paper's probes or snapshot figures (issue 38, item 6)."""
+    mine = tmp_path / "mine.yaml"
+    mine.write_text(yaml.safe_dump({"sweeps": {"walls": {
+        "d": 0.01, "D_over_d": [2.4, 2.6, 2.8], "mu": [0.4], "N": [50], "trials": 32,
+        "chunk": 32, "accuracy": "fast"}}}))
+    out = snakemake(tmp_path, "figures", "-n", "--quiet", "rules", configfile=mine).stdout
+    counts = {p[0]: int(p[1]) for p in (line.split() for line in out.splitlines())
+              if len(p) == 2 and p[1].isdigit()}
+    assert counts == {"simulate": 3, "aggregate": 1, "sweep_figure": 1, "figures": 1,
+                      "total": 6}, counts
+
+
 def test_publish_copies_checks_with_a_manifest(run):
     """A config that publishes (here only the checks, into a scratch folder) copies the
     run's report and writes a manifest naming the config and the datasets' commit."""

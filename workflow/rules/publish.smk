@@ -22,16 +22,20 @@ _PUB_SHELL = (
     " (its last config file has no publish key)' >&2; exit 1; fi;"
     " python -m pipeclog.cli publish --name {params.name} --configs {params.configs}"
     " --datasets {input.datasets} --pairs {params.pairs} {params.dirty} > {log} 2>&1"
+    " && printf '%s\\n' {params.pairs} > {output}"
 )
 
 
+# The showcase files are not the rules' outputs (a committed copy newer than the run's
+# would make Snakemake skip the run): each publish rule's output is the list of what it
+# copied, under results/<name>/, so `publish` on a fresh clone runs what it publishes.
 rule publish:
     localrule: True
     input:
         outputs=list(_PUB_MAIN),
         datasets=grid.sweep_paths(config) if _PUB_MAIN else [],
     output:
-        list(_PUB_MAIN.values()),
+        f"{RESULTS}/logs/publish/published.txt",
     log:
         f"{RESULTS}/logs/publish/publish.log",
     params:
@@ -69,7 +73,7 @@ rule publish_convergence:
         outputs=list(_PUB_CONV),
         datasets=(CONVERGENCE[:1] + POWER[:1]) if _PUB_CONV else [],
     output:
-        list(_PUB_CONV.values()),
+        f"{RESULTS}/logs/publish/published_convergence.txt",
     log:
         f"{RESULTS}/logs/publish/publish_convergence.log",
     params:

@@ -198,7 +198,7 @@ def update(root: Path = Path("."), check: bool = False, files=None) -> list[str]
     """Rewrite every generated block of the docs under ``root`` (or of ``files``); with
     ``check`` write nothing. Returns 'file: block' for each block whose text differed."""
     root = Path(root)
-    stale = []
+    stale, writes = [], []
     for path in files if files is not None else docs(root):
         path = Path(path)
         text = path.read_text()
@@ -214,7 +214,10 @@ def update(root: Path = Path("."), check: bool = False, files=None) -> list[str]
             return m.group(1) + new + m.group(4)
 
         out = BLOCK.sub(fill, text)
-        if not check and out != text:
+        if out != text:
+            writes.append((path, out))
+    if not check:  # every block rendered before any file is written: all or nothing
+        for path, out in writes:
             tmp = path.with_name(path.name + ".tmp")
             tmp.write_text(out)
             tmp.replace(path)

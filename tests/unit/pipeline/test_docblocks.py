@@ -106,3 +106,16 @@ def test_a_failed_or_foreign_report_is_refused(tmp_path):
     with pytest.raises(ValueError, match="not a GNU time -v report"):
         timings.record("main", f, "cmd", "what", "abc", folder=tmp_path)
     assert not list(tmp_path.glob("*.json"))
+
+
+def test_a_block_that_cannot_be_filled_writes_nothing(tmp_path):
+    root = _copy(tmp_path)
+    (root / "docs" / "zz.md").write_text("<!-- generated: timing nope -->x<!-- end generated -->\n")
+    readme = root / "README.md"
+    text = readme.read_text()
+    readme.write_text(text.replace("<!-- generated: verdict-counts -->",
+                                   "<!-- generated: verdict-counts -->stale", 1))
+    before = readme.read_text()
+    with pytest.raises(docblocks.DocError, match="no record"):
+        docblocks.update(root)
+    assert readme.read_text() == before
