@@ -129,10 +129,14 @@ def _timings(root: Path) -> str:
 
 
 def _timing(root: Path, name: str) -> str:
+    """One record's wall time; a record not made yet says so (a doc may name a timing
+    before its first measurement, as the test command's own time must be)."""
+    if not re.fullmatch(r"[a-z0-9_]+", name):
+        raise DocError(f"block 'timing {name}': a record name is lower-case letters, digits "
+                       "and _")
     records = timings.load(root / timings.FOLDER)
     if name not in records:
-        raise DocError(f"block 'timing {name}': no record {timings.FOLDER}/{name}.json; "
-                       f"allowed: {', '.join(records) or 'none recorded'}")
+        return f"(not measured yet: no {timings.FOLDER.as_posix()}/{name}.json)"
     return timings.minutes(records[name]["wall_s"])
 
 

@@ -75,6 +75,11 @@ def test_a_changed_output_makes_the_doc_stale(tmp_path):
     assert "docs/reproduction.md: verdicts" in stale
 
 
+def test_a_timing_not_measured_yet_says_so(tmp_path):
+    assert docblocks.render("timing nope", tmp_path) == (
+        "(not measured yet: no paper_checks/timings/nope.json)")
+
+
 def test_bad_blocks_are_named(tmp_path):
     doc = tmp_path / "README.md"
     doc.write_text("<!-- generated: nope -->x<!-- end generated -->\n")
@@ -110,12 +115,12 @@ def test_a_failed_or_foreign_report_is_refused(tmp_path):
 
 def test_a_block_that_cannot_be_filled_writes_nothing(tmp_path):
     root = _copy(tmp_path)
-    (root / "docs" / "zz.md").write_text("<!-- generated: timing nope -->x<!-- end generated -->\n")
+    (root / "docs" / "zz.md").write_text("<!-- generated: claim nope -->x<!-- end generated -->\n")
     readme = root / "README.md"
     text = readme.read_text()
     readme.write_text(text.replace("<!-- generated: verdict-counts -->",
                                    "<!-- generated: verdict-counts -->stale", 1))
     before = readme.read_text()
-    with pytest.raises(docblocks.DocError, match="no record"):
+    with pytest.raises(docblocks.DocError, match="no such claim"):
         docblocks.update(root)
     assert readme.read_text() == before
