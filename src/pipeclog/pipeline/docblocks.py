@@ -14,7 +14,7 @@ and returns the blocks that differ, which the test suite requires to be none.
 Blocks (name and arguments after ``generated:``):
 
     verdicts              the checks' table: claim, published, measured [interval], verdict
-    verdict-counts        '27 pass, 2 fail' (inline)
+    verdict-counts        '27 of 29 pass, 2 fail' (inline)
     claim ID              one claim's measured value and interval (inline)
     campaign              the archive's parts: chunks, trials, CPU hours
     campaign-total        '184,136 trials in 1,201 chunks, 18.7 CPU hours' (inline)
@@ -58,6 +58,7 @@ def _verdict_counts(root: Path) -> str:
     order = ["pass", "fail", "not enough data"]
     words = [f"{counts[v]} {v}" for v in order if counts.get(v)]
     words += [f"{n} {v}" for v, n in sorted(counts.items()) if v not in order]
+    words[0] = words[0].replace(" ", f" of {len(claims)} ", 1)
     return ", ".join(words)
 
 
