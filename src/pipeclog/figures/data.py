@@ -210,3 +210,12 @@ def n_clogs(ds, **sel) -> int:
     if sub is None or "outcome" not in ds:
         return 0
     return int(np.count_nonzero(np.asarray(sub["outcome"].values) == 1))
+
+
+def cell_edges(v) -> np.ndarray:
+    """The edges of the cells centred on the values ``v`` (a colour map's cells)."""
+    v = np.asarray(v, float)
+    if len(v) == 1:
+        return np.array([v[0] - 0.05, v[0] + 0.05])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])

@@ -144,21 +144,13 @@ def plot_fig2b(ds_mu, out):
     return _J_figure(ds_mu, out, "mu", fixed, lambda v: rf"$\mu = {v:g}$", "plasma")
 
 
-def _edges(v):
-    v = np.asarray(v, float)
-    if len(v) == 1:
-        return np.array([v[0] - 0.05, v[0] + 0.05])
-    mid = 0.5 * (v[1:] + v[:-1])
-    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
-
-
 def _phase(ax, fig, Dd, mu, Z, label):
     if Z.size == 0 or not np.isfinite(Z).any():
         style.note(ax, "no data")
     else:
         mesh = ax.pcolormesh(
-            _edges(mu),
-            _edges(Dd),
+            data.cell_edges(mu),
+            data.cell_edges(Dd),
             np.ma.masked_invalid(Z),
             cmap="viridis",
             vmin=0,
@@ -171,10 +163,10 @@ def _phase(ax, fig, Dd, mu, Z, label):
     ax.set_xlabel(LABEL["mu"])
     ax.set_ylabel(LABEL["D_over_d"])
     if len(mu):
-        e = _edges(mu)
+        e = data.cell_edges(mu)
         ax.set_xlim(min(e[0], 0.0), e[-1])
     if len(Dd):
-        e = _edges(Dd)
+        e = data.cell_edges(Dd)
         ax.set_ylim(e[0], e[-1])
 
 

@@ -24,18 +24,10 @@ def _grid(points, x, y, value):
     return np.array(xs), np.array(ys), Z
 
 
-def _edges(v):
-    v = np.asarray(v, float)
-    if len(v) == 1:
-        return np.array([v[0] - 0.5, v[0] + 0.5])
-    mid = 0.5 * (v[1:] + v[:-1])
-    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
-
-
 def plot(n_scan, mu_scan, result: dict, out):
     """``n_scan``, ``mu_scan``: the sweep datasets; ``result``: analysis of them
     (``report.analyse``). Returns the files written."""
-    from pipeclog.figures import style, theory
+    from pipeclog.figures import data, style, theory
 
     fig, ax = style.figure(style.PAGE, 5.6, ncols=3, nrows=2)
     fig.subplots_adjust(wspace=0.62, hspace=0.5)
@@ -117,8 +109,8 @@ def plot(n_scan, mu_scan, result: dict, out):
     mu_pts = [p for p in result["points"] if p["sweep"] == "mu_scan" and p["N"] == 50]
     if mu_pts:
         mus, xs, Z = _grid(mu_pts, "mu", "D_over_d", "p")
-        mesh = ax[1, 1].pcolormesh(_edges(mus), _edges(xs), np.ma.masked_invalid(Z),
-                                   cmap="viridis", shading="flat")
+        mesh = ax[1, 1].pcolormesh(data.cell_edges(mus), data.cell_edges(xs),
+                                   np.ma.masked_invalid(Z), cmap="viridis", shading="flat")
         fig.colorbar(mesh, ax=ax[1, 1], label="memoryless $p$")
         m = np.linspace(0.0, 1.0 / np.sqrt(3.0), 100)
         ax[1, 1].plot(m, theory.D_over_d_eq8(m), **style.REF)
@@ -130,8 +122,9 @@ def plot(n_scan, mu_scan, result: dict, out):
     if n_pts:
         Nv, xs, B = _grid(n_pts, "N", "D_over_d", "b")
         lim = np.nanmax(np.abs(B)) if np.isfinite(B).any() else 1.0
-        mesh = ax[1, 2].pcolormesh(np.arange(len(Nv) + 1), _edges(xs), np.ma.masked_invalid(B),
-                                   cmap="RdBu_r", vmin=-lim, vmax=lim, shading="flat")
+        mesh = ax[1, 2].pcolormesh(np.arange(len(Nv) + 1), data.cell_edges(xs),
+                                   np.ma.masked_invalid(B), cmap="RdBu_r", vmin=-lim, vmax=lim,
+                                   shading="flat")
         ax[1, 2].set_xticks(np.arange(len(Nv)) + 0.5, [f"{int(v)}" for v in Nv])
         fig.colorbar(mesh, ax=ax[1, 2], label=r"trend $b$ of the hazard")
     ax[1, 2].set_xlabel("disks $N$")
