@@ -53,7 +53,10 @@ rule memory:
         n_scan=f"{RESULTS}/sweeps/n_scan.nc",
         mu_scan=f"{RESULTS}/sweeps/mu_scan.nc",
     output:
-        MEMORY,
+        png=f"{RESULTS}/figures/memory.png",
+        pdf=f"{RESULTS}/figures/memory.pdf",
+        md=f"{RESULTS}/paper_checks/memory.md",
+        json=f"{RESULTS}/paper_checks/memory.json",
     log:
         f"{RESULTS}/logs/studies/memory.log",
     threads: 1
@@ -64,4 +67,5 @@ rule memory:
         "../../envs/environment.yaml"
     shell:
         "python -m pipeclog.cli memory --n-scan {input.n_scan} --mu-scan {input.mu_scan}"
-        " --figure {output[0]} {output[1]} --report {output[2]} --json {output[3]} > {log} 2>&1"
+        " --figure {output.png} {output.pdf} --report {output.md} --json {output.json}"
+        " > {log} 2>&1"
