@@ -128,13 +128,19 @@ def status(archive_dir, parts, projected: dict | None = None,
                                                     if cost is not None else "") + held)
             continue
         index = archive.load_index(jp)
-        trials = sum(_trials(e["key"]) for e in index["chunks"])
-        cpu_h = sum(e["cost"].get("cpu_seconds", 0.0) for e in index["chunks"]) / 3600
+        _, trials, cpu_h = archived_totals(index)
         lines.append(f"{part}: archived, {len(index['chunks'])} chunks, {trials} trials, "
                      f"{cpu_h:.2f} CPU hours, made by {index['created_by']}")
     if projected:
         lines.append(f"left: ~{left:.1f} core-hours projected")
     return "\n".join(lines)
+
+
+def archived_totals(index: dict) -> tuple[int, int, float]:
+    """(chunks, trials, CPU hours of its jobs' trials) of an archived part's index."""
+    chunks = index["chunks"]
+    return (len(chunks), sum(_trials(e["key"]) for e in chunks),
+            sum(e["cost"].get("cpu_seconds", 0.0) for e in chunks) / 3600)
 
 
 def _trials(key: str) -> int:

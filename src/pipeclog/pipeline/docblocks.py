@@ -28,9 +28,11 @@ from __future__ import annotations
 
 import json
 import re
+from collections import Counter
 from pathlib import Path
 
-from pipeclog.pipeline import timings
+from pipeclog.data import io
+from pipeclog.pipeline import campaign, timings
 
 DOCS = ("README.md", "docs/*.md", "BENCHMARKS.md")
 BLOCK = re.compile(r"(<!-- generated: ([^>]*?) -->)(.*?)(<!-- end generated -->)", re.S)
@@ -52,13 +54,11 @@ def _num(x) -> str:
 
 def _verdict_counts(root: Path) -> str:
     claims = _report(root)
-    counts = {}
-    for r in claims.values():
-        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
-    order = ["pass", "fail", "not enough data"]
-    words = [f"{counts[v]} {v}" for v in order if counts.get(v)]
-    words += [f"{n} {v}" for v, n in sorted(counts.items()) if v not in order]
-    words[0] = words[0].replace(" ", f" of {len(claims)} ", 1)
+    counts = Counter(r["verdict"] for r in claims.values())
+    known = [v for v in ("pass", "fail", "not enough data") if counts[v]]
+    order = known + sorted(set(counts) - set(known))
+    words = [f"{counts[v]} {v}" for v in order]
+    words[0] = f"{counts[order[0]]} of {len(claims)} {order[0]}"
     return ", ".join(words)
 
 
@@ -90,12 +90,7 @@ def _parts(root: Path) -> list[tuple[str, int, int, float]]:
         if p.name.endswith(".checkpoint.json"):
             continue
         index = json.loads(p.read_text())
-        trials = 0
-        for e in index["chunks"]:
-            start, stop = Path(e["key"]).stem.rsplit("_t", 1)[1].split("-")
-            trials += int(stop) - int(start)
-        cpu = sum(e["cost"].get("cpu_seconds", 0.0) for e in index["chunks"]) / 3600
-        out.append((index["part"], len(index["chunks"]), trials, cpu))
+        out.append((index["part"], *campaign.archived_totals(index)))
     return out
 
 
@@ -132,7 +127,7 @@ def _timings(root: Path) -> str:
 def _timing(root: Path, name: str) -> str:
     """One record's wall time; a record not made yet says so (a doc may name a timing
     before its first measurement, as the test command's own time must be)."""
-    if not re.fullmatch(r"[a-z0-9_]+", name):
+    if not timings.NAME.fullmatch(name):
         raise DocError(f"block 'timing {name}': a record name is lower-case letters, digits "
                        "and _")
     records = timings.load(root / timings.FOLDER)
@@ -223,7 +218,5 @@ def update(root: Path = Path("."), check: bool = False, files=None) -> list[str]
             writes.append((path, out))
     if not check:  # every block rendered before any file is written: all or nothing
         for path, out in writes:
-            tmp = path.with_name(path.name + ".tmp")
-            tmp.write_text(out)
-            tmp.replace(path)
+            io.write_text(out, path)
     return stale

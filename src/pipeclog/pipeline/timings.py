@@ -20,6 +20,7 @@ import re
 from pathlib import Path
 
 FOLDER = Path("paper_checks") / "timings"
+NAME = re.compile(r"[a-z0-9_]+")  # a record's name (its file's stem)
 
 # GNU time -v line label -> (record key, parser)
 _FIELDS = {
@@ -74,7 +75,7 @@ def record(name: str, time_v: str, command: str, what: str, commit: str,
            folder: Path = FOLDER) -> Path:
     """Write ``folder/name.json`` from a ``time -v`` report; returns its path. A failed
     command (non-zero exit status) is refused: its time measures nothing."""
-    if not re.fullmatch(r"[a-z0-9_]+", name):
+    if not NAME.fullmatch(name):
         raise ValueError(f"timing name {name!r}: allowed lower-case letters, digits and _")
     fields = parse_time_v(Path(time_v).read_text())
     if fields["exit_status"] != 0:
@@ -82,13 +83,10 @@ def record(name: str, time_v: str, command: str, what: str, commit: str,
                          "a failed run's time is not recorded")
     rec = dict(name=name, what=what, command=command, commit=commit, machine=machine(),
                date=datetime.date.today().isoformat(), **fields)
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"{name}.json"
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
-    tmp.replace(path)
-    return path
+    from pipeclog.data import io
+
+    return io.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n",
+                         Path(folder) / f"{name}.json")
 
 
 def load(folder: Path = FOLDER) -> dict[str, dict]:

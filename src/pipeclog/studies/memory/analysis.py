@@ -134,19 +134,26 @@ def regimes(points: list[dict], mu: float = 0.4) -> dict:
     return out
 
 
+def _risks_by_N(ds: xr.Dataset, D_over_d, mu: float, min_N: int = 0):
+    """(N, events, at_risk) per k for every N >= min_N of the sweep with trials at the point
+    (survival.risk_table of its avalanches)."""
+    for N in np.asarray(ds["N"].values, int):
+        if N < min_N:
+            continue
+        o, r = point_trials(ds, D_over_d, mu, N)
+        if len(o):
+            s, c = survival.avalanche(o, r, N)
+            yield (int(N), *survival.risk_table(s, c, N))
+
+
 def hazard_by_remaining(ds: xr.Dataset, D_over_d, mu: float = 0.4, edges=None) -> list[dict]:
     """The hazard per passing disk against the disks still above the outlet, m = N - k, for
     every N of the sweep at one D/d: if the pipe's memory is the load of the column, the
     curves of all N fall on one another."""
     out = []
-    for N in np.asarray(ds["N"].values, int):
-        o, r = point_trials(ds, D_over_d, mu, N)
-        if len(o) == 0:
-            continue
-        s, c = survival.avalanche(o, r, N)
-        events, at_risk = survival.risk_table(s, c, N)
+    e = edges if edges is not None else np.unique(np.geomspace(1, 501, 14).astype(int))
+    for N, events, at_risk in _risks_by_N(ds, D_over_d, mu):
         m = N - np.arange(N)  # disks in the pipe at each k
-        e = edges if edges is not None else np.unique(np.geomspace(1, 501, 14).astype(int))
         for a, b in zip(e[:-1], e[1:], strict=True):
             sel = (m >= a) & (m < b)
             d, n = int(events[sel].sum()), int(at_risk[sel].sum())
@@ -166,14 +173,7 @@ def collapse(ds: xr.Dataset, D_over_d, mu: float = 0.4, window: int = 20,
     from scipy import stats as sst
 
     by_s, by_m = [], []
-    for N in np.asarray(ds["N"].values, int):
-        if N < min_N:
-            continue
-        o, r = point_trials(ds, D_over_d, mu, N)
-        if len(o) == 0:
-            continue
-        s, c = survival.avalanche(o, r, N)
-        events, at_risk = survival.risk_table(s, c, N)
+    for N, events, at_risk in _risks_by_N(ds, D_over_d, mu, min_N):
         m = N - np.arange(N)
         for rows, sel in ((by_s, np.arange(N) < window), (by_m, (m >= window) & (m < 2 * window))):
             d, n = int(events[sel].sum()), int(at_risk[sel].sum())

@@ -3,11 +3,10 @@ regime of J(D/d), with the numbers of ``analysis``. Written from the sweep datas
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import numpy as np
 
+from pipeclog.checks.report import to_json
+from pipeclog.data import io
 from pipeclog.studies.memory import analysis, figure
 
 
@@ -111,22 +110,6 @@ def text(result: dict) -> str:
     return "\n".join(out)
 
 
-def _clean(obj):
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, float | np.floating):
-        return float(obj) if np.isfinite(obj) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
-
-
 def write(result: dict, md, js) -> None:
-    for path, body in ((md, text(result)), (js, json.dumps(_clean(result), indent=1) + "\n")):
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(body)
-        tmp.replace(path)
+    io.write_text(text(result), md)
+    io.write_text(to_json(result) + "\n", js)
