@@ -11,6 +11,8 @@ The modules, each importing only those above it in this list:
     step.py      one Moreau-Jean step: the prediction, the solver's dispatch, the update
     trial.py     the paper's protocol for one trial, and a batch of them
     soft.py      a second contact model (soft disks), in the same protocol
+    spheres/     the same method for spheres in a cylinder (or confined to a plane), in the
+                 same protocol, reusing the pieces above that do not depend on the dimension
 """
 
 from pipeclog.engine.state import (
