@@ -362,6 +362,9 @@ $defs:
       filling:
         enum: [simultaneous, sequential]
         description: "how the bed is made before the plate's removal (absent: simultaneous, the default, which keeps a sweep's config hash): simultaneous, the column placed at once with the row gap and released (the paper's simulations); or sequential, the disks dropped one by one from the walls' top at their random lateral positions, each once the bed is at rest again (the experiment's filling, beyond the paper's simulations). Rigid contacts only; recorded as the datasets' filling attribute, and a sequential sweep has its own settings hash"
+      dimension:
+        enum: [2, 3]
+        description: "2: disks between two walls (absent: 2, the paper's, which keeps a sweep's config hash); 3: solid steel spheres of diameter d in a vertical cylinder of diameter D with its open lower rim (the 3D study of López et al., beyond the paper), the same protocol and settings (nonlinear Gauss-Seidel only, detection or reversed order; equal spheres filled at once; the core observables only). Recorded as the datasets' dimension attribute; a 3D sweep has its own settings hash"
       size_distribution:
         enum: [uniform, gaussian]
         default: uniform
@@ -405,7 +408,7 @@ $defs:
         minItems: 1
         default: [core]
         description: "observable groups recorded (core always; arch and bulk keep the final state)"
-        items: {type: string, enum: [core, arch, bulk]}
+        items: {type: string, enum: [core, arch, bulk, spheres]}
       sweep_figure:
         type: boolean
         description: "(default true) draw this sweep's J(D/d) figure (results/<name>/figures/sweep_<sweep>.png) in `snakemake figures`; false for a sweep only the checks read (config.yaml's onset refinement sweeps), which figures then does not simulate"

@@ -208,7 +208,8 @@ def run_arch(X, D, mu):
     cont = np.zeros((spheres.contact_capacity(n), spheres.NCONT))
     rad = np.full(n, R)
     im, iI = spheres.sphere_inverse_mass_and_inertia(rad, np.full(n, RHO))
-    spheres.run_trial(X, rad, im, iI, p, p, spheres.CYLINDER, 0.0, stats, disk, cont)
+    spheres.run_trial(X, rad, im, iI, p, p, spheres.CYLINDER, 0.0, stats, disk, cont,
+                      np.zeros((1, spheres.NCONT)))
     st = dict(zip(engine.STAT_NAMES, stats, strict=True))
     return st, cont[: int(st["contacts_final"])]
 

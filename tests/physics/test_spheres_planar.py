@@ -96,7 +96,7 @@ def both_trials(x, y, D, mu):
     cont3 = np.zeros((spheres.contact_capacity(n), spheres.NCONT))
     X = np.stack([x, y, np.zeros(n)], axis=1)
     spheres.run_trial(X, rad, im, iI, p, p, spheres.SLAB, R, st3, np.zeros((n, spheres.NSPHERE)),
-                      cont3)
+                      cont3, np.zeros((1, spheres.NCONT)))
     named = lambda st: dict(zip(engine.STAT_NAMES, st, strict=True))  # noqa: E731
     st2, st3 = named(st2), named(st3)
     c2 = cont2[: int(st2["contacts_final"])]

@@ -131,6 +131,9 @@ def cmd_simulate(argv):
     ap.add_argument("--filling", default="simultaneous", choices=["simultaneous", "sequential"],
                     help="how the bed is made: the column placed at once (default, the "
                     "paper's) or the disks dropped one by one from the walls' top")
+    ap.add_argument("--dimension", type=int, default=2, choices=[2, 3],
+                    help="2: disks between two walls (default, the paper's); 3: solid spheres "
+                    "in a cylinder of diameter D (--d their diameter, --N their number)")
     ap.add_argument("--trials", type=int, default=100, help="number of trials (default 100)")
     ap.add_argument("--first-trial", type=int, default=0,
                     help="index of the first trial (default 0; seeds derive from the index)")
@@ -145,7 +148,8 @@ def cmd_simulate(argv):
     say_if_compiling()  # a cold kernel cache: say that it compiles, once
     try:
         point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w, dispersity=a.dispersity,
-                          size_distribution=a.size_distribution, filling=a.filling)
+                          size_distribution=a.size_distribution, filling=a.filling,
+                          dimension=a.dimension)
         if a.trials < 1:
             raise ValueError(f"--trials={a.trials}: must be >= 1")
         if a.first_trial < 0:
@@ -183,7 +187,7 @@ def cmd_simulate(argv):
                core_seconds_per_trial=core_seconds / len(o), threads=threads,
                point=dict(d=a.d, D_over_d=a.D_over_d, mu=a.mu, mu_w=a.mu_w, N=a.N,
                           dispersity=a.dispersity, size_distribution=a.size_distribution,
-                          filling=a.filling),
+                          filling=a.filling, dimension=a.dimension),
                seed=a.seed, settings=settings.as_dict())
     return _emit(out, a.json, [
         f"D/d = {a.D_over_d}, mu = {a.mu}, N = {a.N}, d = {a.d} m: "

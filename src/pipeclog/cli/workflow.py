@@ -21,10 +21,9 @@ import signal
 import sys
 
 from pipeclog.data import io
+from pipeclog.model.observables import GROUPS
 from pipeclog.model.protocol import DEFAULT_SEED, PipePoint
 from pipeclog.pipeline import grid
-
-GROUPS = ("core", "arch", "bulk")
 
 
 def _terminate(signum, frame):  # SIGTERM -> SystemExit, so temporary files are removed
@@ -138,6 +137,14 @@ def simulate_parser():
         "disks dropped one by one from the walls' top, each once the bed is at rest",
     )
     p.add_argument(
+        "--dimension",
+        default=2,
+        type=int,
+        choices=[2, 3],
+        help="2: disks between two walls (default, the paper's); 3: solid spheres in a "
+        "cylinder of diameter D (d is then the spheres' diameter, N their number)",
+    )
+    p.add_argument(
         "--trials",
         required=True,
         type=_trials,
@@ -234,6 +241,8 @@ def main_simulate_chunk(argv=None) -> int:
         sweep.update(dispersity=a.dispersity, size_distribution=a.size_distribution)
     if a.filling != "simultaneous":
         sweep["filling"] = a.filling
+    if a.dimension != 2:
+        sweep["dimension"] = a.dimension
     try:
         point = PipePoint(a.d, a.D_over_d, a.mu, a.N, mu_w=a.mu_w, **grid.scene_spec(sweep))
         settings = grid.engine_settings(sweep)

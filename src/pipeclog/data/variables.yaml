@@ -21,7 +21,7 @@ variables:
      flag_values: [0, 1, 2], flag_meanings: flowed clogged undecided}
   h_p_i:    {dims: [trial], units: m, long_name: bed height before discharge (top of highest disk), dtype: f8, group: core}
   h_p_f:    {dims: [trial], units: m, long_name: bed height after discharge (0 if empty), dtype: f8, group: core}
-  phi_b:    {dims: [trial], units: "1", long_name: "bulk packing fraction N pi d^2 / (4 h_p_i D) (polydisperse: the sum over the disks of pi d_i^2 / (4 h_p_i D))", dtype: f8, group: core}
+  phi_b:    {dims: [trial], units: "1", long_name: "bulk packing fraction N pi d^2 / (4 h_p_i D) (polydisperse: the sum over the disks of pi d_i^2 / (4 h_p_i D)); for spheres (dimension attribute 3) the volume fraction N (pi d^3 / 6) / (pi D^2 h_p_i / 4)", dtype: f8, group: core}
   t_clog:   {dims: [trial], units: s, long_name: time of the clog after the plate's removal (NaN if none), dtype: f8, group: core}
   t_end:    {dims: [trial], units: s, long_name: time after the plate's removal at which the run ended, dtype: f8, group: core}
   remaining: {dims: [trial], units: "1", long_name: disks left in the pipe, dtype: i4, group: core}
@@ -61,12 +61,33 @@ variables:
   bulk_contact_count: {dims: [trial], units: "1", long_name: disk-disk contacts in the bulk at the clog, dtype: i4, group: bulk, sample_dimension: bulk_contact}
   bulk_fn:    {dims: [bulk_contact], units: N m-1, long_name: normal force of a disk-disk contact in the bulk per unit disk thickness, dtype: f8, group: bulk}
 
+  # ---- spheres in a cylinder (dimension 3; model/sphere_observables.py): the bed in every
+  # trial, the arch in clogged trials only
+  order_S:    {dims: [trial], units: "1", long_name: "largest share of the bed's inner spheres with one local environment (n_b, q4, q6, distance from the axis)", dtype: f8, group: spheres}
+  order_q6:   {dims: [trial], units: "1", long_name: "mean Steinhardt q6 of the bed's inner spheres", dtype: f8, group: spheres}
+  bed_fn_cv:  {dims: [trial], units: "1", long_name: "coefficient of variation of the bed's sphere-sphere normal forces at the plate's removal", dtype: f8, group: spheres}
+  bed_fn_tail: {dims: [trial], units: "1", long_name: "share of the bed's sphere-sphere normal forces above twice their mean, at the plate's removal", dtype: f8, group: spheres}
+  arch_spheres: {dims: [trial], units: "1", long_name: "spheres of the clogging arch (0: none blocks; -1: not clogged)", dtype: i4, group: spheres}
+  arch_wall_contacts: {dims: [trial], units: "1", long_name: "force-carrying tube contacts of the clogging arch (-1: not clogged)", dtype: i4, group: spheres}
+  bed_contact_count: {dims: [trial], units: "1", long_name: "force-carrying sphere-sphere contacts of the bed at the plate's removal", dtype: i4, group: spheres, sample_dimension: bed_contact}
+  bed_fn_norm: {dims: [bed_contact], units: "1", long_name: "normal force of a bed contact over its trial's mean", dtype: f8, group: spheres}
+  arch_sphere_count: {dims: [trial], units: "1", long_name: "spheres of the clogging arch (samples)", dtype: i4, group: spheres, sample_dimension: arch_sphere}
+  arch_sphere_x: {dims: [arch_sphere], units: m, long_name: "x of an arch sphere's centre (the axis at x = D/2, z = 0)", dtype: f8, group: spheres}
+  arch_sphere_y: {dims: [arch_sphere], units: m, long_name: "height of an arch sphere's centre", dtype: f8, group: spheres}
+  arch_sphere_z: {dims: [arch_sphere], units: m, long_name: "z of an arch sphere's centre", dtype: f8, group: spheres}
+  arch3_contact_count: {dims: [trial], units: "1", long_name: "force-carrying contacts of the clogging arch of spheres", dtype: i4, group: spheres, sample_dimension: arch3_contact}
+  arch3_fn:   {dims: [arch3_contact], units: N, long_name: "normal force of a contact of the arch of spheres", dtype: f8, group: spheres}
+  arch3_kind: {dims: [arch3_contact], units: "1", long_name: "contact kind of the arch of spheres", dtype: i1, group: spheres, flag_values: [0, 1], flag_meanings: sphere_sphere sphere_tube}
+
   # ---- ragged-array back-references (written by io/pipeline next to each sample dimension):
   # the flat C-order index, into the dims of the count variable, of the instance a sample
   # belongs to (chunk files: the position along trial; sweep files: into D_over_d, mu, N, trial)
   arch_contact_instance: {dims: [arch_contact], units: "1", long_name: flat index of the instance (dims of arch_contact_count) an arch contact belongs to, dtype: i8, group: arch}
   trial_disk_instance: {dims: [trial_disk], units: "1", long_name: flat index of the instance (dims of disk_count) a disk diameter belongs to, dtype: i8, group: core}
   bulk_contact_instance: {dims: [bulk_contact], units: "1", long_name: flat index of the instance (dims of bulk_contact_count) a bulk contact belongs to, dtype: i8, group: bulk}
+  bed_contact_instance: {dims: [bed_contact], units: "1", long_name: flat index of the instance (dims of bed_contact_count) a bed contact belongs to, dtype: i8, group: spheres}
+  arch_sphere_instance: {dims: [arch_sphere], units: "1", long_name: flat index of the instance (dims of arch_sphere_count) an arch sphere belongs to, dtype: i8, group: spheres}
+  arch3_contact_instance: {dims: [arch3_contact], units: "1", long_name: flat index of the instance (dims of arch3_contact_count) an arch contact of spheres belongs to, dtype: i8, group: spheres}
 
   # ---- cost: one value per chunk file (dims []); sweep files hold their sums over
   # (D_over_d, mu, N). Not covered by the determinism guarantee (they are timings).

@@ -14,7 +14,9 @@ final contacts ``contacts[m, 6] = (i, j, n_x, n_y, f_n, f_t)`` with j = -1 the l
 Definitions (Zhou et al., Fig. 1(d), Eq. 1, Fig. 5 and the supplement):
 
 * phi_b = N pi d^2 / (4 h_p D), the disks' area over the bed's (polydisperse: the sum of
-  pi d_i^2 / 4 over the disks).
+  pi d_i^2 / 4 over the disks); for spheres in a cylinder (dimension 3) the volume fraction
+  N (pi d^3 / 6) / (pi D^2 h_p / 4) (model/spheres.py). Spheres have the groups "core" and
+  "spheres" (model/sphere_observables.py), not "arch" and "bulk".
 * force-carrying contact: f_n > FORCE_EPS G, with G = rho pi R^2 g the weight of one disk per
   metre of thickness (of mean diameter d when polydisperse). The same test defines a
   "positive" normal force for N_f and the bulk forces, so a contact the solver left at
@@ -47,10 +49,12 @@ import heapq
 
 import numpy as np
 
+from pipeclog.model import spheres
 from pipeclog.model.protocol import TrialResults
 from pipeclog.model.settings import QUIET_SPEED
+from pipeclog.model.sphere_observables import sphere_observables
 
-GROUPS = ("core", "arch", "bulk")
+GROUPS = ("core", "arch", "bulk", "spheres")  # spheres: model/sphere_observables.py
 
 LEFT, RIGHT, BASE = -1, -2, -3  # antagonist ids of the obstacles (engine/state.py)
 FORCE_EPS = 1e-3  # a contact carries force if f_n > FORCE_EPS * (weight of one disk)
@@ -91,7 +95,9 @@ def core_observables(res: TrialResults) -> dict[str, np.ndarray]:
     p = res.point
     h_p_i = res.stat("h_p_i")
     with np.errstate(divide="ignore", invalid="ignore"):
-        if res.diameters is None:
+        if p.dimension == 3:  # spheres: a volume fraction
+            phi_b = spheres.phi_b(p, h_p_i)
+        elif res.diameters is None:
             phi_b = p.N * np.pi * p.d**2 / (4.0 * h_p_i * p.D)
         else:  # polydisperse: the disks' own areas
             phi_b = np.pi * np.sum(res.diameters**2, axis=1) / (4.0 * h_p_i * p.D)
@@ -319,7 +325,17 @@ def compute_observables(res: TrialResults, groups=("core",)) -> dict[str, np.nda
     if unknown:
         raise ValueError(f"observables {sorted(unknown)}: allowed {list(GROUPS)}")
     out = core_observables(res)
-    if groups - {"core"}:
+    extra = groups - {"core", "spheres"}
+    if res.point.dimension == 3 and extra:
+        raise ValueError(f"observables {sorted(extra)}: spheres (dimension 3) have the "
+                         "groups core and spheres")
+    if res.point.dimension == 2 and "spheres" in groups:
+        raise ValueError("observables ['spheres']: for spheres (dimension 3) only")
+    if "spheres" in groups:
+        if res.disks is None:
+            raise ValueError("observables 'spheres' need run_trials(..., keep_state=True)")
+        out.update(sphere_observables(res))
+    if extra:
         if res.disks is None:
             raise ValueError("observables 'arch'/'bulk' need run_trials(..., keep_state=True)")
         out.update(arch_bulk_observables(res, groups))

@@ -40,6 +40,7 @@ import numpy as np
 from pipeclog import engine
 from pipeclog.data.points import coordinate_key
 from pipeclog.engine.state import DALIVE, DTF, DX, DY, DYREL, NDISK
+from pipeclog.model import spheres
 from pipeclog.model.settings import QUIET_SPEED, STEEL_DENSITY, EngineSettings
 
 SEED_RULE = (
@@ -71,6 +72,7 @@ class PipePoint:
     dispersity: float = 0.0  # 1, relative standard deviation of the diameters (0: all d)
     size_distribution: str = "uniform"  # of the diameters, when dispersity > 0
     filling: str = "simultaneous"  # FILLINGS: how the bed is made before the plate's removal
+    dimension: int = 2  # 2: disks between two walls (the paper); 3: spheres in a cylinder
 
     def __post_init__(self):
         check_number("d", self.d, 1e-5, 1.0, "m", open_low=False)
@@ -89,6 +91,10 @@ class PipePoint:
                              f"{list(SIZE_DISTRIBUTIONS)}")
         if self.filling not in FILLINGS:
             raise ValueError(f"filling={self.filling!r}: one of {list(FILLINGS)}")
+        if isinstance(self.dimension, bool) or self.dimension not in spheres.DIMENSIONS:
+            raise ValueError(f"dimension={self.dimension!r}: allowed {list(spheres.DIMENSIONS)}")
+        if self.dimension == 3:
+            spheres.check_point(self)
         if self.d_max >= self.D:
             raise ValueError(
                 f"D_over_d={self.D_over_d!r}: the largest disk of dispersity={self.dispersity} "
@@ -181,6 +187,9 @@ class TrialResults:
     wall_seconds: float
     threads: int
     diameters: np.ndarray | None = None  # m, [T, N]: each trial's disks (None: all d)
+    # spheres (dimension 3) with keep_state: the bed's contacts at the plate's removal,
+    # [T, cap, 7] as ``contacts`` (rows past them have candidate -9)
+    contacts_release: np.ndarray | None = None
 
     def stat(self, name):
         return self.stats[:, engine.STAT_NAMES.index(name)]
@@ -269,6 +278,8 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
                seed: int = DEFAULT_SEED, keep_state: bool = False, threads: int | None = None):
     """Run the trials with these indices (an int or a sequence) at one point, in parallel."""
     settings = settings or EngineSettings()
+    if point.dimension == 3:
+        return _run_sphere_trials(point, trials, settings, seed, keep_state, threads)
     trials, X0, Y0, seeds, RAD, RHO, stats, disks, conts = batch_arrays(point, trials, seed,
                                                                          keep_state)
     H, pd, p = phase_params(point, settings)
@@ -279,6 +290,27 @@ def run_trials(point: PipePoint, trials, settings: EngineSettings | None = None,
                         disks if keep_state else None, conts if keep_state else None,
                         point.D, H, wall, threads,
                         diameters=2.0 * RAD if point.dispersity > 0 else None)
+
+
+def _run_sphere_trials(point, trials, settings, seed, keep_state, threads):
+    """``run_trials`` for spheres in a cylinder (model/spheres.py): the same seeds, the same
+    results record (disks[T, N, 8]: the 2D columns, then z, x and z at the release;
+    contacts[T, cap, 7]: (i, j, n_x, n_y, n_z, f_n, |f_t|) in N; with ``keep_state``,
+    ``contacts_release`` too: the bed's at the plate's removal)."""
+    spheres.check_settings(settings)
+    if isinstance(trials, int | np.integer):
+        trials = np.arange(int(trials))
+    trials = np.asarray(trials, dtype=np.int64)
+    rngs = [np.random.default_rng(seed_sequence(point, int(t), seed)) for t in trials]
+    X0, RAD, RHO, stats, disks, conts, rel = spheres.batch_arrays(point, rngs, keep_state)
+    H, pd, p = phase_params(point, settings)
+    wall, threads = run_timed(threads, lambda: spheres.run_batch(
+        X0, RAD, RHO, pd, p, stats, disks, conts, rel, keep_state))
+    _warn_unhealthy(point, settings, stats)
+    return TrialResults(point, settings, trials, int(seed), stats,
+                        disks if keep_state else None, conts if keep_state else None,
+                        point.D, H, wall, threads,
+                        contacts_release=rel if keep_state else None)
 
 
 class ConvergenceWarning(UserWarning):
@@ -316,6 +348,9 @@ def run_single(point: PipePoint, trial: int, settings: EngineSettings | None = N
     """One trial, serially, with snapshots of the discharge at the given times (s after the
     plate's removal; a time past the end shows the final state)."""
     settings = settings or EngineSettings()
+    if point.dimension == 3:
+        raise ValueError("dimension=3: a single trial with snapshots is for disks only; "
+                         "run_trials runs spheres")
     X0, Y0, seeds, DIAM = prepare(point, [trial], seed, diameters=True)
     n = point.N
     rad = np.full(n, 0.5 * point.d) if point.dispersity == 0 else 0.5 * DIAM[0]

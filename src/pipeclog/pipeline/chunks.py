@@ -46,7 +46,7 @@ from pipeclog.stats.intervals import outcome_counts, wilson
 
 # the scene's attributes beyond the point, present only where they differ from the paper's
 # scene (``_scene``): equal disks, the column placed at once
-SCENE = ("dispersity", "size_distribution", "filling")
+SCENE = ("dispersity", "size_distribution", "filling", "dimension")
 CONSISTENT = ("engine_settings", "seed", "seed_rule", "observables", "settings_hash", "mu_w",
               *SCENE)
 # what a sweep whose preset depends on N (config ``accuracy: {N: preset}``, grid.accuracy_at)
@@ -136,15 +136,17 @@ def _wall_friction(point) -> dict:
 
 
 def _scene(point) -> dict:
-    """The ``dispersity`` and ``size_distribution`` attributes of a polydisperse chunk, and
-    ``filling`` of a chunk not filled at once; none for the paper's scene (equal disks, the
-    column placed at once)."""
+    """The ``dispersity`` and ``size_distribution`` attributes of a polydisperse chunk,
+    ``filling`` of a chunk not filled at once and ``dimension`` of a chunk of spheres; none
+    for the paper's scene (equal disks, the column placed at once)."""
     out = {}
     if point.dispersity != 0:
         out = {"dispersity": float(point.dispersity),
                "size_distribution": point.size_distribution}
     if point.filling != "simultaneous":
         out["filling"] = point.filling
+    if point.dimension != 2:
+        out["dimension"] = int(point.dimension)  # spheres in a cylinder
     return out
 
 
@@ -218,10 +220,12 @@ def aggregate(
     attrs.update(by_N)
     for key in ("mu_w", *SCENE):
         if attrs[key] == "":
-            del attrs[key]  # mu_w = mu_p = mu; monodisperse disks; filled at once
+            del attrs[key]  # mu_w = mu_p = mu; monodisperse disks; filled at once; 2D
     commits = sorted({c.attrs.get("git_commit", "unknown") for c in chunks})
     out.attrs = io.provenance_attrs(
-        f"pipeclog sweep {sweep or '-'}: clogging of disks in a 2D vertical pipe",
+        f"pipeclog sweep {sweep or '-'}: clogging of "
+        + ("spheres in a vertical cylinder" if attrs.get("dimension") == 3
+           else "disks in a 2D vertical pipe"),
         command=command,
         sweep=sweep,
         **attrs,

@@ -20,11 +20,13 @@ import yaml
 
 from pipeclog.data.points import coordinate_key
 from pipeclog.model.protocol import PipePoint
+from pipeclog.model.spheres import check_settings as check_sphere_settings
 from pipeclog.pipeline.campaign import part_points, piece_chunk_ranges
 from pipeclog.pipeline.grid import (
     WILDCARDS,
     ConfigError,
     engine_settings,
+    observables,
     points,
     run_name,
     scene_spec,
@@ -257,9 +259,22 @@ def check_config(config: dict) -> dict:
             raise ConfigError(f"config key {where}.filling={sweep['filling']!r}: the soft "
                               "contact model fills the pipe at once only; allowed "
                               "'simultaneous' (or model: rigid)")
+        dim = sweep.get("dimension", 2)
+        if dim == 3 and sweep.get("model", "rigid") == "soft":
+            raise ConfigError(f"config key {where}.dimension=3: spheres have rigid contacts "
+                              "only; allowed model: rigid (or dimension: 2)")
+        groups = set(observables(sweep))
+        if dim == 3 and groups - {"core", "spheres"}:
+            raise ConfigError(f"config key {where}.observables={sweep['observables']!r}: "
+                              "spheres (dimension 3) have the groups core and spheres")
+        if dim != 3 and "spheres" in groups:
+            raise ConfigError(f"config key {where}.observables: 'spheres' is for spheres "
+                              "only (dimension: 3)")
         try:
             for N in sweep["N"]:
-                engine_settings(sweep, N)
+                s = engine_settings(sweep, N)
+                if dim == 3:
+                    check_sphere_settings(s)
             for D_over_d in sweep["D_over_d"]:
                 for mu in sweep["mu"]:
                     for N in sweep["N"]:

@@ -122,17 +122,19 @@ def size_spec(sweep: dict) -> dict:
 
 def scene_spec(sweep: dict) -> dict:
     """The sweep's scene as PipePoint keywords beyond the point: its disk sizes
-    (``size_spec``) and, when it is not the paper's simultaneous one, its filling."""
+    (``size_spec``) and, where they are not the paper's, its filling and its dimension."""
     spec = size_spec(sweep)
     filling = str(sweep.get("filling", "simultaneous") or "simultaneous")
     if filling != "simultaneous":
         spec["filling"] = filling
+    if int(sweep.get("dimension", 2) or 2) != 2:
+        spec["dimension"] = int(sweep["dimension"])
     return spec
 
 
 def scene_option(sweep: dict) -> str:
-    """The simulate job's ``--dispersity``/``--size-distribution``/``--filling`` options (none
-    for the paper's scene: equal disks, filled at once)."""
+    """The simulate job's ``--dispersity``/``--size-distribution``/``--filling``/``--dimension``
+    options (none for the paper's scene: equal disks in 2D, filled at once)."""
     spec = scene_spec(sweep)
     out = []
     if "dispersity" in spec:
@@ -140,6 +142,8 @@ def scene_option(sweep: dict) -> str:
                    f"--size-distribution {spec['size_distribution']}")
     if "filling" in spec:
         out.append(f"--filling {spec['filling']}")
+    if "dimension" in spec:
+        out.append(f"--dimension {spec['dimension']}")
     return " ".join(out)
 
 

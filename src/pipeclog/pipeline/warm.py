@@ -17,12 +17,15 @@ from pipeclog.pipeline import grid
 
 def kinds(config: dict) -> list[dict]:
     """The distinct kinds of simulation the config's sweeps run: one dict a kind, with
-    ``model`` (rigid or soft), the ``sizes`` keywords (dispersity) and ``observables``. The
-    filling is no kind of its own: both fillings run the same compiled kernels."""
+    ``model`` (rigid or soft), the ``sizes`` keywords (dispersity) and ``observables``, and
+    ``dimension`` 3 for spheres. The filling is no kind of its own: both fillings run the
+    same compiled kernels."""
     out = []
     for sweep in config.get("sweeps", {}).values():
         kind = {"model": sweep.get("model", "rigid"), "sizes": grid.size_spec(sweep),
                 "observables": grid.observables(sweep)}
+        if int(sweep.get("dimension", 2) or 2) == 3:
+            kind["dimension"] = 3  # spheres: kernels of their own
         if kind not in out:
             out.append(kind)
     return out
@@ -41,11 +44,13 @@ def warm_kinds(kinds_list, log=print) -> float:
 
     t0 = time.perf_counter()
     for kind in kinds_list:
-        point = PipePoint(0.01, 2.6, 0.4, 10, **kind["sizes"])
+        point = PipePoint(0.01, 2.6, 0.4, 10, **kind["sizes"],
+                          **({"dimension": 3} if kind.get("dimension") == 3 else {}))
         sweep = {"model": kind["model"]}
         settings = grid.engine_settings(sweep) if kind["model"] == "soft" else preset("fast")
         t = time.perf_counter()
         simulate_chunk(point, 1, settings, observables=kind["observables"], threads=1)
-        log(f"{kind['model']} contacts, sizes {kind['sizes'] or 'equal'}, observables "
+        log(f"{'spheres, ' if kind.get('dimension') == 3 else ''}"
+            f"{kind['model']} contacts, sizes {kind['sizes'] or 'equal'}, observables "
             f"{' '.join(kind['observables'])}: {time.perf_counter() - t:.1f} s")
     return time.perf_counter() - t0

@@ -37,10 +37,12 @@ W, the contacts (cap rows, of which a step fills [:m]):
 
 A trial's record (trial.run_trial):
     stats[NSTATS]    the 2D engine's layout (engine.state.STAT_NAMES), the same meaning
-    disk[n, NSPHERE] (x, y, alive, t_f, y at the plate's removal, z) (m, 1/0, s, m, m): the
-                     2D record's five columns, then z
+    disk[n, NSPHERE] (x, y, alive, t_f, y at the plate's removal, z, x and z at the
+                     plate's removal) (m, 1/0, s, m, m, m, m): the 2D record's five columns,
+                     then z and the rest of the bed's configuration
     cont[rows, 7]    the final contacts: (candidate, antagonist, n_x, n_y, n_z, f_n, |f_t|),
-                     forces in N (the impulse over the step)
+                     forces in N (the impulse over the step); cont_rel the same, of the bed
+                     at the plate's removal (the deposition's last step)
 """
 
 import numpy as np
@@ -69,7 +71,9 @@ NC = 13
 
 # the record of a sphere: the 2D disk record's columns, then z
 DZ = NDISK
-NSPHERE = NDISK + 1
+DXREL = NDISK + 1
+DZREL = NDISK + 2
+NSPHERE = NDISK + 3
 NCONT = 7
 
 

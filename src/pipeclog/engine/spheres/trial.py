@@ -7,8 +7,15 @@ contacts they leave and the disk record's first columns.
 Protocol: the spheres settle on the plate until the largest speed is below settle_speed (or
 max_settle_steps); h_p is the bed's top; the plate is removed, every other contact keeping
 its impulse; the discharge runs until none is left ("flowed"), the largest speed in the pipe
-falls below stop_speed ("clogged") or max_discharge_steps ("undecided"). A body's speed is
-max(|v|, R |w|).
+falls below stop_speed ("clogged") or max_discharge_steps ("undecided").
+
+A body's speed here is its centre's, |v|, where the 2D engine takes max(|v|, R |w|). A sphere
+has free rotations that a disk lacks: it may spin about the normal of a point contact
+(Coulomb friction resists no drilling) or about the line through two of its contacts without
+any contact point moving, so no friction ever stops it (measured: the top sphere of a
+settled 40-sphere column at D/d = 1.5 still spun at R |w| = 2e-3 m/s after 6 s). Counted,
+such a spin keeps a bed from coming to rest and a clog from being seen; it moves nothing
+else, and any rotation that does slides a contact, is braked, or moves the centre.
 """
 
 import numpy as np
@@ -16,7 +23,9 @@ import numpy as np
 from pipeclog._numba import jit, pjit, prange
 from pipeclog.engine.spheres.local import complementarity_residual
 from pipeclog.engine.spheres.state import (
+    DXREL,
     DZ,
+    DZREL,
     NCONT,
     NSPHERE,
     new_contacts,
@@ -61,14 +70,17 @@ def contact_capacity(n):
 
 
 @jit
+def speed(Vel, i):
+    """Body i's speed (m/s): its centre's (the module's docstring says why not R |w| too)."""
+    return np.sqrt(Vel[i, 0] ** 2 + Vel[i, 1] ** 2 + Vel[i, 2] ** 2)
+
+
+@jit
 def max_speed(order, nalive, Vel, Om, rad):
-    """The largest max(|v|, R |w|) (m/s) of the bodies in the pipe."""
+    """The largest speed (m/s) of the bodies in the pipe."""
     vmax = 0.0
     for a in range(nalive):
-        i = order[a]
-        v = np.sqrt(Vel[i, 0] ** 2 + Vel[i, 1] ** 2 + Vel[i, 2] ** 2)
-        w = np.sqrt(Om[i, 0] ** 2 + Om[i, 1] ** 2 + Om[i, 2] ** 2) * rad[i]
-        vmax = max(vmax, v, w)
+        vmax = max(vmax, speed(Vel, order[a]))
     return vmax
 
 
@@ -138,12 +150,13 @@ def _export(m, W, h, out):
 
 
 @jit
-def run_trial(X0, rad, im, iI, pd, p, shape, zc, stats, disk, cont):
+def run_trial(X0, rad, im, iI, pd, p, shape, zc, stats, disk, cont, cont_rel):
     """One trial of the protocol from centres X0[n, 3] (m), radii rad[n] (m) and the inverse
     masses and inertias im[n], iI[n] (spheres: state.sphere_inverse_mass_and_inertia; the
     planar reduction passes a disk's). ``pd``, ``p``: the deposition's and the discharge's
-    kernel parameters; ``shape``, ``zc``: the scene. Fills stats[NSTATS], disk[n, NSPHERE]
-    and cont[rows, NCONT] (a one-row cont: contacts not kept)."""
+    kernel parameters; ``shape``, ``zc``: the scene. Fills stats[NSTATS], disk[n, NSPHERE],
+    cont[rows, NCONT] and cont_rel (the bed's contacts at the plate's removal; one-row
+    arrays: contacts not kept)."""
     n = X0.shape[0]
     S = new_state(X0, rad, im, iI)
     X, Vel, Om = S[0], S[1], S[2]
@@ -159,7 +172,14 @@ def run_trial(X0, rad, im, iI, pd, p, shape, zc, stats, disk, cont):
     stats[SETTLED] = 1.0 if settled else 0.0
     stats[H_P_I] = _top(order, nalive, X[:, 1], rad)
     for i in range(n):
+        disk[i, DXREL] = X[i, 0]
         disk[i, DYREL] = X[i, 1]
+        disk[i, DZREL] = X[i, 2]
+    if cont_rel.shape[0] > 1:
+        if _export(m, W, pd.dt, cont_rel) < m:
+            stats[OVERFLOW] = 1.0
+        for k in range(m, cont_rel.shape[0]):
+            cont_rel[k, 0] = -9.0  # no row: past the bed's contacts
     ws_cnt, ws_p = W[5], W[7]
     if p.cold_start:
         ws_cnt[:] = 0
@@ -190,8 +210,7 @@ def run_trial(X0, rad, im, iI, pd, p, shape, zc, stats, disk, cont):
         vmax = 0.0
         for a in range(nalive):
             i = order[a]
-            v = max(np.sqrt(Vel[i, 0] ** 2 + Vel[i, 1] ** 2 + Vel[i, 2] ** 2),
-                    np.sqrt(Om[i, 0] ** 2 + Om[i, 1] ** 2 + Om[i, 2] ** 2) * rad[i])
+            v = speed(Vel, i)
             if v > p.flow_speed:
                 last_fast[i] = ds * p.dt
             vmax = max(vmax, v)
@@ -217,17 +236,19 @@ def run_trial(X0, rad, im, iI, pd, p, shape, zc, stats, disk, cont):
 
 
 @pjit
-def run_batch(X0, RAD, RHO, pd, p, shape, zc, stats, disks, conts, keep):
+def run_batch(X0, RAD, RHO, pd, p, shape, zc, stats, disks, conts, conts_rel, keep):
     """Independent trials of spheres in parallel (X0[T, n, 3] (m), RAD[T, n] (m), RHO[T, n]
-    (kg/m^3)); ``keep``: write trial t's final record into disks[t], conts[t], else they may
-    have length 1."""
+    (kg/m^3)); ``keep``: write trial t's record into disks[t], conts[t], conts_rel[t] (rows
+    past the bed's contacts have candidate -9), else they may have length 1."""
     T, n = RAD.shape
     for t in prange(T):
         if keep:
             d_out = disks[t]
             c_out = conts[t]
+            r_out = conts_rel[t]
         else:
             d_out = np.empty((n, NSPHERE))
             c_out = np.empty((1, NCONT))
+            r_out = np.empty((1, NCONT))
         im, iI = sphere_inverse_mass_and_inertia(RAD[t], RHO[t])
-        run_trial(X0[t], RAD[t], im, iI, pd, p, shape, zc, stats[t], d_out, c_out)
+        run_trial(X0[t], RAD[t], im, iI, pd, p, shape, zc, stats[t], d_out, c_out, r_out)
