@@ -73,7 +73,7 @@ def resimulate(item: dict):
     archived chunk records (point, engine settings, seed, observable groups)."""
     a = item["entry"]["attrs"]
     d, D_over_d, mu, N = _point_of(item["entry"])
-    scene = {k: a[k] for k in SCENE if k in a}
+    scene = {k: int(a[k]) if k == "dimension" else a[k] for k in SCENE if k in a}
     point = PipePoint(float(d), float(D_over_d), float(mu), int(N),
                       mu_w=float(a["mu_w"]) if "mu_w" in a else None, **scene)
     return simulate_chunk(point, [item["trial"]], _settings_of(a), sweep=str(a.get("sweep", "")),
