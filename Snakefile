@@ -40,6 +40,7 @@ from snakemake.utils import min_version
 
 from pipeclog.pipeline import campaign, configs, costs, grid, plan
 from pipeclog.studies import filling as _filling
+from pipeclog.studies import spheres as _spheres
 
 min_version("8.0")
 
@@ -120,6 +121,7 @@ rule all:
         CONTACT,
         MEMORY,
         FILLING,
+        SPHERES,
         VERIFY,
 
 
@@ -137,6 +139,7 @@ rule figures:
         FIGURE_CHECKS,
         MEMORY,
         FILLING,
+        SPHERES,
         VERIFY,
         SHOWCASE_CHECK,
 

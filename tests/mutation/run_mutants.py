@@ -41,6 +41,12 @@ LOCAL = "engine/local.py"
 NLGS = "engine/nlgs.py"
 STEP = "engine/step.py"
 TRIAL = "engine/trial.py"
+SPH = "tests/physics/test_spheres_mechanics.py"
+SPH_STATE = "engine/spheres/state.py"
+SPH_CONTACTS = "engine/spheres/contacts.py"
+SPH_LOCAL = "engine/spheres/local.py"
+SPH_ROLL = f"{SPH}::test_sliding_sphere_ends_rolling_at_five_sevenths_of_its_speed"
+SPH_CONE = f"{SPH}::test_the_single_contact_solve_is_exact_on_the_circular_cone"
 
 # name: (what it breaks, [(file under src/pipeclog, old, new)], [killer test node ids])
 MUTANTS = {
@@ -134,6 +140,44 @@ MUTANTS = {
         "the cold-start setting does nothing",
         [(TRIAL, "    if p.cold_start:\n", "    if False:\n")],
         [f"{DYN}::test_arch_survives_the_plate_removal_only_through_its_force_memory"],
+    ),
+    # the sphere engine (engine/spheres)
+    "sphere_friction_sign": (
+        "spheres: the tangential impulse pushes along the slip",
+        [(SPH_LOCAL, "    rt1 = -(ut1 - wt * Q[k, 14]) / wt\n    rt2 = -(ut2 - wt * Q[k, 15]) / wt",
+          "    rt1 = (ut1 - wt * Q[k, 14]) / wt\n    rt2 = (ut2 - wt * Q[k, 15]) / wt")],
+        [SPH_ROLL, SPH_CONE],
+    ),
+    "sphere_inertia_shell": (
+        "spheres: the moment of inertia of a hollow shell, 2/3 m R^2, not a solid sphere's",
+        [(SPH_STATE, "return 1.0 / mass, 2.5 / (mass * rad * rad)",
+          "return 1.0 / mass, 1.5 / (mass * rad * rad)")],
+        [SPH_ROLL, f"{SPH}::test_inertia_is_a_solid_spheres"],
+    ),
+    "sphere_pyramid": (
+        "spheres: Coulomb's cone replaced by a pyramid (each tangential component clamped)",
+        [(SPH_LOCAL, "        rt1 = rt1 / norm * lim\n        rt2 = rt2 / norm * lim",
+          "        rt1 = min(max(rt1, -lim), lim)\n        rt2 = min(max(rt2, -lim), lim)")],
+        [SPH_CONE, SPH_ROLL],
+    ),
+    "sphere_spin_sign": (
+        "spheres: the candidate's spin turned the wrong way by a tangential impulse",
+        [(SPH_LOCAL, "    V[i, 3] -= V[i, 8] * cx\n    V[i, 4] -= V[i, 8] * cy\n"
+          "    V[i, 5] -= V[i, 8] * cz",
+          "    V[i, 3] += V[i, 8] * cx\n    V[i, 4] += V[i, 8] * cy\n"
+          "    V[i, 5] += V[i, 8] * cz")],
+        [SPH_ROLL],
+    ),
+    "sphere_no_rim": (
+        "spheres: the tube without its lower end (no rim: the wall goes on below y = 0)",
+        [(SPH_CONTACTS, "        py = min(max(yi, 0.0), p.H)\n", "        py = yi\n")],
+        [f"{SPH}::test_below_the_end_a_sphere_meets_the_rim"],
+    ),
+    "sphere_tube_normal": (
+        "spheres: the tube's normal points out of the pipe",
+        [(SPH_CONTACTS, "_add(C, ci, cj, m, i, TUBE, dr * ex / (rho * dist), dy / dist,",
+          "_add(C, ci, cj, m, i, TUBE, -dr * ex / (rho * dist), dy / dist,")],
+        [f"{SPH}::test_tube_contact_is_at_the_nearest_wall_point"],
     ),
 }
 

@@ -11,9 +11,9 @@ from pipeclog.pipeline.publish import showcase_paths as _showcase
 
 _PUB = config.get("publish", {})
 _PUB_CONFIGS = " ".join(configs.config_names(workflow.overwrite_configfiles))
-_PUB_MAIN = _showcase(FIGURES + CHECKS + CONTACT + TABLES + MEMORY + FILLING, _PUB)
+_PUB_MAIN = _showcase(FIGURES + CHECKS + CONTACT + TABLES + MEMORY + FILLING + SPHERES, _PUB)
 # what `snakemake figures` makes of the showcase, compared with the committed copy
-_PUB_FIGURES = _showcase(FIGURES + FIGURE_CHECKS + TABLES + MEMORY + FILLING, _PUB)
+_PUB_FIGURES = _showcase(FIGURES + FIGURE_CHECKS + TABLES + MEMORY + FILLING + SPHERES, _PUB)
 SHOWCASE_CHECK = [f"{RESULTS}/paper_checks/showcase_check.md"] if _PUB_FIGURES else []
 _PUB_CONV = _showcase(CONVERGENCE, _PUB)
 _PUB_DIRTY = str(config.get("allow_dirty", False)).lower() in ("true", "1", "yes")

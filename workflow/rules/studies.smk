@@ -129,3 +129,36 @@ rule filling:
         "python -m pipeclog.cli filling --sweeps {input.sweeps} --beds {input.beds}"
         " {params.reference} --figure {output.png} {output.pdf}"
         " --report {output.md} --json {output.json} > {log} 2>&1"
+
+
+# Spheres in a cylinder (pipeclog.studies.spheres; config/spheres.yaml): the pipe in three
+# dimensions against López et al.; part of `figures` for any config with sph_* sweeps of spheres
+_SPH_SWEEPS = _spheres.sweeps_read(config)
+SPHERES = (
+    [f"{RESULTS}/figures/spheres.png", f"{RESULTS}/figures/spheres.pdf",
+     f"{RESULTS}/paper_checks/spheres.md", f"{RESULTS}/paper_checks/spheres.json"]
+    if _SPH_SWEEPS
+    else []
+)
+
+
+rule spheres:
+    input:
+        sweeps=[f"{RESULTS}/sweeps/{s}.nc" for s in _SPH_SWEEPS],
+    output:
+        png=f"{RESULTS}/figures/spheres.png",
+        pdf=f"{RESULTS}/figures/spheres.pdf",
+        md=f"{RESULTS}/paper_checks/spheres.md",
+        json=f"{RESULTS}/paper_checks/spheres.json",
+    log:
+        f"{RESULTS}/logs/studies/spheres.log",
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=20,
+    conda:
+        "../../envs/environment.yaml"
+    shell:
+        "python -m pipeclog.cli spheres --sweeps {input.sweeps}"
+        " --figure {output.png} {output.pdf} --report {output.md} --json {output.json}"
+        " > {log} 2>&1"

@@ -23,6 +23,7 @@ The studies beyond the paper's figures:
     pipeclog contact-table   the soft contact model's table
     pipeclog memory     is clogging memoryless? the avalanches' survival, from the sweeps
     pipeclog filling-beds / filling   the experiment's filling: the beds; the study's report
+    pipeclog spheres                  spheres in a cylinder: the 3D study's figure and report
     pipeclog --version
 """
 
@@ -50,7 +51,7 @@ ELSEWHERE = {
     "probe": "outputs", "figure": "outputs", "check": "outputs",
     "bench": "studies", "convergence": "studies", "power": "studies", "accuracy": "studies",
     "power-archive": "studies", "contact-table": "studies", "memory": "studies",
-    "filling-beds": "studies", "filling": "studies",
+    "filling-beds": "studies", "filling": "studies", "spheres": "studies",
     "docs": "docs", "timing": "docs",
 }
 
@@ -311,9 +312,10 @@ def cmd_config(argv):
                 if config.get("campaign") and not scratch else {})
     claims = plan.claim_sweeps(config.get("claims", "paper_checks/published.yaml"))
     from pipeclog import figures
-    from pipeclog.studies import filling
+    from pipeclog.studies import filling, spheres
 
-    read = figures.sweeps_read(config) | set(filling.sweeps_read(config))
+    read = (figures.sweeps_read(config) | set(filling.sweeps_read(config))
+            | set(spheres.sweeps_read(config)))
     sweeps = plan.target_sweeps(config, a.target, read, claims)
     measured = plan.measured_costs((config.get("campaign") or {}).get("archive"))
     for line in plan.describe(plan.plan(config, sweeps, archived, measured=measured),

@@ -16,6 +16,7 @@ studies.smk call, and `pipeclog bench`.
     pipeclog memory --n-scan NC --mu-scan NC --report MD --json JSON --figure PNG [PDF]
     pipeclog filling-beds --d D --D-over-d X ... --trials T --out NC
     pipeclog filling --sweeps NC ... [--beds NC] [--reference TSV] --report MD --json JSON
+    pipeclog spheres --sweeps NC ... --figure PNG PDF --report MD --json JSON
         --figure PNG [PDF]
     pipeclog bench [--json] [--quick] [--accuracy PRESET] [--from-run RESULTS] ...
 
@@ -342,6 +343,30 @@ def cmd_filling(argv) -> int:
     return 0
 
 
+def cmd_spheres(argv) -> int:
+    from pipeclog.studies.spheres import figure, report
+
+    ap = argparse.ArgumentParser(prog="pipeclog spheres", description=report.__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sweeps", nargs="+", required=True,
+                    help="the study's sweep datasets of spheres (.nc), one friction each")
+    ap.add_argument("--report", required=True, help="Markdown report to write")
+    ap.add_argument("--json", required=True, help="JSON of every number, to write")
+    ap.add_argument("--figure", nargs="+", required=True, help="figure files (.png, .pdf)")
+    a = ap.parse_args(argv)
+    try:
+        sweeps = {Path(p).stem: io.open_dataset(p, kind="sweep") for p in a.sweeps}
+        result = report.analyse(sweeps)
+    except (io.DatasetError, ValueError, KeyError, OSError) as err:
+        print(f"pipeclog spheres: {err}", file=sys.stderr)
+        return 1
+    report.write(result, a.report, a.json)
+    for p in figure.plot(result, sweeps, a.figure):
+        print(f"wrote {p}")
+    print(f"wrote {a.report}, {a.json}")
+    return 0
+
+
 def cmd_bench(argv) -> int:
     from pipeclog.studies import bench
 
@@ -392,6 +417,7 @@ COMMANDS = {
     "contact-table": cmd_contact_table,
     "memory": cmd_memory,
     "filling-beds": cmd_filling_beds,
+    "spheres": cmd_spheres,
     "filling": cmd_filling,
 }
 

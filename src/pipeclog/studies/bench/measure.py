@@ -31,6 +31,7 @@ from pipeclog.studies.bench.workloads import (
     peak_memory_mb,
     per_N_costs,
     solver_floor,
+    spheres_against_disks,
     static_column,
     time_soft,
     time_trials,
@@ -72,6 +73,8 @@ def _measure(quick, accuracy, from_run, run_config):
     n25 = range(2 if quick else 4)
     rigid25 = time_trials(PipePoint(0.01, 2.6, 0.4, 25), n25, s)["seconds_per_trial"]
     soft = time_soft(PipePoint(0.01, 2.6, 0.4, 25), n25, rigid=rigid25)
+    # spheres in a cylinder against disks, by N (the 3D study's engine)
+    spheres = spheres_against_disks(s, quick)
     # the contact solvers side by side on the trial workloads (the same trials)
     solvers = {
         "trial_N50": compare_solvers(PipePoint(0.01, 2.6, 0.4, 50), range(n50), s),
@@ -112,6 +115,7 @@ def _measure(quick, accuracy, from_run, run_config):
         solvers=solvers,
         hard_steps=hard,
         soft_N25=dict(rigid_seconds_per_trial=rigid25, by_stiffness=soft),
+        spheres=spheres,
         compile_seconds=compile_s,
         cost_per_trial_by_N=cost,
         cost_per_trial_by_N_and_preset=costs,

@@ -67,6 +67,16 @@ def report(out: dict) -> str:
             f"({v['ratio_to_rigid']:.0f}x), dt = {v['dt']:.1e} s, "
             f"{v['steps_per_trial']:.0f} steps"
             for v in so["by_stiffness"].values()))
+    for r in out.get("spheres", []):
+        sp, dk = r["spheres"], r["disks"]
+        add(f"spheres in a cylinder, N = {r['N']} at D/d = {r['D_over_d']:g}, mu = {r['mu']:g} "
+            f"({r['trials']} trials each): {sp['seconds_per_trial']:.3f} s per trial, "
+            f"{sp['ns_per_contact_update']:.1f} ns per contact update, "
+            f"{sp['contacts_per_step']:.0f} contacts and {sp['iterations_per_step']:.1f} sweeps "
+            f"a step; disks {dk['seconds_per_trial']:.3f} s, {dk['ns_per_contact_update']:.1f} "
+            f"ns, {dk['contacts_per_step']:.0f} contacts, {dk['iterations_per_step']:.1f} "
+            f"sweeps; sphere / disk {r['ratio_per_trial']:.1f}x per trial, "
+            f"{r['ratio_per_update']:.2f}x per update")
     add(f"speedup 1 -> {m['numba_threads']} cores: {out['parallel_speedup']:.2f} "
         f"(efficiency {100 * out['parallel_efficiency']:.0f}%)")
     for name, cost in sorted(out["cost_per_trial_by_N_and_preset"].items()):

@@ -301,3 +301,28 @@ def per_N_costs(settings, quick, known=None):
             cost[N] = time_trials(PipePoint(0.01, 2.6 if N < 500 else 2.3, 0.4, N), range(n),
                                   settings)["seconds_per_trial"]
     return cost
+
+
+SPHERE_NS = (20, 40, 80)  # the 3D study's N (40) and either side
+
+
+def spheres_against_disks(settings, quick, D_over_d=2.6, mu=0.4):
+    """Spheres in a cylinder against disks in the 2D pipe at the same N, D/d and settings: per
+    N, each engine's cost per trial (median core-seconds), per contact update (a
+    single-contact solve) and per contact visit, its contacts per sweep and sweeps per step,
+    and the ratios sphere / disk."""
+    out = []
+    for N in SPHERE_NS[:2] if quick else SPHERE_NS:
+        n = 2 if quick else 4
+        row = dict(N=N, D_over_d=D_over_d, mu=mu, trials=n)
+        for dim, key in ((3, "spheres"), (2, "disks")):
+            w = time_trials(PipePoint(0.01, D_over_d, mu, N, dimension=dim), range(n), settings)
+            row[key] = {k: w[k] for k in ("seconds_per_trial", "ns_per_contact_update",
+                                          "ns_per_contact_visit", "contacts_per_step",
+                                          "iterations_per_step", "steps_per_second")}
+        row["ratio_per_trial"] = (row["spheres"]["seconds_per_trial"]
+                                  / row["disks"]["seconds_per_trial"])
+        row["ratio_per_update"] = (row["spheres"]["ns_per_contact_update"]
+                                   / row["disks"]["ns_per_contact_update"])
+        out.append(row)
+    return out
