@@ -6,6 +6,7 @@ import warnings
 
 import numpy as np
 import pytest
+from spheres_problems import residual, step_problem
 
 from pipeclog.engine.nlgs import STOP_QUAD_DV
 from pipeclog.engine.spheres.local import complementarity_residual
@@ -14,7 +15,6 @@ from pipeclog.engine.spheres.state import DXREL, DZREL
 from pipeclog.engine.state import DYREL
 from pipeclog.model.protocol import PipePoint, phase_params, run_trials
 from pipeclog.model.settings import preset
-from spheres_problems import residual, step_problem
 
 
 def bed(D_over_d=2.4, N=12, trial=0):
