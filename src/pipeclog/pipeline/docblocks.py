@@ -31,6 +31,10 @@ Blocks (name and arguments after ``generated:``):
     filling-order         where sequential beds order most, against the simultaneous ones
     filling-wall          the wall's friction set apart: J's change and the onset against Eq. 8
     memory-fits           the D/d whose J(N) the memoryless law fits (inline)
+    spheres-claims        López et al.'s statements on spheres and their verdicts
+                          (paper_checks/spheres.json)
+    spheres-ratios        J and the ordered beds at López et al.'s aspect ratios, per mu
+    spheres-total         the 3D study's trials and CPU hours (inline)
 """
 
 from __future__ import annotations
@@ -285,6 +289,45 @@ def _filling_wall(root: Path) -> str:
             f"friction puts the onset at {eq8}")
 
 
+SPHERES = Path("paper_checks") / "spheres.json"
+
+
+def _spheres(root: Path) -> dict:
+    return json.loads((root / SPHERES).read_text())
+
+
+def _spheres_claims(root: Path) -> str:
+    rows = ["| López et al. (as the paper reports them) | verdict | measured |",
+            "| --- | --- | --- |"]
+    for c in _spheres(root)["claims"]:
+        measured = "; ".join(f"{k}: {v:.3g}" if isinstance(v, float) else f"{k}: {v}"
+                             for k, v in c["measured"].items())
+        rows.append(f"| {c['statement']} | {c['verdict']} | {measured} |")
+    return "\n".join(rows)
+
+
+def _spheres_ratios(root: Path) -> str:
+    res = _spheres(root)
+    xs = res["lopez_ratios"]
+    rows = ["| D/d | " + " | ".join(f"mu = {g['mu']:g}: J [95%], ordered beds"
+                                    for g in res["groups"]) + " |",
+            "| --- |" + " --- |" * len(res["groups"])]
+    for x in xs:
+        cells = []
+        for g in res["groups"]:
+            p = next((p for p in g["points"] if abs(p["D_over_d"] - x) < 1e-9), None)
+            cells.append("—" if p is None else
+                         f"{p['J']:.2f} [{p['J_low']:.2f}, {p['J_high']:.2f}], "
+                         f"{p['ordered_beds']} of {p['trials']}")
+        rows.append(f"| {x:g} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def _spheres_total(root: Path) -> str:
+    res = _spheres(root)
+    return f"{res['trials']:,} trials, {res['cpu_seconds'] / 3600:.1f} CPU hours"
+
+
 # name -> (renderer(root, *args), inline)
 RENDERERS = {
     "verdicts": (_verdicts, False),
@@ -305,6 +348,9 @@ RENDERERS = {
     "filling-moved": (_filling_moved, True),
     "filling-order": (_filling_order, True),
     "filling-wall": (_filling_wall, True),
+    "spheres-claims": (_spheres_claims, False),
+    "spheres-ratios": (_spheres_ratios, False),
+    "spheres-total": (_spheres_total, True),
 }
 
 

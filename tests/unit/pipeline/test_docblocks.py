@@ -40,6 +40,7 @@ def _copy(tmp_path) -> Path:
     root = tmp_path / "root"
     for rel in ("README.md", "BENCHMARKS.md", "docs", "paper_checks/report.json",
                 "paper_checks/memory.json", "paper_checks/filling.json",
+                "paper_checks/spheres.json",
                 "paper_checks/timings", "paper_checks/campaign"):
         src, dst = ROOT / rel, root / rel
         dst.parent.mkdir(parents=True, exist_ok=True)

@@ -24,6 +24,7 @@ def analyse(sweeps: dict) -> dict:
     return dict(groups=[dict(sweep=names[mu], mu=mu, points=groups[mu]) for mu in sorted(groups)],
                 sources={n: ds.attrs.get("source", "") for n, ds in sweeps.items()},
                 claims=analysis.claims(groups),
+                lopez_ratios=sorted((*analysis.LOPEZ_ORDERED, analysis.LOPEZ_DISORDERED)),
                 trials=int(sum(p["trials"] for g in groups.values() for p in g)),
                 cpu_seconds=float(sum(p["cpu_per_trial"] * p["trials"]
                                       for g in groups.values() for p in g)))
