@@ -17,7 +17,8 @@ run simulates only the rest, and its archive, once written, holds them all (the 
 three files are then deleted).
 
 What an archive keeps of a chunk (``KEEP_TRIAL``, ``KEEP_SAMPLE``): the per-trial variables
-the figures, the checks and the health rule read, and the arch contacts; floating-point values
+the figures, the checks and the health rule read, and the arch contacts (of spheres too: the
+3D study's per-trial variables, its bed forces and its arch spheres); floating-point values
 as float32 (7 significant digits: 1e-9 rad in an arch angle, 1e-7 relative in a force),
 integers exactly; bulk contacts only at the points the part names (``bulk_at``: the figures'
 force distributions read a few points), since at every point they would be most of the
@@ -50,10 +51,16 @@ KEEP_TRIAL = (
     "max_speed_end", "arch_found", "arch_size", "arch_y", "theta_left", "theta_right", "t_f",
     "N_f_pp", "N_f_pw", "arch_contact_count", "bulk_contact_count",
     "disk_count",  # polydisperse chunks only
+    # spheres (the 3D study's observable group)
+    "order_S", "order_q6", "bed_fn_cv", "bed_fn_tail", "arch_spheres", "arch_wall_contacts",
+    "bed_contact_count", "arch_sphere_count", "arch3_contact_count",
 )
 KEEP_SAMPLE = {"arch_contact": ("arch_fn", "arch_ft", "arch_kind", "arch_angle"),
                "bulk_contact": ("bulk_fn",),
-               "trial_disk": ("disk_diameter",)}
+               "trial_disk": ("disk_diameter",),
+               "bed_contact": ("bed_fn_norm",),
+               "arch_sphere": ("arch_sphere_x", "arch_sphere_y", "arch_sphere_z"),
+               "arch3_contact": ("arch3_fn", "arch3_kind")}
 COORDS = ("d", "D_over_d", "mu", "N")
 COST = ("wall_seconds", "core_seconds", "cpu_seconds")
 
