@@ -24,6 +24,7 @@ LOPEZ_DISORDERED = 2.21  # where their DEM clogged often, disordered, and the ex
 PEAK = 2.0  # where their experiment's J peaks (Zhou et al., Supplement)
 NO_CLOG = 0.1  # "no clogging": the Wilson upper bound of J below this
 MIN_DECIDED = 10  # points with fewer decided trials are left out of the correlation
+MIN_ORDERED = 10  # fewer ordered beds than this in all leave "ordered beds do not clog" untested
 PERMUTATIONS = 20000
 SOURCE = "López et al., Phys. Rev. E 102, 010902(R) (2020), as Zhou et al. report it"
 DEM = SOURCE + " (introduction: their DEM simulations)"
@@ -183,10 +184,14 @@ def claims(groups: dict) -> list[dict]:
     out.append(dict(
         id="spheres_ordered_beds_do_not_clog", source=DEM,
         statement="where the packing orders, the pipe does not clog",
-        rule="over every point, no clog among the ordered beds (none ordered: untested)",
-        verdict="untested" if ordered_beds == 0 else ("pass" if clogs_ordered == 0
-                                                      else "fail"),
-        measured={"ordered beds": ordered_beds, "clogs among them": clogs_ordered}))
+        rule=f"over every point, no clog among the ordered beds (fewer than {MIN_ORDERED} "
+        "ordered beds in all: untested)",
+        verdict="untested" if ordered_beds < MIN_ORDERED else ("pass" if clogs_ordered == 0
+                                                               else "fail"),
+        measured={"ordered beds": ordered_beds, "clogs among them": clogs_ordered,
+                  "where": ", ".join(f"mu = {mu:g}, D/d = {p['D_over_d']:g}: "
+                                     f"{p['ordered_beds']}" for mu in mus for p in groups[mu]
+                                     if p["ordered_beds"]) or "none"}))
     peaks = {mu: peak_at(groups[mu], PEAK) for mu in mus}
     at_peak = [mu for mu in mus if peaks[mu]["holds"]]
     out.append(dict(

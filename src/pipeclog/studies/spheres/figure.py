@@ -114,12 +114,12 @@ def plot(result: dict, sweeps: dict, out):
     ax[0, 0].set_ylabel(style.LABEL["J"])
     ax[0, 0].set_ylim(-0.03, 1.03)
     ax[0, 0].set_title(f"(a) spheres, $N = {N}$")
-    style.legend(ax[0, 0], fontsize=5)
     ax[0, 1].set_ylabel(r"packing fraction $\phi_b$ (volume)")
     ax[0, 1].set_title("(b) the bed")
     ax[0, 2].set_ylabel(f"share of ordered beds (order$_S \\geq {analysis.ORDERED:g}$)")
     ax[0, 2].set_ylim(-0.03, 1.03)
     ax[0, 2].set_title("(c) order of the packing")
+    style.legend(ax[0, 2], fontsize=5, loc="upper right")  # one legend: the frictions
     ax[1, 0].set_xlabel("spheres in the clogging arch")
     ax[1, 0].set_ylabel("share of the clogs")
     ax[1, 0].set_title("(d) arch sizes")
@@ -131,7 +131,6 @@ def plot(result: dict, sweeps: dict, out):
     ax[1, 1].set_ylabel("force width (CV of $f_n$ in the bed)")
     ax[1, 1].set_title(f"(e) Spearman $\\rho = {rho:+.2f}$, $p = {pval:.2g}$"
                        if np.isfinite(rho) else "(e)")
-    style.legend(ax[1, 1], fontsize=5)
     ax[1, 2].remove()
     a3 = fig.add_subplot(2, 3, 6, projection="3d")
     _draw_arch(a3, _arch(sweeps, result))
