@@ -46,12 +46,22 @@ def files(tmp_path_factory):
             chunks.append(io.write_dataset(ds, tmp / f"chunk_{x}.nc"))
     sweep = aggregate(chunks, sweep="cf")
     assert int(sweep["arch_contact_count"].sum()) > 0
+    # spheres (dimension 3) with their own group, clogging at D/d = 2.1, mu = 0.8
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds = simulate_chunk(PipePoint(0.01, 2.1, 0.8, 20, dimension=3), 6, preset("fast"),
+                            sweep="cf3", observables=("core", "spheres"))
+    sphere_chunk = io.write_dataset(ds, tmp / "chunk_spheres.nc")
+    spheres = aggregate([sphere_chunk], sweep="cf3")
+    assert int(spheres["bed_contact_count"].sum()) > 0
     for name, text in TABLES.items():
         (tmp / name).write_text('<?xml version="1.0"?>\n' + text + "\n")
-    return tmp, [chunks[0], io.write_dataset(sweep, tmp / "sweep.nc")]
+    return tmp, [chunks[0], io.write_dataset(sweep, tmp / "sweep.nc"), sphere_chunk,
+                 io.write_dataset(spheres, tmp / "sweep_spheres.nc")]
 
 
-@pytest.mark.parametrize("kind", [0, 1], ids=["chunk", "sweep"])
+@pytest.mark.parametrize("kind", [0, 1, 2, 3],
+                         ids=["chunk", "sweep", "sphere_chunk", "sphere_sweep"])
 def test_cf_checker_finds_no_error_and_no_warning(files, kind):
     tmp, paths = files
     checker = str(Path(sys.executable).with_name("cfchecks"))
