@@ -33,6 +33,7 @@ Blocks (name and arguments after ``generated:``):
     memory-fits           the D/d whose J(N) the memoryless law fits (inline)
     spheres-claims        López et al.'s statements on spheres and their verdicts
                           (paper_checks/spheres.json)
+    spheres-verdicts      the same, statement and verdict only
     spheres-ratios        J and the ordered beds at López et al.'s aspect ratios, per mu
     spheres-total         the 3D study's trials and CPU hours (inline)
 """
@@ -306,6 +307,15 @@ def _spheres_claims(root: Path) -> str:
     return "\n".join(rows)
 
 
+def _spheres_verdicts(root: Path) -> str:
+    rows = ["| López et al. (as the paper reports them) | verdict |", "| --- | --- |"]
+    for c in _spheres(root)["claims"]:
+        verdict = c["verdict"] if c["verdict"] != "reported" else "; ".join(
+            f"{k}: {v}" for k, v in c["measured"].items())  # the answer is the measurement
+        rows.append(f"| {c['statement']} | {verdict} |")
+    return "\n".join(rows)
+
+
 def _spheres_ratios(root: Path) -> str:
     res = _spheres(root)
     xs = res["lopez_ratios"]
@@ -349,6 +359,7 @@ RENDERERS = {
     "filling-order": (_filling_order, True),
     "filling-wall": (_filling_wall, True),
     "spheres-claims": (_spheres_claims, False),
+    "spheres-verdicts": (_spheres_verdicts, False),
     "spheres-ratios": (_spheres_ratios, False),
     "spheres-total": (_spheres_total, True),
 }

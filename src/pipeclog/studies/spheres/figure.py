@@ -123,6 +123,7 @@ def plot(result: dict, sweeps: dict, out):
     ax[1, 0].set_xlabel("spheres in the clogging arch")
     ax[1, 0].set_ylabel("share of the clogs")
     ax[1, 0].set_title("(d) arch sizes")
+    ax[1, 0].set_ylim(0, 1.0)  # room for the legend above the bars
     style.legend(ax[1, 0], fontsize=5)
     claim = next(c for c in result["claims"]
                  if c["id"] == "spheres_forces_broader_where_J_higher")
