@@ -70,7 +70,7 @@ def test_gauss_seidel_solves_the_assembled_step():
         r, Vel, Om, it = solve(prob, p, sweeps)
         assert it == sweeps
         ours = complementarity_residual(m, Wc[0], Wc[1], Wc[2], r.reshape(m, 3), Vel, Om, S[3],
-                                        S[4], S[5], order, len(S[3]), p.dt, p.g)
+                                        p.dt, p.g)
         assembled = residual(W, q, mu, r, gh)
         assert assembled == pytest.approx(ours, rel=1e-6)
         out.append(assembled)

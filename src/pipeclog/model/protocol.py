@@ -242,12 +242,17 @@ def prepare(point: PipePoint, trials, seed=DEFAULT_SEED, diameters=False):
     return (X0, Y0, seeds, DIAM) if diameters else (X0, Y0, seeds)
 
 
+def trial_indices(trials) -> np.ndarray:
+    """The trial indices of a batch: ``trials`` a count T (0 ... T-1) or a sequence."""
+    if isinstance(trials, int | np.integer):
+        return np.arange(int(trials), dtype=np.int64)
+    return np.asarray(trials, dtype=np.int64)
+
+
 def batch_arrays(point: PipePoint, trials, seed, keep_state):
     """The inputs and output buffers of a batch: (trial indices, X0[T, n], Y0, seeds[T],
     RAD, RHO, stats[T, NSTATS], disks, conts), the last two of one trial unless kept."""
-    if isinstance(trials, int | np.integer):
-        trials = np.arange(int(trials))
-    trials = np.asarray(trials, dtype=np.int64)
+    trials = trial_indices(trials)
     X0, Y0, seeds, DIAM = prepare(point, trials, seed, diameters=True)
     T, n = X0.shape
     RAD = np.full((T, n), 0.5 * point.d) if point.dispersity == 0 else 0.5 * DIAM
@@ -298,9 +303,7 @@ def _run_sphere_trials(point, trials, settings, seed, keep_state, threads):
     contacts[T, cap, 7]: (i, j, n_x, n_y, n_z, f_n, |f_t|) in N; with ``keep_state``,
     ``contacts_release`` too: the bed's at the plate's removal)."""
     spheres.check_settings(settings)
-    if isinstance(trials, int | np.integer):
-        trials = np.arange(int(trials))
-    trials = np.asarray(trials, dtype=np.int64)
+    trials = trial_indices(trials)
     rngs = [np.random.default_rng(seed_sequence(point, int(t), seed)) for t in trials]
     X0, RAD, RHO, stats, disks, conts, rel = spheres.batch_arrays(point, rngs, keep_state)
     H, pd, p = phase_params(point, settings)

@@ -44,6 +44,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from pipeclog.engine.spheres.state import DXREL, DZ, DZREL
+from pipeclog.engine.state import DALIVE, DX, DY, DYREL
+
 FORCE_EPS = 1e-3  # as in 2D: a contact carries force if f_n > FORCE_EPS * (one sphere's weight)
 NEIGHBOUR_RANGE = 1.1  # d: neighbours of a sphere at rest (its contacts are at ~1.0 d)
 SAME_Q = 0.03  # 1: two environments are one when q_4 and q_6 differ by less
@@ -171,9 +174,6 @@ def _surrounds(angles) -> bool:
 
 def sphere_observables(res) -> dict[str, np.ndarray]:
     """The group's variables over a batch's trials (ragged samples flat, trial by trial)."""
-    from pipeclog.engine.spheres.state import DXREL, DZ, DZREL
-    from pipeclog.engine.state import DALIVE, DX, DY, DYREL
-
     p = res.point
     G = sphere_weight(p.d, p.density, res.settings.g)
     T = len(res.trials)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pipeclog.engine import NSTATS
 from pipeclog.engine import spheres as kernels
 
 DIMENSIONS = (2, 3)
@@ -40,10 +41,9 @@ def check_settings(settings) -> None:
     if settings.solver != "nlgs":
         raise ValueError(f"solver={settings.solver!r}: the sphere engine (dimension 3) has "
                          "one solver; allowed 'nlgs'")
-    for name in ("order",):
-        if getattr(settings, name) not in SPHERE_ORDERS:
-            raise ValueError(f"{name}={getattr(settings, name)!r}: the sphere engine "
-                             f"(dimension 3) allows {list(SPHERE_ORDERS)}")
+    if settings.order not in SPHERE_ORDERS:
+        raise ValueError(f"order={settings.order!r}: the sphere engine (dimension 3) allows "
+                         f"{list(SPHERE_ORDERS)}")
     dep = getattr(settings, "deposition_solver", None)
     if dep not in (None, "nlgs"):
         raise ValueError(f"deposition_solver={dep!r}: the sphere engine (dimension 3) "
@@ -66,8 +66,6 @@ def batch_arrays(point, rngs, keep_state: bool):
     """Inputs and buffers of a batch of sphere trials, one generator a trial: (X0[T, N, 3],
     RAD, RHO, stats[T, NSTATS], disks[T or 1, N, NSPHERE], conts[T or 1, cap, NCONT],
     conts_rel (the same shape: the bed's contacts at the plate's removal))."""
-    from pipeclog.engine import NSTATS
-
     T, n = len(rngs), point.N
     X0 = np.stack([initial_column(point, rng) for rng in rngs]) if T else np.empty((0, n, 3))
     RAD = np.full((T, n), 0.5 * point.d)

@@ -196,16 +196,47 @@ def packed_residual_sums(Q, V, IJ, m, gh):
     return sum_e, sum_r
 
 
+@jit_inline
+def local_velocity(k, ci, cj, C, Vel, Om, rad, h):
+    """Contact k's local velocity (u_n + max(0, g_k) / h, u_t1, u_t2) from the body velocities,
+    the gap term folded in (obstacles at rest): packed_velocity's arithmetic, operation for
+    operation, read from the state instead of the packed rows."""
+    i = ci[k]
+    j = cj[k]
+    dvx = Vel[i, 0]
+    dvy = Vel[i, 1]
+    dvz = Vel[i, 2]
+    sx = rad[i] * Om[i, 0]
+    sy = rad[i] * Om[i, 1]
+    sz = rad[i] * Om[i, 2]
+    if j >= 0:
+        dvx -= Vel[j, 0]
+        dvy -= Vel[j, 1]
+        dvz -= Vel[j, 2]
+        sx += rad[j] * Om[j, 0]
+        sy += rad[j] * Om[j, 1]
+        sz += rad[j] * Om[j, 2]
+    un = dvx * C[k, 0] + dvy * C[k, 1] + dvz * C[k, 2]
+    ut1 = dvx * C[k, 3] + dvy * C[k, 4] + dvz * C[k, 5] - (sx * C[k, 6] + sy * C[k, 7]
+                                                           + sz * C[k, 8])
+    ut2 = dvx * C[k, 6] + dvy * C[k, 7] + dvz * C[k, 8] + (sx * C[k, 3] + sy * C[k, 4]
+                                                           + sz * C[k, 5])
+    return un + max(0.0, C[k, 9]) / h, ut1, ut2
+
+
 @jit
-def complementarity_residual(m, ci, cj, C, R, Vel, Om, rad, im, iI, order, nalive, h, g):
-    """How far the step's impulses R[:m] and end velocities are from solving its contact
-    problem, relative to the impulse scale (engine/local.complementarity_residual's measure on
-    the circular cone); 0 exactly at a solution. Read-only."""
-    perm = np.empty(m, np.int64)
-    R0 = np.zeros((m, 3))  # the rows with no impulse applied: V is the end velocity itself
-    V, Q, IJ = pack(m, ci, cj, C, R0, perm, Vel, Om, rad, im, iI, order, nalive, h, 0)
+def complementarity_residual(m, ci, cj, C, R, Vel, Om, rad, h, g):
+    """How far the step's impulses R[:m] and end velocities (Vel, Om) are from solving its
+    contact problem, relative to the impulse scale (engine/local.complementarity_residual's
+    measure on the circular cone); 0 exactly at a solution. Read-only; one pass over the
+    contacts, in detection order, with no allocation (it runs every step)."""
+    gh = g * h
+    sum_e = 0.0
+    sum_r = 0.0
     for k in range(m):
-        for c in range(3):
-            Q[k, 13 + c] = R[k, c]
-    sum_e, sum_r = packed_residual_sums(Q, V, IJ, m, g * h)
+        un, ut1, ut2 = local_velocity(k, ci, cj, C, Vel, Om, rad, h)
+        e2, r2 = natural_map_terms(R[k, 0], R[k, 1], R[k, 2], un, ut1, ut2, C[k, 12],
+                                   1.0 / C[k, 10], gh)
+        sum_e += e2
+        sum_r += r2
     return relative_residual(sum_e, sum_r)

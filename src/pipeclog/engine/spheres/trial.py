@@ -93,11 +93,6 @@ def new_state(X0, rad, im, iI):
 
 
 @jit
-def order_by_height(X):
-    return np.argsort(X[:, 1])
-
-
-@jit
 def run_steps(S, W, order, nalive, has_base, p, shape, zc, steps, counts):
     """``steps`` steps of a scene as it stands (no protocol): for the tests and the bench.
     Adds sweeps, contact visits and single-contact solves to counts[0:3]; returns W."""
@@ -110,9 +105,8 @@ def run_steps(S, W, order, nalive, has_base, p, shape, zc, steps, counts):
 
 
 @jit
-def _residual(m, W, S, order, nalive, p):
-    return complementarity_residual(m, W[0], W[1], W[2], W[3], S[1], S[2], S[3], S[4], S[5],
-                                    order, nalive, p.dt, p.g)
+def _residual(m, W, S, p):
+    return complementarity_residual(m, W[0], W[1], W[2], W[3], S[1], S[2], S[3], p.dt, p.g)
 
 
 @jit
@@ -125,7 +119,7 @@ def _settle(S, W, order, nalive, pd, shape, zc, stats):
         W, m, it, solves, err, pen = advance(S, W, order, nalive, True, pd, shape, zc)
         steps += 1
         _account(stats, CAP_HITS_SETTLE, m, it, solves, err, pen, pd.max_iter)
-        stats[MAX_COMPL] = max(stats[MAX_COMPL], _residual(m, W, S, order, nalive, pd))
+        stats[MAX_COMPL] = max(stats[MAX_COMPL], _residual(m, W, S, pd))
         if max_speed(order, nalive, S[1], S[2], S[3]) < pd.settle_speed:
             return W, m, steps, True
     return W, m, steps, False
@@ -162,7 +156,7 @@ def run_trial(X0, rad, im, iI, pd, p, shape, zc, stats, disk, cont, cont_rel):
     X, Vel, Om = S[0], S[1], S[2]
     W = new_contacts(n, contact_capacity(n))
     alive = np.ones(n, np.bool_)
-    order = order_by_height(X)
+    order = np.argsort(X[:, 1])
     nalive = n
     last_fast = np.zeros(n)
     stats[:] = 0.0
@@ -200,7 +194,7 @@ def run_trial(X0, rad, im, iI, pd, p, shape, zc, stats, disk, cont, cont_rel):
         ds += 1
         _account(stats, CAP_HITS, m, it, solves, err, pen, p.max_iter)
         stats[MAX_RES_DISCHARGE] = max(stats[MAX_RES_DISCHARGE], err)
-        compl = _residual(m, W, S, order, nalive, p)
+        compl = _residual(m, W, S, p)
         stats[MAX_COMPL] = max(stats[MAX_COMPL], compl)
         stats[MAX_COMPL_DISCHARGE] = max(stats[MAX_COMPL_DISCHARGE], compl)
         k = _keep_in_pipe(order, nalive, X[:, 1], rad, alive)
